@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(Bellman VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(BELLMAN_WITH_GLPK "Build the GLPK LP backend" ON)
+option(BELLMAN_WITH_CLP "Build the COIN-OR CLP LP backend" ON)
+option(BELLMAN_BUILD_TESTS "Build the test suite" ON)
+option(BELLMAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+if(BELLMAN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+include(BellmanHelpers)
+
+add_subdirectory(mdp)
+add_subdirectory(backends)
+add_subdirectory(worlds)
+add_subdirectory(algorithms)
+add_subdirectory(tools)
+if(BELLMAN_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(BELLMAN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

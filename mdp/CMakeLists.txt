@@ -1,0 +1,1 @@
+bellman_module(mdp TEST_DEPS bellman::testing)

@@ -1,0 +1,79 @@
+#ifndef BELLMAN_MDP_MDP_BUILDER_H_
+#define BELLMAN_MDP_MDP_BUILDER_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mdp/mdp.h"
+
+namespace bellman {
+
+// Collects (s, a, s', p, r) outcomes and turns them into a validated Mdp.
+//
+//   MdpBuilder builder(/*num_states=*/2, /*num_actions=*/1);
+//   builder.AddTransition(0, 0, 1, 1.0, /*reward=*/1.0);
+//   builder.SetTerminal(1);
+//   Mdp mdp = std::move(builder).Build();
+//
+// Outcomes of one (s, a) with the same s' are merged: probabilities add, and the
+// reward becomes their probability-weighted mean, so r(s,a) is kept (a wall bump that
+// lists "stay put" twice is one outcome). Outcomes with p = 0 are dropped.
+//
+// Build() checks that every non-terminal (s, a) has outcomes whose probabilities sum
+// to 1 within the row-sum tolerance (then rescales them to sum to 1 exactly), that
+// terminal states have none, and that rho is a distribution; AddTransition checks
+// indices and that p and r are finite and p >= 0. Each failure throws InvalidInput
+// naming the state, the action and the offending value, prefixed by the context.
+//
+// Memory: 24 bytes per outcome while building. Outcomes added in row order (all of
+// action 0 by state, then action 1, ...) are compacted in place, so the peak is that
+// and no more; any other order costs one more copy. Reserve() avoids regrowth.
+class MdpBuilder {
+ public:
+  MdpBuilder(int num_states, int num_actions);
+
+  void Reserve(int64_t num_outcomes);
+  void AddTransition(int s, int a, int next_state, double probability, double reward);
+  void SetTerminal(int s);
+
+  // Default: all mass on state 0.
+  void SetStartDistribution(std::vector<double> start);
+  void SetStartState(int s);
+
+  void SetStateNames(std::vector<std::string> names);
+  void SetActionNames(std::vector<std::string> names);
+  void SetGrid(GridLayout grid);
+
+  // Largest accepted |sum_s' P(s'|s,a) - 1|. Default 1e-9: tight enough to catch a
+  // typo, loose enough for probabilities printed with 10 or more digits.
+  void SetRowSumTolerance(double tolerance);
+  // Prefix of every error message, usually the file the model came from.
+  void SetContext(std::string context);
+
+  Mdp Build() &&;
+
+ private:
+  [[noreturn]] void Fail(const std::string& message) const;
+  void SortIntoRowOrder();
+  void CompactRows(std::vector<int32_t>& row_offsets);
+
+  int num_states_;
+  int num_actions_;
+  double row_sum_tolerance_ = 1e-9;
+  std::string context_;
+  bool in_row_order_ = true;
+  std::vector<int32_t> row_of_outcome_;  // a*S + s
+  std::vector<int32_t> next_states_;
+  std::vector<double> probabilities_;
+  std::vector<double> rewards_;
+  std::vector<uint8_t> terminal_;
+  std::vector<double> start_;
+  std::vector<std::string> state_names_;
+  std::vector<std::string> action_names_;
+  std::optional<GridLayout> grid_;
+};
+
+}  // namespace bellman
+
+#endif  // BELLMAN_MDP_MDP_BUILDER_H_

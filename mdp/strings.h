@@ -1,0 +1,23 @@
+#ifndef BELLMAN_MDP_STRINGS_H_
+#define BELLMAN_MDP_STRINGS_H_
+
+#include <cstdio>
+#include <string>
+
+namespace bellman {
+
+// printf-style formatting into a std::string (g++ 12 has no <format>).
+template <typename... Args>
+std::string StrFormat(const char* format, Args... args) {
+  const int size = std::snprintf(nullptr, 0, format, args...);
+  std::string out(static_cast<size_t>(size), '\0');
+  std::snprintf(out.data(), out.size() + 1, format, args...);
+  return out;
+}
+
+// A number as a person would write it in a message: up to 12 significant digits.
+inline std::string FormatNumber(double value) { return StrFormat("%.12g", value); }
+
+}  // namespace bellman
+
+#endif  // BELLMAN_MDP_STRINGS_H_

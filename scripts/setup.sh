@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package Bellman builds, tests or benchmarks with.
+# Quick when everything is already there: it asks dpkg first and calls apt only for
+# what is missing. Needs root (or sudo) only when something must be installed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev                 # sparse linear algebra (policy evaluation)
+  libglpk-dev                   # LP backend: GLPK
+  coinor-libclp-dev             # LP backend: COIN-OR CLP
+  libceres-dev                  # fitted TD regression
+  libboost-program-options-dev  # the bellman command line
+  nlohmann-json3-dev            # JSON input and output
+  libgtest-dev libgmock-dev     # tests
+  libbenchmark-dev              # benchmarks
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
