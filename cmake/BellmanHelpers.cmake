@@ -1,9 +1,10 @@
-# bellman_module(NAME DEPS...): the library of one folder, bellman::NAME, from every
-# .cc in the folder that is not a test or a benchmark; and, when tests are built, one
+# bellman_module(NAME DEPS... EXCLUDE files...): the library of one folder,
+# bellman::NAME, from every .cc in the folder that is not a test, a benchmark or
+# listed in EXCLUDE (a program's main, say); and, when tests are built, one
 # GoogleTest executable NAME_tests from its *_test.cc files, registered with CTest.
 # Sources are globbed with CONFIGURE_DEPENDS, so adding a file needs no CMake edit.
 function(bellman_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS;TEST_DEPS;EXCLUDE" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
   file(GLOB benchmarks CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
@@ -13,6 +14,9 @@ function(bellman_module name)
   if(benchmarks)
     list(REMOVE_ITEM sources ${benchmarks})
   endif()
+  foreach(excluded ${ARG_EXCLUDE})
+    list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${excluded})
+  endforeach()
   add_library(bellman_${name} ${sources})
   add_library(bellman::${name} ALIAS bellman_${name})
   target_include_directories(bellman_${name} PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,11 +6,12 @@
 
 namespace bellman {
 
-// The one exception type Bellman raises, for input it cannot accept: a malformed
-// file, an MDP whose rows do not sum to 1, options out of range. The message names the
-// place (file:line:column, state and action, option name) so that a tool can print it
-// as it is on one line. Solver outcomes (an LP that is infeasible, an iteration limit)
-// are statuses in the results, never exceptions.
+// The one exception type Bellman raises, for input it cannot accept: a
+// malformed file, an MDP whose rows do not sum to 1, options out of range. The
+// message names the place (file:line:column, state and action, option name) so
+// that a tool can print it as it is on one line. Solver outcomes (an LP that is
+// infeasible, an iteration limit) are statuses in the results, never
+// exceptions.
 class InvalidInput : public std::runtime_error {
  public:
   explicit InvalidInput(const std::string& message)

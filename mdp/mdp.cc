@@ -30,7 +30,8 @@ Outcome Mdp::Step(int s, int a, Rng& rng) const {
   const double u = UniformDouble(rng);
   double cumulative = 0.0;
   int32_t k = begin;
-  // Rows sum to 1 up to rounding; the last entry takes whatever rounding leaves.
+  // Rows sum to 1 up to rounding; the last entry takes whatever rounding
+  // leaves.
   for (; k < last; ++k) {
     cumulative += probabilities_[k];
     if (u < cumulative) break;
@@ -57,11 +58,12 @@ DenseTransitions Mdp::ToDense() const {
   const int64_t A = num_actions_;
   constexpr int64_t kMaxDoubles = int64_t{1} << 28;  // 2 GiB
   if (S * A > kMaxDoubles / S) {
-    throw InvalidInput(StrFormat(
-        "dense transitions of %lld states and %lld actions would need %.1f GiB; "
-        "use the sparse model",
-        static_cast<long long>(S), static_cast<long long>(A),
-        static_cast<double>(S) * A * S * 8 / (1 << 30)));
+    throw InvalidInput(
+        StrFormat("dense transitions of %lld states and %lld actions would "
+                  "need %.1f GiB; "
+                  "use the sparse model",
+                  static_cast<long long>(S), static_cast<long long>(A),
+                  static_cast<double>(S) * A * S * 8 / (1 << 30)));
   }
   std::vector<double> values(S * A * S, 0.0);
   for (int s = 0; s < S; ++s) {

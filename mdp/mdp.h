@@ -11,8 +11,9 @@
 
 namespace bellman {
 
-// The drawing of a grid world: state = row * cols + col, row 0 at the top. Cells are
-// the map's characters: 'S' start, 'F' frozen (free), 'H' hole, 'G' goal.
+// The drawing of a grid world: state = row * cols + col, row 0 at the top.
+// Cells are the map's characters: 'S' start, 'F' frozen (free), 'H' hole, 'G'
+// goal.
 struct GridLayout {
   int rows = 0;
   int cols = 0;
@@ -29,9 +30,9 @@ struct Outcome {
   bool done = false;  // next_state is terminal
 };
 
-// The course skeleton's generateTransitionMatrices: T[s][a][s'] as one dense array.
-// A terminal state shows as a self-loop with probability 1, as the skeleton does; the
-// sparse model stores it as an empty row (see Mdp).
+// The course skeleton's generateTransitionMatrices: T[s][a][s'] as one dense
+// array. A terminal state shows as a self-loop with probability 1, as the
+// skeleton does; the sparse model stores it as an empty row (see Mdp).
 class DenseTransitions {
  public:
   DenseTransitions(int num_states, int num_actions, std::vector<double> values)
@@ -52,31 +53,36 @@ class DenseTransitions {
   std::vector<double> values_;  // index (s * A + a) * S + s'
 };
 
-// A finite MDP: S states, A actions, transition probabilities P(s'|s,a), a reward
-// r(s,a,s') paid on each transition, terminal (absorbing) states, and a start
-// distribution rho. Built once by MdpBuilder, then read-only and cheap to share by
-// const reference. Algorithms read the arrays below directly.
+// A finite MDP: S states, A actions, transition probabilities P(s'|s,a), a
+// reward r(s,a,s') paid on each transition, terminal (absorbing) states, and a
+// start distribution rho. Built once by MdpBuilder, then read-only and cheap to
+// share by const reference. Algorithms read the arrays below directly.
 //
-// Storage. The transitions are one row-major CSR matrix with A*S rows, action-major:
-// row a*S + s holds P(.|s,a). Its entries are sorted by next state, duplicates merged,
-// zero probabilities dropped. For S = 3, A = 2, with state 2 terminal:
+// Storage. The transitions are one row-major CSR matrix with A*S rows,
+// action-major: row a*S + s holds P(.|s,a). Its entries are sorted by next
+// state, duplicates merged, zero probabilities dropped. For S = 3, A = 2, with
+// state 2 terminal:
 //
-//   row  (s,a)   entries (next: p, r)        row_offsets = [0, 2, 3, 3, 4, 5, 5]
+//   row  (s,a)   entries (next: p, r)        row_offsets = [0, 2, 3, 3, 4, 5,
+//   5]
 //    0   (0,0)   1: 0.5 0   2: 0.5 1         next_states = [1, 2, 2, 0, 0]
 //    1   (1,0)   2: 1.0 1                    probabilities = [.5, .5, 1, 1, 1]
 //    2   (2,0)   (terminal: empty)           rewards       = [0, 1, 1, 0, 0]
 //    3   (0,1)   0: 1.0 0                    expected_rewards = r(s,a) by row:
-//    4   (1,1)   0: 1.0 0                                     [.5, 1, 0, 0, 0, 0]
-//    5   (2,1)   (terminal: empty)
+//    4   (1,1)   0: 1.0 0                                     [.5, 1, 0, 0, 0,
+//    0] 5   (2,1)   (terminal: empty)
 //
-// A terminal state's rows are empty, so every backup gives it value 0 with no special
-// case, and its "absorbing self-loop" exists only in the dense and sampled views.
-// Offsets and indices are int32: the builder refuses models of 2^31 entries or more.
+// A terminal state's rows are empty, so every backup gives it value 0 with no
+// special case, and its "absorbing self-loop" exists only in the dense and
+// sampled views. Offsets and indices are int32: the builder refuses models of
+// 2^31 entries or more.
 class Mdp {
  public:
   int num_states() const { return num_states_; }
   int num_actions() const { return num_actions_; }
-  int64_t num_entries() const { return static_cast<int64_t>(next_states_.size()); }
+  int64_t num_entries() const {
+    return static_cast<int64_t>(next_states_.size());
+  }
 
   // Row of (s, a) in the CSR arrays.
   int64_t row(int s, int a) const {
@@ -88,7 +94,9 @@ class Mdp {
   std::span<const double> rewards() const { return rewards_; }
   // r(s,a) = sum over s' of P(s'|s,a) r(s,a,s'), one per row (index a*S + s).
   std::span<const double> expected_rewards() const { return expected_rewards_; }
-  double expected_reward(int s, int a) const { return expected_rewards_[row(s, a)]; }
+  double expected_reward(int s, int a) const {
+    return expected_rewards_[row(s, a)];
+  }
 
   bool is_terminal(int s) const { return terminal_[s] != 0; }
   std::span<const uint8_t> terminal_flags() const { return terminal_; }
@@ -97,19 +105,21 @@ class Mdp {
   // rho over states; sums to 1.
   std::span<const double> start_distribution() const { return start_; }
 
-  // Names given at build time; otherwise "(row,col)" on a grid, else "s<index>".
+  // Names given at build time; otherwise "(row,col)" on a grid, else
+  // "s<index>".
   std::string state_name(int s) const;
   // Names given at build time, else "a<index>".
   std::string action_name(int a) const;
   const std::optional<GridLayout>& grid() const { return grid_; }
 
-  // Samples s' ~ P(.|s,a) and returns it with the reward of that transition. From a
-  // terminal state it stays put with reward 0 and done = true.
+  // Samples s' ~ P(.|s,a) and returns it with the reward of that transition.
+  // From a terminal state it stays put with reward 0 and done = true.
   Outcome Step(int s, int a, Rng& rng) const;
   // Samples s_1 ~ rho.
   int SampleStartState(Rng& rng) const;
 
-  // Dense T[s][a][s']. Throws InvalidInput when S*A*S doubles would exceed 2 GiB.
+  // Dense T[s][a][s']. Throws InvalidInput when S*A*S doubles would exceed 2
+  // GiB.
   DenseTransitions ToDense() const;
 
  private:

@@ -14,17 +14,20 @@ namespace bellman {
 MdpBuilder::MdpBuilder(int num_states, int num_actions)
     : num_states_(num_states), num_actions_(num_actions) {
   if (num_states <= 0 || num_actions <= 0) {
-    Fail(StrFormat("an MDP needs at least one state and one action (got %d states, "
-                   "%d actions)",
-                   num_states, num_actions));
+    Fail(StrFormat(
+        "an MDP needs at least one state and one action (got %d states, "
+        "%d actions)",
+        num_states, num_actions));
   }
   if (static_cast<int64_t>(num_states) * num_actions >
       std::numeric_limits<int32_t>::max() - 1) {
-    Fail(StrFormat("%d states x %d actions is more rows than the model can index "
-                   "(2^31 - 1)",
-                   num_states, num_actions));
+    Fail(StrFormat(
+        "%d states x %d actions is more rows than the model can index "
+        "(2^31 - 1)",
+        num_states, num_actions));
   }
   terminal_.assign(num_states, 0);
+  row_offsets_.assign(static_cast<size_t>(num_states) * num_actions + 1, 0);
 }
 
 void MdpBuilder::Fail(const std::string& message) const {
@@ -32,7 +35,6 @@ void MdpBuilder::Fail(const std::string& message) const {
 }
 
 void MdpBuilder::Reserve(int64_t num_outcomes) {
-  row_of_outcome_.reserve(num_outcomes);
   next_states_.reserve(num_outcomes);
   probabilities_.reserve(num_outcomes);
   rewards_.reserve(num_outcomes);
@@ -44,28 +46,33 @@ void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
     Fail(StrFormat("state %d out of range [0, %d)", s, num_states_));
   }
   if (a < 0 || a >= num_actions_) {
-    Fail(StrFormat("state %d: action %d out of range [0, %d)", s, a, num_actions_));
+    Fail(StrFormat("state %d: action %d out of range [0, %d)", s, a,
+                   num_actions_));
   }
   if (next_state < 0 || next_state >= num_states_) {
-    Fail(StrFormat("state %d, action %d: next state %d out of range [0, %d)", s, a,
-                   next_state, num_states_));
+    Fail(StrFormat("state %d, action %d: next state %d out of range [0, %d)", s,
+                   a, next_state, num_states_));
   }
   if (!std::isfinite(probability) || probability < 0.0) {
-    Fail(StrFormat("state %d, action %d, next state %d: probability %s is not a "
-                   "number in [0, 1]",
-                   s, a, next_state, FormatNumber(probability).c_str()));
+    Fail(
+        StrFormat("state %d, action %d, next state %d: probability %s is not a "
+                  "number in [0, 1]",
+                  s, a, next_state, FormatNumber(probability).c_str()));
   }
   if (!std::isfinite(reward)) {
-    Fail(StrFormat("state %d, action %d, next state %d: reward %s is not finite", s, a,
-                   next_state, FormatNumber(reward).c_str()));
+    Fail(
+        StrFormat("state %d, action %d, next state %d: reward %s is not finite",
+                  s, a, next_state, FormatNumber(reward).c_str()));
   }
   if (next_states_.size() >=
       static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
     Fail("more than 2^31 - 1 outcomes: the model would be too large to index");
   }
   const int32_t row = a * num_states_ + s;
-  if (!row_of_outcome_.empty() && row < row_of_outcome_.back()) in_row_order_ = false;
-  row_of_outcome_.push_back(row);
+  if (in_row_order_ && row < last_row_) RecordRowsOfOutcomes();
+  if (!in_row_order_) row_of_outcome_.push_back(row);
+  last_row_ = row;
+  ++row_offsets_[row + 1];
   next_states_.push_back(next_state);
   probabilities_.push_back(probability);
   rewards_.push_back(reward);
@@ -106,43 +113,54 @@ void MdpBuilder::SetRowSumTolerance(double tolerance) {
   row_sum_tolerance_ = tolerance;
 }
 
-void MdpBuilder::SetContext(std::string context) { context_ = std::move(context); }
+void MdpBuilder::SetContext(std::string context) {
+  context_ = std::move(context);
+}
 
-// A stable counting sort by row: outcomes of one row keep the order they came in.
+// Switches to keeping each outcome's row. Until now rows came in order, so the
+// counts say which row each earlier outcome belongs to.
+void MdpBuilder::RecordRowsOfOutcomes() {
+  in_row_order_ = false;
+  row_of_outcome_.reserve(next_states_.capacity());
+  const int32_t num_rows = static_cast<int32_t>(row_offsets_.size()) - 1;
+  for (int32_t row = 0; row < num_rows; ++row) {
+    row_of_outcome_.insert(row_of_outcome_.end(), row_offsets_[row + 1], row);
+  }
+}
+
+// A stable counting sort by row: outcomes of one row keep the order they came
+// in.
 void MdpBuilder::SortIntoRowOrder() {
-  const size_t num_rows = static_cast<size_t>(num_states_) * num_actions_;
-  std::vector<int64_t> position(num_rows + 1, 0);
-  for (int32_t row : row_of_outcome_) ++position[row + 1];
-  std::partial_sum(position.begin(), position.end(), position.begin());
+  std::vector<int64_t> position(row_offsets_.size(), 0);
+  std::partial_sum(row_offsets_.begin(), row_offsets_.end(), position.begin());
   const size_t n = row_of_outcome_.size();
-  std::vector<int32_t> rows(n), next(n);
+  std::vector<int32_t> next(n);
   std::vector<double> probabilities(n), rewards(n);
   for (size_t i = 0; i < n; ++i) {
     const int64_t to = position[row_of_outcome_[i]]++;
-    rows[to] = row_of_outcome_[i];
     next[to] = next_states_[i];
     probabilities[to] = probabilities_[i];
     rewards[to] = rewards_[i];
   }
-  row_of_outcome_ = std::move(rows);
+  row_of_outcome_ = {};
   next_states_ = std::move(next);
   probabilities_ = std::move(probabilities);
   rewards_ = std::move(rewards);
   in_row_order_ = true;
 }
 
-// Within each row (outcomes already grouped by row): sort by next state, merge equal
-// next states, drop zero probabilities, check and rescale the sum. Writes the result
-// over the front of the same arrays.
-void MdpBuilder::CompactRows(std::vector<int32_t>& row_offsets) {
-  const int64_t num_rows = static_cast<int64_t>(num_states_) * num_actions_;
-  row_offsets.assign(num_rows + 1, 0);
-  const size_t n = row_of_outcome_.size();
+// Within each row (outcomes already grouped by row): sort by next state, merge
+// equal next states, drop zero probabilities, check and rescale the sum. Writes
+// the result over the front of the same arrays, and the row counts become CSR
+// offsets.
+void MdpBuilder::CompactRows() {
+  const int64_t num_rows = static_cast<int64_t>(row_offsets_.size()) - 1;
   size_t read = 0;
   size_t write = 0;
-  // Scratch for one row, reused across rows so that building allocates per model,
-  // not per row. The merged row is never longer than the input row and starts at or
-  // before it, so it is staged here before it overwrites the input.
+  // Scratch for one row, reused across rows so that building allocates per
+  // model, not per row. The merged row is never longer than the input row and
+  // starts at or before it, so it is staged here before it overwrites the
+  // input.
   std::vector<size_t> order;
   std::vector<int32_t> next;
   std::vector<double> p, pr;
@@ -150,26 +168,29 @@ void MdpBuilder::CompactRows(std::vector<int32_t>& row_offsets) {
     const int s = static_cast<int>(row % num_states_);
     const int a = static_cast<int>(row / num_states_);
     const size_t begin = read;
-    while (read < n && row_of_outcome_[read] == row) ++read;
-    const size_t end = read;
+    const size_t end = read + row_offsets_[row + 1];
+    read = end;
 
     if (terminal_[s]) {
       if (end > begin) {
-        Fail(StrFormat("state %d is terminal but has outcomes for action %d; terminal "
-                       "states are absorbing and take none",
-                       s, a));
+        Fail(StrFormat(
+            "state %d is terminal but has outcomes for action %d; terminal "
+            "states are absorbing and take none",
+            s, a));
       }
-      row_offsets[row + 1] = static_cast<int32_t>(write);
+      row_offsets_[row + 1] = static_cast<int32_t>(write);
       continue;
     }
     if (end == begin) {
-      Fail(StrFormat("state %d, action %d: no outcomes (every non-terminal state "
-                     "needs a distribution over next states for every action)",
-                     s, a));
+      Fail(StrFormat(
+          "state %d, action %d: no outcomes (every non-terminal state "
+          "needs a distribution over next states for every action)",
+          s, a));
     }
     order.resize(end - begin);
     std::iota(order.begin(), order.end(), begin);
-    // Insertion sort: rows are short, and std::stable_sort would allocate per row.
+    // Insertion sort: rows are short, and std::stable_sort would allocate per
+    // row.
     for (size_t i = 1; i < order.size(); ++i) {
       const size_t moving = order[i];
       size_t j = i;
@@ -198,10 +219,11 @@ void MdpBuilder::CompactRows(std::vector<int32_t>& row_offsets) {
       pr.push_back(weighted_reward);
     }
     if (!(std::abs(sum - 1.0) <= row_sum_tolerance_)) {
-      Fail(StrFormat("state %d, action %d: probabilities sum to %s, not 1 (tolerance "
-                     "%s)",
-                     s, a, FormatNumber(sum).c_str(),
-                     FormatNumber(row_sum_tolerance_).c_str()));
+      Fail(StrFormat(
+          "state %d, action %d: probabilities sum to %s, not 1 (tolerance "
+          "%s)",
+          s, a, FormatNumber(sum).c_str(),
+          FormatNumber(row_sum_tolerance_).c_str()));
     }
     for (size_t i = 0; i < next.size(); ++i) {
       next_states_[write] = next[i];
@@ -209,14 +231,13 @@ void MdpBuilder::CompactRows(std::vector<int32_t>& row_offsets) {
       rewards_[write] = pr[i] / p[i];
       ++write;
     }
-    row_offsets[row + 1] = static_cast<int32_t>(write);
+    row_offsets_[row + 1] = static_cast<int32_t>(write);
   }
+  // No shrink_to_fit: merging removes few outcomes, and shrinking would copy
+  // the arrays, doubling the peak memory for a moment.
   next_states_.resize(write);
   probabilities_.resize(write);
   rewards_.resize(write);
-  next_states_.shrink_to_fit();
-  probabilities_.shrink_to_fit();
-  rewards_.shrink_to_fit();
 }
 
 Mdp MdpBuilder::Build() && {
@@ -226,14 +247,15 @@ Mdp MdpBuilder::Build() && {
     start_[0] = 1.0;
   }
   if (static_cast<int>(start_.size()) != S) {
-    Fail(StrFormat("start distribution has %zu entries for %d states", start_.size(),
-                   S));
+    Fail(StrFormat("start distribution has %zu entries for %d states",
+                   start_.size(), S));
   }
   double start_sum = 0.0;
   for (int s = 0; s < S; ++s) {
     if (!std::isfinite(start_[s]) || start_[s] < 0.0) {
-      Fail(StrFormat("start probability of state %d is %s, not a number in [0, 1]", s,
-                     FormatNumber(start_[s]).c_str()));
+      Fail(StrFormat(
+          "start probability of state %d is %s, not a number in [0, 1]", s,
+          FormatNumber(start_[s]).c_str()));
     }
     start_sum += start_[s];
   }
@@ -246,7 +268,8 @@ Mdp MdpBuilder::Build() && {
   if (!state_names_.empty() && static_cast<int>(state_names_.size()) != S) {
     Fail(StrFormat("%zu state names for %d states", state_names_.size(), S));
   }
-  if (!action_names_.empty() && static_cast<int>(action_names_.size()) != num_actions_) {
+  if (!action_names_.empty() &&
+      static_cast<int>(action_names_.size()) != num_actions_) {
     Fail(StrFormat("%zu action names for %d actions", action_names_.size(),
                    num_actions_));
   }
@@ -258,9 +281,9 @@ Mdp MdpBuilder::Build() && {
   }
 
   if (!in_row_order_) SortIntoRowOrder();
+  CompactRows();
   Mdp mdp;
-  CompactRows(mdp.row_offsets_);
-  row_of_outcome_ = {};
+  mdp.row_offsets_ = std::move(row_offsets_);
 
   mdp.num_states_ = S;
   mdp.num_actions_ = num_actions_;
@@ -271,7 +294,8 @@ Mdp MdpBuilder::Build() && {
   mdp.expected_rewards_.assign(num_rows, 0.0);
   for (int64_t row = 0; row < num_rows; ++row) {
     double r = 0.0;
-    for (int32_t k = mdp.row_offsets_[row]; k < mdp.row_offsets_[row + 1]; ++k) {
+    for (int32_t k = mdp.row_offsets_[row]; k < mdp.row_offsets_[row + 1];
+         ++k) {
       r += mdp.probabilities_[k] * mdp.rewards_[k];
     }
     mdp.expected_rewards_[row] = r;

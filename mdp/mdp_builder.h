@@ -16,25 +16,29 @@ namespace bellman {
 //   builder.SetTerminal(1);
 //   Mdp mdp = std::move(builder).Build();
 //
-// Outcomes of one (s, a) with the same s' are merged: probabilities add, and the
-// reward becomes their probability-weighted mean, so r(s,a) is kept (a wall bump that
-// lists "stay put" twice is one outcome). Outcomes with p = 0 are dropped.
+// Outcomes of one (s, a) with the same s' are merged: probabilities add, and
+// the reward becomes their probability-weighted mean, so r(s,a) is kept (a wall
+// bump that lists "stay put" twice is one outcome). Outcomes with p = 0 are
+// dropped.
 //
-// Build() checks that every non-terminal (s, a) has outcomes whose probabilities sum
-// to 1 within the row-sum tolerance (then rescales them to sum to 1 exactly), that
-// terminal states have none, and that rho is a distribution; AddTransition checks
-// indices and that p and r are finite and p >= 0. Each failure throws InvalidInput
-// naming the state, the action and the offending value, prefixed by the context.
+// Build() checks that every non-terminal (s, a) has outcomes whose
+// probabilities sum to 1 within the row-sum tolerance (then rescales them to
+// sum to 1 exactly), that terminal states have none, and that rho is a
+// distribution; AddTransition checks indices and that p and r are finite and p
+// >= 0. Each failure throws InvalidInput naming the state, the action and the
+// offending value, prefixed by the context.
 //
-// Memory: 24 bytes per outcome while building. Outcomes added in row order (all of
-// action 0 by state, then action 1, ...) are compacted in place, so the peak is that
-// and no more; any other order costs one more copy. Reserve() avoids regrowth.
+// Memory: 20 bytes per outcome and 4 per (s, a) while building, when outcomes
+// come in row order (all of action 0 by state, then action 1, ...): they are
+// then compacted in place, and the arrays become the model's. Any other order
+// costs 4 more bytes per outcome and one more copy. Reserve() avoids regrowth.
 class MdpBuilder {
  public:
   MdpBuilder(int num_states, int num_actions);
 
   void Reserve(int64_t num_outcomes);
-  void AddTransition(int s, int a, int next_state, double probability, double reward);
+  void AddTransition(int s, int a, int next_state, double probability,
+                     double reward);
   void SetTerminal(int s);
 
   // Default: all mass on state 0.
@@ -45,8 +49,9 @@ class MdpBuilder {
   void SetActionNames(std::vector<std::string> names);
   void SetGrid(GridLayout grid);
 
-  // Largest accepted |sum_s' P(s'|s,a) - 1|. Default 1e-9: tight enough to catch a
-  // typo, loose enough for probabilities printed with 10 or more digits.
+  // Largest accepted |sum_s' P(s'|s,a) - 1|. Default 1e-9: tight enough to
+  // catch a typo, loose enough for probabilities printed with 10 or more
+  // digits.
   void SetRowSumTolerance(double tolerance);
   // Prefix of every error message, usually the file the model came from.
   void SetContext(std::string context);
@@ -55,15 +60,22 @@ class MdpBuilder {
 
  private:
   [[noreturn]] void Fail(const std::string& message) const;
+  void RecordRowsOfOutcomes();
   void SortIntoRowOrder();
-  void CompactRows(std::vector<int32_t>& row_offsets);
+  void CompactRows();
 
   int num_states_;
   int num_actions_;
   double row_sum_tolerance_ = 1e-9;
   std::string context_;
+  // Entry r + 1 counts the outcomes of row r (= a*S + s) until CompactRows
+  // turns the counts into CSR offsets.
+  std::vector<int32_t> row_offsets_;
+  int32_t last_row_ = 0;
   bool in_row_order_ = true;
-  std::vector<int32_t> row_of_outcome_;  // a*S + s
+  // The row of each outcome, kept only once outcomes have come out of row
+  // order.
+  std::vector<int32_t> row_of_outcome_;
   std::vector<int32_t> next_states_;
   std::vector<double> probabilities_;
   std::vector<double> rewards_;

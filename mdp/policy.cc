@@ -14,9 +14,10 @@ void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy) {
   }
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (policy[s] < 0 || policy[s] >= mdp.num_actions()) {
-      throw InvalidInput(StrFormat("policy: state %d has action %d, out of range "
-                                   "[0, %d)",
-                                   s, policy[s], mdp.num_actions()));
+      throw InvalidInput(
+          StrFormat("policy: state %d has action %d, out of range "
+                    "[0, %d)",
+                    s, policy[s], mdp.num_actions()));
     }
   }
 }
@@ -24,10 +25,11 @@ void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy) {
 StochasticPolicy::StochasticPolicy(int num_states, int num_actions)
     : num_states_(num_states),
       num_actions_(num_actions),
-      pi_s_a_(static_cast<size_t>(num_states) * num_actions, 1.0 / num_actions) {}
+      pi_s_a_(static_cast<size_t>(num_states) * num_actions,
+              1.0 / num_actions) {}
 
-StochasticPolicy StochasticPolicy::FromDeterministic(const DeterministicPolicy& policy,
-                                                     int num_actions) {
+StochasticPolicy StochasticPolicy::FromDeterministic(
+    const DeterministicPolicy& policy, int num_actions) {
   StochasticPolicy result(static_cast<int>(policy.size()), num_actions);
   for (int s = 0; s < result.num_states(); ++s) {
     std::span<double> row = result.mutable_row(s);
@@ -53,23 +55,25 @@ int StochasticPolicy::Sample(int s, Rng& rng) const {
 
 void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {
   if (num_states_ != mdp.num_states() || num_actions_ != mdp.num_actions()) {
-    throw InvalidInput(StrFormat("policy is %d states x %d actions, the MDP %d x %d",
-                                 num_states_, num_actions_, mdp.num_states(),
-                                 mdp.num_actions()));
+    throw InvalidInput(StrFormat(
+        "policy is %d states x %d actions, the MDP %d x %d", num_states_,
+        num_actions_, mdp.num_states(), mdp.num_actions()));
   }
   for (int s = 0; s < num_states_; ++s) {
     double sum = 0.0;
     for (int a = 0; a < num_actions_; ++a) {
       const double p = probability(s, a);
       if (!std::isfinite(p) || p < 0.0) {
-        throw InvalidInput(StrFormat("policy: state %d, action %d has probability %s",
-                                     s, a, FormatNumber(p).c_str()));
+        throw InvalidInput(
+            StrFormat("policy: state %d, action %d has probability %s", s, a,
+                      FormatNumber(p).c_str()));
       }
       sum += p;
     }
     if (!(std::abs(sum - 1.0) <= tolerance)) {
-      throw InvalidInput(StrFormat("policy: state %d probabilities sum to %s, not 1",
-                                   s, FormatNumber(sum).c_str()));
+      throw InvalidInput(
+          StrFormat("policy: state %d probabilities sum to %s, not 1", s,
+                    FormatNumber(sum).c_str()));
     }
   }
 }

@@ -8,14 +8,16 @@
 
 namespace bellman {
 
-// One action per state, indexed by state. Terminal states carry an action too (any:
-// it is never used), so a policy is always num_states() long.
+// One action per state, indexed by state. Terminal states carry an action too
+// (any: it is never used), so a policy is always num_states() long.
 using DeterministicPolicy = std::vector<int>;
 
-// Throws InvalidInput unless `policy` has one action in range per state of `mdp`.
+// Throws InvalidInput unless `policy` has one action in range per state of
+// `mdp`.
 void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy);
 
-// pi(a|s) for every state: S rows of A probabilities, row-major (index s*A + a).
+// pi(a|s) for every state: S rows of A probabilities, row-major (index s*A +
+// a).
 class StochasticPolicy {
  public:
   // The uniform policy.
@@ -26,7 +28,9 @@ class StochasticPolicy {
 
   int num_states() const { return num_states_; }
   int num_actions() const { return num_actions_; }
-  double probability(int s, int a) const { return pi_s_a_[s * num_actions_ + a]; }
+  double probability(int s, int a) const {
+    return pi_s_a_[s * num_actions_ + a];
+  }
   std::span<const double> row(int s) const {
     return {pi_s_a_.data() + static_cast<size_t>(s) * num_actions_,
             static_cast<size_t>(num_actions_)};
@@ -38,8 +42,8 @@ class StochasticPolicy {
   // a ~ pi(.|s).
   int Sample(int s, Rng& rng) const;
 
-  // Throws InvalidInput unless the shape fits `mdp` and every row is a distribution
-  // within `tolerance`.
+  // Throws InvalidInput unless the shape fits `mdp` and every row is a
+  // distribution within `tolerance`.
   void Validate(const Mdp& mdp, double tolerance = 1e-9) const;
 
  private:

@@ -6,9 +6,10 @@
 
 namespace bellman {
 
-// The engine every seeded computation uses. std::mt19937_64's output sequence is fixed
-// by the C++ standard; the standard distributions are not (libstdc++ and libc++ differ),
-// so draws go through the helpers below and a seed means the same run everywhere.
+// The engine every seeded computation uses. std::mt19937_64's output sequence
+// is fixed by the C++ standard; the standard distributions are not (libstdc++
+// and libc++ differ), so draws go through the helpers below and a seed means
+// the same run everywhere.
 using Rng = std::mt19937_64;
 
 // Uniform on [0, 1) with 53 random bits.

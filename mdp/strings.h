@@ -15,8 +15,11 @@ std::string StrFormat(const char* format, Args... args) {
   return out;
 }
 
-// A number as a person would write it in a message: up to 12 significant digits.
-inline std::string FormatNumber(double value) { return StrFormat("%.12g", value); }
+// A number as a person would write it in a message: up to 12 significant
+// digits.
+inline std::string FormatNumber(double value) {
+  return StrFormat("%.12g", value);
+}
 
 }  // namespace bellman
 

@@ -1,0 +1,285 @@
+#include "algorithms/planning.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "algorithms/backup.h"
+#include "algorithms/policy_evaluation.h"
+#include "mdp/analysis.h"
+#include "mdp/error.h"
+#include "mdp/stopwatch.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+namespace {
+
+constexpr PlanningAlgorithm kAllAlgorithms[] = {
+    PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
+    PlanningAlgorithm::kPolicyIteration,
+    PlanningAlgorithm::kModifiedPolicyIteration};
+
+// Fills the summary fields every planner shares, from the final values.
+void Finish(const Mdp& mdp, const PlanningOptions& options,
+            const Stopwatch& stopwatch, const char* unit,
+            PlanningResult& result) {
+  GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
+      mdp, result.values, options.gamma, options.tie_tolerance);
+  // Policy iteration returns the policy it evaluated: on a tie it kept its
+  // action, which the greedy rule might not (both are optimal).
+  if (result.policy.empty()) result.policy = std::move(greedy.policy);
+  Summary& summary = result.summary;
+  summary.algorithm = PlanningAlgorithmName(options.algorithm);
+  summary.bellman_residual = greedy.residual;
+  if (options.gamma < 1.0) {
+    summary.value_error_bound = greedy.residual / (1.0 - options.gamma);
+    summary.policy_loss_bound = 2.0 * greedy.residual / (1.0 - options.gamma);
+  }
+  if (summary.converged()) {
+    summary.message = StrFormat("converged in %d %s", summary.iterations, unit);
+  } else {
+    summary.message = StrFormat("NOT CONVERGED: stopped at the limit of %d %s",
+                                summary.iterations, unit);
+  }
+  if (!std::isnan(summary.last_change)) {
+    summary.message += StrFormat(" (last change %.3g)", summary.last_change);
+  }
+  summary.seconds = stopwatch.Seconds();
+}
+
+// Policy iteration's evaluation step: sparse LU on small models, where it is
+// exact and fast; BiCGSTAB from the previous values on large ones, where LU's
+// fill-in makes it several times slower (measured on random lakes; see
+// bench/README.md).
+constexpr int kLuStateLimit = 5000;
+
+std::vector<double> EvaluatePolicy(const Mdp& mdp,
+                                   const DeterministicPolicy& policy,
+                                   double gamma,
+                                   const std::vector<double>& previous) {
+  if (mdp.num_states() <= kLuStateLimit) {
+    return EvaluatePolicyExact(mdp, policy, gamma).values;
+  }
+  return EvaluatePolicyKrylov(mdp, policy, gamma, previous).values;
+}
+
+void RecordChange(double change, Summary& summary) {
+  summary.last_change = change;
+  summary.change_history.push_back(change);
+}
+
+PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  const bool in_place = options.algorithm == PlanningAlgorithm::kGaussSeidel;
+  PlanningResult result;
+  std::vector<double> v(S, 0.0);
+  std::vector<double> next(in_place ? 0 : S, 0.0);
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    double change = 0.0;
+    if (in_place) {
+      for (int s = 0; s < S; ++s) {
+        const double updated = model.OptimalBackup(s, v.data(), gamma);
+        change = std::max(change, std::abs(updated - v[s]));
+        v[s] = updated;
+      }
+    } else {
+      for (int s = 0; s < S; ++s) {
+        next[s] = model.OptimalBackup(s, v.data(), gamma);
+        change = std::max(change, std::abs(next[s] - v[s]));
+      }
+      v.swap(next);
+    }
+    summary.iterations = iteration;
+    RecordChange(change, summary);
+    if (change < options.tolerance) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+  }
+  result.values = std::move(v);
+  Finish(mdp, options, stopwatch, "sweeps", result);
+  return result;
+}
+
+PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  DeterministicPolicy policy = options.initial_policy;
+  if (policy.empty()) policy.assign(S, 0);
+  PlanningResult result;
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  std::vector<double> previous;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    std::vector<double> v = EvaluatePolicy(mdp, policy, gamma, previous);
+    if (!previous.empty()) {
+      double change = 0.0;
+      for (int s = 0; s < S; ++s)
+        change = std::max(change, std::abs(v[s] - previous[s]));
+      RecordChange(change, summary);
+    }
+    bool switched = false;
+    for (int s = 0; s < S; ++s) {
+      double best = model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
+      for (int a = 0; a < model.num_actions; ++a) {
+        const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
+        if (q > best + options.tie_tolerance) {
+          best = q;
+          policy[s] = a;
+          switched = true;
+        }
+      }
+    }
+    summary.iterations = iteration;
+    previous = std::move(v);
+    if (!switched) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+  }
+  // On the iteration limit `policy` has been improved once more than `previous`
+  // measures; evaluate it so values and policy belong together.
+  result.values = summary.converged()
+                      ? std::move(previous)
+                      : EvaluatePolicy(mdp, policy, gamma, previous);
+  result.policy = std::move(policy);
+  Finish(mdp, options, stopwatch, "improvement steps", result);
+  return result;
+}
+
+PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
+                                       const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  std::vector<double> v(S, 0.0), next(S, 0.0);
+  DeterministicPolicy policy(S, 0);
+  PlanningResult result;
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    // Greedy step: next = T v, the policy achieving it, and ||T v - v||.
+    double residual = 0.0;
+    for (int s = 0; s < S; ++s) {
+      double best = model.ActionValue(s, v.data(), gamma);
+      int best_action = 0;
+      for (int a = 1; a < model.num_actions; ++a) {
+        const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
+        if (q > best + options.tie_tolerance) {
+          best = q;
+          best_action = a;
+        }
+      }
+      policy[s] = best_action;
+      next[s] = best;
+      residual = std::max(residual, std::abs(best - v[s]));
+    }
+    summary.iterations = iteration;
+    RecordChange(residual, summary);
+    if (residual < options.tolerance) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+    v.swap(next);
+    for (int sweep = 1; sweep < options.evaluation_sweeps; ++sweep) {
+      for (int s = 0; s < S; ++s) {
+        next[s] = model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
+      }
+      v.swap(next);
+    }
+  }
+  result.values = std::move(v);
+  Finish(mdp, options, stopwatch, "improvement steps", result);
+  return result;
+}
+
+}  // namespace
+
+const char* PlanningAlgorithmName(PlanningAlgorithm algorithm) {
+  switch (algorithm) {
+    case PlanningAlgorithm::kValueIteration:
+      return "value-iteration";
+    case PlanningAlgorithm::kGaussSeidel:
+      return "gauss-seidel";
+    case PlanningAlgorithm::kPolicyIteration:
+      return "policy-iteration";
+    case PlanningAlgorithm::kModifiedPolicyIteration:
+      return "modified-policy-iteration";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> PlanningAlgorithmNames() {
+  std::vector<std::string> names;
+  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
+    names.push_back(PlanningAlgorithmName(algorithm));
+  }
+  return names;
+}
+
+PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name) {
+  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
+    if (name == PlanningAlgorithmName(algorithm)) return algorithm;
+  }
+  std::string names;
+  for (const std::string& valid : PlanningAlgorithmNames()) {
+    names += (names.empty() ? "" : ", ") + valid;
+  }
+  throw InvalidInput("unknown algorithm '" + std::string(name) +
+                     "'; available: " + names);
+}
+
+bool PlanningOptions::IsValid(std::string* error) const {
+  if (!(gamma >= 0.0 && gamma <= 1.0)) {
+    *error = "gamma must be in [0, 1), got " + FormatNumber(gamma);
+    return false;
+  }
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    *error =
+        "tolerance must be a positive number, got " + FormatNumber(tolerance);
+    return false;
+  }
+  if (max_iterations < 1) {
+    *error =
+        StrFormat("max iterations must be at least 1, got %d", max_iterations);
+    return false;
+  }
+  if (evaluation_sweeps < 1) {
+    *error = StrFormat("evaluation sweeps must be at least 1, got %d",
+                       evaluation_sweeps);
+    return false;
+  }
+  if (!(tie_tolerance >= 0.0) || !std::isfinite(tie_tolerance)) {
+    *error = "tie tolerance must be a number >= 0, got " +
+             FormatNumber(tie_tolerance);
+    return false;
+  }
+  return true;
+}
+
+PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  CheckDiscount(mdp, options.gamma);
+  if (!options.initial_policy.empty())
+    ValidatePolicy(mdp, options.initial_policy);
+  switch (options.algorithm) {
+    case PlanningAlgorithm::kValueIteration:
+    case PlanningAlgorithm::kGaussSeidel:
+      return ValueIteration(mdp, options);
+    case PlanningAlgorithm::kPolicyIteration:
+      return PolicyIteration(mdp, options);
+    case PlanningAlgorithm::kModifiedPolicyIteration:
+      return ModifiedPolicyIteration(mdp, options);
+  }
+  throw InvalidInput("unknown planning algorithm");
+}
+
+}  // namespace bellman

@@ -1,0 +1,10 @@
+add_library(bellman_testing random_mdp.cc)
+add_library(bellman::testing ALIAS bellman_testing)
+target_include_directories(bellman_testing PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bellman_testing PUBLIC bellman::mdp)
+
+# End-to-end tests of the bellman command.
+bellman_test(cli_tests SOURCES cli_test.cc
+             LIBS bellman::algorithms bellman::worlds nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_tests PRIVATE BELLMAN_BINARY="$<TARGET_FILE:bellman>")
+add_dependencies(cli_tests bellman)

@@ -1,0 +1,252 @@
+// End-to-end tests of the `bellman` command: what a user types, what comes
+// back.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "algorithms/planning.h"
+#include "worlds/frozen_lake.h"
+
+namespace bellman {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  return contents.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("bellman_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `bellman ARGS` through the shell (ARGS are shell words).
+  CommandResult Run(const std::string& args) {
+    const fs::path out = dir_ / "stdout";
+    const fs::path err = dir_ / "stderr";
+    const std::string command = std::string(BELLMAN_BINARY) + " " + args +
+                                " >" + out.string() + " 2>" + err.string() +
+                                " </dev/null";
+    const int status = std::system(command.c_str());
+    CommandResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadFile(out);
+    result.err = ReadFile(err);
+    return result;
+  }
+
+  fs::path Write(const std::string& name, const std::string& contents) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << contents;
+    return path;
+  }
+
+  // A failed run: the exit code, one line on stderr containing `message`,
+  // nothing on stdout.
+  void ExpectFailure(const std::string& args, int exit_code,
+                     const std::string& message) {
+    SCOPED_TRACE(args);
+    const CommandResult result = Run(args);
+    EXPECT_EQ(result.exit_code, exit_code);
+    EXPECT_THAT(result.err, HasSubstr(message));
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1)
+        << result.err;
+    EXPECT_EQ(result.out, "");
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CliTest, DefaultSolveDrawsTheCourseGrids) {
+  const CommandResult result = Run("solve");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.out, HasSubstr("frozenlake8x8: 64 states, 4 actions"));
+  EXPECT_THAT(result.out, HasSubstr("Values\n"));
+  EXPECT_THAT(result.out, HasSubstr("Policy (S start, H hole, G goal)\n"));
+  EXPECT_THAT(result.out, HasSubstr("value-iteration: converged in"));
+  EXPECT_EQ(result.err, "");
+}
+
+// The JSON answer is the library's answer: same values, policy and iteration
+// count as Plan() on the same model with the same options.
+TEST_F(CliTest, JsonMatchesTheLibrary) {
+  for (const char* algorithm : {"value-iteration", "policy-iteration"}) {
+    SCOPED_TRACE(algorithm);
+    const CommandResult result = Run(
+        std::string("solve --world frozenlake4x4 --format json --algorithm ") +
+        algorithm);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json json = nlohmann::json::parse(result.out);
+    PlanningOptions options;
+    options.algorithm = ParsePlanningAlgorithm(algorithm);
+    const PlanningResult expected =
+        Plan(BuildFrozenLake(FrozenLake4x4Map()), options);
+    EXPECT_EQ(json["world"], "frozenlake4x4");
+    EXPECT_EQ(json["num_states"], 16);
+    EXPECT_EQ(json["num_actions"], 4);
+    EXPECT_EQ(json["algorithm"], algorithm);
+    EXPECT_EQ(json["converged"], true);
+    EXPECT_EQ(json["iterations"], expected.summary.iterations);
+    EXPECT_EQ(json["policy"].get<std::vector<int>>(), expected.policy);
+    const std::vector<double> values =
+        json["values"].get<std::vector<double>>();
+    ASSERT_EQ(values.size(), expected.values.size());
+    // JSON numbers round-trip doubles exactly (nlohmann prints 17 digits).
+    for (size_t s = 0; s < values.size(); ++s)
+      EXPECT_EQ(values[s], expected.values[s]);
+    for (const char* field :
+         {"gamma", "residual", "bound", "policy_loss_bound", "seconds",
+          "build_seconds", "grid", "action_names"}) {
+      EXPECT_TRUE(json.contains(field)) << field;
+    }
+  }
+}
+
+TEST_F(CliTest, OutputFileHoldsTheWholeResult) {
+  const fs::path output = dir_ / "result.json";
+  const CommandResult result =
+      Run("solve --format json --output " + output.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.out, "");
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(output));
+  EXPECT_EQ(json["values"].size(), 64u);
+  // Nothing but the output is left in the folder (no temporary file).
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir_))
+    ++files;
+  EXPECT_EQ(files, 3);  // stdout, stderr, result.json
+}
+
+TEST_F(CliTest, IterationLimitIsLoud) {
+  const fs::path output = dir_ / "result.json";
+  const CommandResult result =
+      Run("solve --max-iterations 3 --format json --output " + output.string());
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.err, HasSubstr("NOT CONVERGED"));
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(output));
+  EXPECT_EQ(json["converged"], false);
+  EXPECT_EQ(json["iterations"], 3);
+}
+
+TEST_F(CliTest, MapFileIsSolved) {
+  const fs::path map = Write("lake.txt", "# a corridor\nSFG\n");
+  const CommandResult result = Run("solve --format json --map " + map.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["num_states"], 3);
+  EXPECT_EQ(json["grid"]["cells"][0], "SFG");
+}
+
+TEST_F(CliTest, MapCommandWritesWhatMapReads) {
+  const fs::path map = dir_ / "random.txt";
+  ASSERT_EQ(
+      Run("map --random-size 12 --seed 5 --output " + map.string()).exit_code,
+      0);
+  const LakeMap parsed = LakeMap::FromFile(map.string());
+  EXPECT_EQ(parsed.ToText(), RandomLakeMap(12, 12, 0.2, 5).ToText());
+}
+
+TEST_F(CliTest, HelpListsDefaultsAndChoices) {
+  const CommandResult result = Run("solve --help");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.out, HasSubstr("--gamma arg (=0.9)"));
+  EXPECT_THAT(result.out, HasSubstr("--tolerance arg (=0.001)"));
+  EXPECT_THAT(result.out, HasSubstr("modified-policy-iteration"));
+  EXPECT_THAT(result.out, HasSubstr("frozenlake4x4"));
+  EXPECT_THAT(Run("--help").out, HasSubstr("solve"));
+}
+
+TEST_F(CliTest, BadCommandLines) {
+  ExpectFailure("solve --gamma 1.5", 1, "gamma must be in [0, 1), got 1.5");
+  ExpectFailure("solve --gamma 1", 1,
+                "gamma = 1 needs every policy to reach a terminal");
+  ExpectFailure("solve --tolerance -1", 1,
+                "tolerance must be a positive number, got -1");
+  ExpectFailure("solve --max-iterations 0", 1,
+                "max iterations must be at least 1");
+  ExpectFailure(
+      "solve --world mars", 1,
+      "unknown world 'mars'; available: frozenlake8x8, frozenlake4x4");
+  ExpectFailure("solve --algorithm magic", 1,
+                "unknown algorithm 'magic'; available: value-iteration");
+  ExpectFailure("solve --format xml", 1, "--format must be text or json");
+  ExpectFailure("solve --no-such-option", 2,
+                "unrecognised option '--no-such-option'");
+  ExpectFailure("solve --gamma abc", 2, "--gamma");
+  ExpectFailure("solve --world frozenlake4x4 --random-size 8", 1,
+                "choose one model source, not --world and --random-size");
+  ExpectFailure("solve --seed 3", 1, "--seed applies only with --random-size");
+  ExpectFailure("solve --random-size 1", 1, "--random-size must be at least 2");
+  ExpectFailure("solve --random-size 50 --hole-probability 0.99", 1,
+                "lower the hole probability");
+  ExpectFailure("solve --success-probability 2", 1,
+                "success probability must be in [0, 1]");
+  ExpectFailure("frobnicate", 2,
+                "unknown command 'frobnicate'; available: solve");
+}
+
+TEST_F(CliTest, BadMapFiles) {
+  ExpectFailure("solve --map " + (dir_ / "missing.txt").string(), 1,
+                "missing.txt: cannot open map file: No such file or directory");
+  ExpectFailure("solve --map " + Write("two.txt", "SF\nSG\n").string(), 1,
+                "exactly one start cell 'S', found 2");
+  ExpectFailure("solve --map " + Write("none.txt", "FF\nFG\n").string(), 1,
+                "exactly one start cell 'S', found 0");
+  ExpectFailure("solve --map " + Write("nogoal.txt", "SF\nFF\n").string(), 1,
+                "at least one goal cell 'G'");
+  ExpectFailure("solve --map " + Write("bad.txt", "SFF\nFXG\n").string(), 1,
+                "bad.txt:2:2: unknown cell 'X'");
+  ExpectFailure(
+      "solve --map " + Write("ragged.txt", "SFF\nFG\n").string(), 1,
+      "ragged.txt:2: row has 2 cells but the first row (line 1) has 3");
+  ExpectFailure("solve --map " + Write("empty.txt", "").string(), 1,
+                "empty.txt: the map has no rows");
+  ExpectFailure(
+      "solve --map " + Write("binary.txt", std::string("S\0G", 3)).string(), 1,
+      "binary.txt:1:2: unknown cell byte 0x00");
+}
+
+TEST_F(CliTest, FailureLeavesThePreviousOutputIntact) {
+  const fs::path output = Write("result.json", "previous\n");
+  ExpectFailure("solve --gamma 2 --output " + output.string(), 1, "gamma");
+  ExpectFailure("solve --map " + (dir_ / "missing.txt").string() +
+                    " --output " + output.string(),
+                1, "cannot open map file");
+  EXPECT_EQ(ReadFile(output), "previous\n");
+}
+
+TEST_F(CliTest, UnwritableOutputIsAnError) {
+  const fs::path output = dir_ / "no" / "such" / "folder" / "result.json";
+  ExpectFailure(
+      "solve --output " + output.string(), 1,
+      "cannot write " + output.string() + ": No such file or directory");
+  EXPECT_FALSE(fs::exists(output));
+  ExpectFailure("solve --output " + dir_.string(), 1, "Is a directory");
+}
+
+}  // namespace
+}  // namespace bellman

@@ -1,0 +1,24 @@
+#ifndef BELLMAN_TESTS_RANDOM_MDP_H_
+#define BELLMAN_TESTS_RANDOM_MDP_H_
+
+#include <cstdint>
+
+#include "mdp/mdp.h"
+
+namespace bellman::testing {
+
+// A random MDP for property tests: each (s, a) reaches `branching` distinct
+// next states (drawn uniformly) with Dirichlet(1)-like weights, rewards uniform
+// in [-1, 1] per transition, and the last `num_terminal` states terminal. Same
+// seed, same MDP.
+Mdp RandomMdp(int num_states, int num_actions, int branching, int num_terminal,
+              uint64_t seed);
+
+// A deterministic corridor 0 -> 1 -> ... -> n-1 with one action; entering the
+// last state (terminal) pays 1. V(s) = gamma^(n-2-s) for s < n-1: a closed
+// form.
+Mdp Corridor(int n);
+
+}  // namespace bellman::testing
+
+#endif  // BELLMAN_TESTS_RANDOM_MDP_H_

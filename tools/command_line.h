@@ -1,0 +1,41 @@
+#ifndef BELLMAN_TOOLS_COMMAND_LINE_H_
+#define BELLMAN_TOOLS_COMMAND_LINE_H_
+
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+namespace bellman {
+
+// Exit codes of every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;  // bad input, unreadable file, failure
+inline constexpr int kExitUsage = 2;  // unknown option, bad option value
+inline constexpr int kExitNotConverged = 3;  // ran, but hit the iteration limit
+
+// A group of options for --help, laid out for 100-column terminals (Boost's
+// default of 80 splits long allowed-value lists mid-word).
+boost::program_options::options_description OptionGroup(
+    const std::string& caption);
+
+// Where and how a command writes its result.
+struct OutputOptions {
+  std::string format = "text";
+  std::string output;  // empty: standard output
+};
+boost::program_options::options_description OutputDescription(
+    OutputOptions& options);
+// Throws InvalidInput unless format is "text" or "json".
+void CheckOutputFormat(const OutputOptions& options);
+
+// A subcommand's parsed command line: false when --help was asked for (and
+// printed). `usage` is the first line of the help; `about` a paragraph under
+// it.
+bool ParseSubcommand(const std::vector<std::string>& args,
+                     const boost::program_options::options_description& options,
+                     const std::string& usage, const std::string& about,
+                     boost::program_options::variables_map& variables);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_TOOLS_COMMAND_LINE_H_

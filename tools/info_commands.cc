@@ -1,0 +1,63 @@
+#include <nlohmann/json.hpp>
+
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+#include "tools/command_line.h"
+#include "tools/commands.h"
+#include "tools/model_source.h"
+#include "worlds/world_registry.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+
+int RunWorlds(const std::vector<std::string>& args) {
+  OutputOptions output;
+  po::options_description options = OptionGroup("");
+  options.add(OutputDescription(output));
+  po::variables_map variables;
+  if (!ParseSubcommand(args, options, "Usage: bellman worlds [options]",
+                       "Lists the built-in worlds that --world accepts.",
+                       variables)) {
+    return kExitOk;
+  }
+  CheckOutputFormat(output);
+  std::string text;
+  if (output.format == "json") {
+    nlohmann::json worlds = nlohmann::json::array();
+    for (const World& world : BuiltinWorlds()) {
+      worlds.push_back(
+          {{"name", world.name}, {"description", world.description}});
+    }
+    text = nlohmann::json({{"worlds", worlds}}).dump(2) + "\n";
+  } else {
+    for (const World& world : BuiltinWorlds()) {
+      text += StrFormat("%-16s %s\n", world.name.c_str(),
+                        world.description.c_str());
+    }
+  }
+  WriteOutput(output.output, text);
+  return kExitOk;
+}
+
+int RunMap(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  std::string output_file;
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source));
+  options.add_options()("output,o", po::value(&output_file)->value_name("FILE"),
+                        "write the map to FILE instead of standard output");
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman map [options]",
+          "Writes a lake map as text (rows of S F H G), the format --map "
+          "reads:\na built-in lake, a random one, or a map file "
+          "normalised.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  WriteOutput(output_file, LoadLakeMap(source).ToText());
+  return kExitOk;
+}
+
+}  // namespace bellman

@@ -1,0 +1,51 @@
+#ifndef BELLMAN_TOOLS_MODEL_SOURCE_H_
+#define BELLMAN_TOOLS_MODEL_SOURCE_H_
+
+#include <boost/program_options.hpp>
+#include <cstdint>
+#include <string>
+
+#include "mdp/mdp.h"
+#include "worlds/frozen_lake.h"
+
+namespace bellman {
+
+// Where a command's MDP comes from: exactly one of a named world, a map file, a
+// JSON MDP, a Gymnasium P table, or a random lake; and, for lakes, their
+// dynamics.
+struct ModelSourceOptions {
+  std::string world = "frozenlake8x8";
+  std::string map_file;
+  std::string mdp_file;
+  std::string gym_file;
+  int random_size = 0;
+  double hole_probability = 0.2;
+  uint64_t seed = 1;
+  FrozenLakeDynamics lake;
+  double row_sum_tolerance = 1e-9;
+};
+
+// The options above as a Boost.Program_options group, writing into `options`.
+boost::program_options::options_description ModelSourceDescription(
+    ModelSourceOptions& options);
+
+// Checks the choices made on the command line (one source only; lake options
+// only for lakes). Throws InvalidInput naming the conflicting options.
+void CheckModelSource(const boost::program_options::variables_map& variables);
+
+struct LoadedModel {
+  Mdp mdp;
+  std::string name;  // the world's name, or the file it came from
+  double build_seconds = 0.0;
+};
+
+// Builds the chosen MDP. Throws InvalidInput on bad files or options.
+LoadedModel LoadModel(const ModelSourceOptions& options);
+
+// The lake map the options describe (world, map file or random); for `bellman
+// map`. Throws InvalidInput for sources that are not lakes.
+LakeMap LoadLakeMap(const ModelSourceOptions& options);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_TOOLS_MODEL_SOURCE_H_

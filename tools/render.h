@@ -1,0 +1,35 @@
+#ifndef BELLMAN_TOOLS_RENDER_H_
+#define BELLMAN_TOOLS_RENDER_H_
+
+#include <span>
+#include <string>
+
+#include "mdp/mdp.h"
+#include "mdp/policy.h"
+
+namespace bellman {
+
+// Grids larger than this many columns are not drawn as text (JSON has every
+// value).
+inline constexpr int kMaxDrawnColumns = 40;
+
+// Values as a grid with 3 decimals, one row of the map per line.
+std::string RenderValueGrid(const GridLayout& grid,
+                            std::span<const double> values);
+
+// The policy as arrows (or "< v > ^" with `ascii`), each cell prefixed by its
+// mark: 'S' start, 'H' hole, ' ' frozen; goals and other terminal cells show
+// their letter alone, as no action is taken there.
+std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
+                             bool ascii);
+
+// For MDPs without a grid: one line per state with its name, value and action.
+std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
+                             const DeterministicPolicy& policy);
+
+// The arrow of a lake action (0 left, 1 down, 2 right, 3 up).
+const char* ActionArrow(int action, bool ascii);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_TOOLS_RENDER_H_

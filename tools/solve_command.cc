@@ -1,0 +1,181 @@
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "algorithms/planning.h"
+#include "mdp/error.h"
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+#include "tools/command_line.h"
+#include "tools/commands.h"
+#include "tools/model_source.h"
+#include "tools/render.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace {
+
+// JSON has no NaN: a bound that does not exist (gamma = 1) is null.
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+// The fields that describe the model and the run, without the solution arrays.
+nlohmann::json SolveJsonHeader(const LoadedModel& model,
+                               const PlanningOptions& options,
+                               const Summary& summary) {
+  const Mdp& mdp = model.mdp;
+  nlohmann::json json = {
+      {"world", model.name},
+      {"num_states", mdp.num_states()},
+      {"num_actions", mdp.num_actions()},
+      {"gamma", options.gamma},
+      {"algorithm", summary.algorithm},
+      {"tolerance", options.tolerance},
+      {"max_iterations", options.max_iterations},
+      {"iterations", summary.iterations},
+      {"converged", summary.converged()},
+      {"termination", TerminationName(summary.termination)},
+      {"message", summary.message},
+      {"last_change", NumberOrNull(summary.last_change)},
+      {"change_history", summary.change_history},
+      {"residual", NumberOrNull(summary.bellman_residual)},
+      {"bound", NumberOrNull(summary.value_error_bound)},
+      {"policy_loss_bound", NumberOrNull(summary.policy_loss_bound)},
+      {"seconds", summary.seconds},
+      {"build_seconds", model.build_seconds},
+  };
+  if (options.algorithm == PlanningAlgorithm::kModifiedPolicyIteration) {
+    json["evaluation_sweeps"] = options.evaluation_sweeps;
+  }
+  std::vector<std::string> action_names;
+  for (int a = 0; a < mdp.num_actions(); ++a)
+    action_names.push_back(mdp.action_name(a));
+  json["action_names"] = action_names;
+  if (mdp.grid()) {
+    const GridLayout& grid = *mdp.grid();
+    std::vector<std::string> rows;
+    for (int r = 0; r < grid.rows; ++r) {
+      rows.emplace_back(grid.cells.begin() + r * grid.cols,
+                        grid.cells.begin() + (r + 1) * grid.cols);
+    }
+    json["grid"] = {{"rows", grid.rows}, {"cols", grid.cols}, {"cells", rows}};
+  }
+  return json;
+}
+
+// Consumes the model: on a large lake the JSON text is a third the size of the
+// model, so the model is released before the text is made, and the peak memory
+// is the solve.
+std::string SolveJson(LoadedModel&& model, const PlanningOptions& options,
+                      const PlanningResult& result) {
+  nlohmann::json json = SolveJsonHeader(model, options, result.summary);
+  { const Mdp released = std::move(model.mdp); }
+  json["values"] = result.values;
+  json["policy"] = result.policy;
+  return json.dump(2) + "\n";
+}
+
+std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
+                      const PlanningResult& result, bool ascii) {
+  const Mdp& mdp = model.mdp;
+  std::string text = StrFormat(
+      "%s: %d states, %d actions, gamma %s, %s\n\n", model.name.c_str(),
+      mdp.num_states(), mdp.num_actions(), FormatNumber(options.gamma).c_str(),
+      result.summary.algorithm.c_str());
+  if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
+    text += "Values\n" + RenderValueGrid(*mdp.grid(), result.values) + "\n";
+    text += "Policy (S start, H hole, G goal)\n" +
+            RenderPolicyGrid(mdp, result.policy, ascii) + "\n";
+  } else if (mdp.grid()) {
+    text += StrFormat(
+        "(a %dx%d grid is too large to draw as text; --format json "
+        "gives every value)\n\n",
+        mdp.grid()->rows, mdp.grid()->cols);
+  } else {
+    text += RenderValueTable(mdp, result.values, result.policy) + "\n";
+  }
+  text += result.summary.BriefReport() +
+          StrFormat("; model built in %.3g s\n", model.build_seconds);
+  return text;
+}
+
+}  // namespace
+
+int RunSolve(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  PlanningOptions planning;
+  OutputOptions output;
+  std::string algorithm = PlanningAlgorithmName(planning.algorithm);
+  bool ascii = false;
+
+  std::string algorithm_names;
+  for (const std::string& name : PlanningAlgorithmNames()) {
+    algorithm_names += (algorithm_names.empty() ? "" : ", ") + name;
+  }
+  po::options_description solver = OptionGroup("Planning");
+  solver.add_options()("algorithm",
+                       po::value(&algorithm)->default_value(algorithm),
+                       ("one of: " + algorithm_names).c_str())(
+      "gamma",
+      po::value(&planning.gamma)
+          ->default_value(planning.gamma, FormatNumber(planning.gamma)),
+      "discount factor in [0, 1); 1 only if every policy reaches a terminal "
+      "state")(
+      "tolerance",
+      po::value(&planning.tolerance)
+          ->default_value(planning.tolerance, FormatNumber(planning.tolerance)),
+      "stop after the first sweep whose sup-norm change is below this "
+      "(modified "
+      "policy iteration: whose Bellman residual is)")(
+      "max-iterations",
+      po::value(&planning.max_iterations)
+          ->default_value(planning.max_iterations),
+      "sweeps (value iteration) or improvement steps (policy iteration) at "
+      "most")("evaluation-sweeps",
+              po::value(&planning.evaluation_sweeps)
+                  ->default_value(planning.evaluation_sweeps),
+              "modified policy iteration: sweeps of T_pi per improvement step");
+  po::options_description drawing = OptionGroup("Drawing");
+  drawing.add_options()("ascii", po::bool_switch(&ascii),
+                        "draw the policy with < v > ^ instead of arrows");
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source))
+      .add(solver)
+      .add(OutputDescription(output))
+      .add(drawing);
+
+  po::variables_map variables;
+  if (!ParseSubcommand(args, options, "Usage: bellman solve [options]",
+                       "Plans on a known MDP: value iteration (the course's: "
+                       "V0 = 0, synchronous\n"
+                       "sweeps), Gauss-Seidel, policy iteration or modified "
+                       "policy iteration.\n"
+                       "Prints the values and the greedy policy, the "
+                       "iterations, and how far from\n"
+                       "optimal the answer is guaranteed to be. Exit code 3 if "
+                       "the iteration\n"
+                       "limit stopped it before convergence.",
+                       variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  CheckOutputFormat(output);
+  planning.algorithm = ParsePlanningAlgorithm(algorithm);
+  std::string error;
+  if (!planning.IsValid(&error)) throw InvalidInput(error);
+
+  LoadedModel model = LoadModel(source);
+  const PlanningResult result = Plan(model.mdp, planning);
+  WriteOutput(output.output, output.format == "json"
+                                 ? SolveJson(std::move(model), planning, result)
+                                 : SolveText(model, planning, result, ascii));
+  if (!result.summary.converged()) {
+    std::cerr << "bellman: warning: " << result.summary.algorithm << " "
+              << result.summary.message << "\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace bellman

@@ -1,0 +1,2 @@
+bellman_module(worlds DEPS bellman::mdp PRIVATE_DEPS nlohmann_json::nlohmann_json
+               TEST_DEPS bellman::testing nlohmann_json::nlohmann_json)

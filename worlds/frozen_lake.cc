@@ -1,0 +1,275 @@
+#include "worlds/frozen_lake.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "mdp/error.h"
+#include "mdp/mdp_builder.h"
+#include "mdp/random.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+namespace {
+
+// Row and column offsets of a move in each LakeAction direction.
+constexpr int kRowStep[kNumLakeActions] = {0, 1, 0, -1};
+constexpr int kColStep[kNumLakeActions] = {-1, 0, 1, 0};
+
+// The largest map accepted: 2^27 cells keeps 4 actions x 3 outcomes per cell
+// inside the model's int32 indexing.
+constexpr int64_t kMaxCells = int64_t{1} << 27;
+
+bool IsCell(char c) { return c == 'S' || c == 'F' || c == 'H' || c == 'G'; }
+
+void CheckStartAndGoal(const LakeMap& map, const std::string& source) {
+  int starts = 0;
+  int goals = 0;
+  for (char c : map.cells) {
+    starts += c == 'S';
+    goals += c == 'G';
+  }
+  if (starts != 1) {
+    throw InvalidInput(
+        StrFormat("%s: the map needs exactly one start cell 'S', found %d",
+                  source.c_str(), starts));
+  }
+  if (goals == 0) {
+    throw InvalidInput(
+        source + ": the map needs at least one goal cell 'G', found none");
+  }
+}
+
+}  // namespace
+
+int LakeMap::start_state() const {
+  for (int s = 0; s < num_cells(); ++s) {
+    if (cells[s] == 'S') return s;
+  }
+  return 0;
+}
+
+std::string LakeMap::ToText() const {
+  std::string text;
+  text.reserve(static_cast<size_t>(rows) * (cols + 1));
+  for (int r = 0; r < rows; ++r) {
+    text.append(cells.data() + static_cast<size_t>(r) * cols, cols);
+    text.push_back('\n');
+  }
+  return text;
+}
+
+LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
+  LakeMap map;
+  int line_number = 0;
+  int first_row_line = 0;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const size_t comment = line.find('#');
+    if (comment != std::string_view::npos) line = line.substr(0, comment);
+
+    int row_cells = 0;
+    for (size_t column = 0; column < line.size(); ++column) {
+      const char c = line[column];
+      if (c == ' ' || c == '\t') continue;
+      if (!IsCell(c)) {
+        const bool printable = c >= 0x20 && c < 0x7f;
+        throw InvalidInput(StrFormat(
+            "%s:%d:%zu: unknown cell %s (expected S, F, H or G)",
+            source.c_str(), line_number, column + 1,
+            printable ? StrFormat("'%c'", c).c_str()
+                      : StrFormat("byte 0x%02x", static_cast<unsigned char>(c))
+                            .c_str()));
+      }
+      map.cells.push_back(c);
+      ++row_cells;
+    }
+    if (row_cells == 0) continue;
+    if (map.rows == 0) {
+      map.cols = row_cells;
+      first_row_line = line_number;
+    } else if (row_cells != map.cols) {
+      throw InvalidInput(StrFormat(
+          "%s:%d: row has %d cells but the first row (line %d) "
+          "has %d; rows must all be the same length",
+          source.c_str(), line_number, row_cells, first_row_line, map.cols));
+    }
+    ++map.rows;
+    if (static_cast<int64_t>(map.cells.size()) > kMaxCells) {
+      throw InvalidInput(StrFormat("%s:%d: the map has more than %lld cells",
+                                   source.c_str(), line_number,
+                                   static_cast<long long>(kMaxCells)));
+    }
+  }
+  if (map.rows == 0) throw InvalidInput(source + ": the map has no rows");
+  CheckStartAndGoal(map, source);
+  return map;
+}
+
+LakeMap LakeMap::FromFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InvalidInput(StrFormat("%s: cannot open map file: %s", path.c_str(),
+                                 std::strerror(errno)));
+  }
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  if (in.bad()) {
+    throw InvalidInput(StrFormat("%s: cannot read map file: %s", path.c_str(),
+                                 std::strerror(errno)));
+  }
+  return Parse(contents.view(), path);
+}
+
+LakeMap LakeMap::FromRows(const std::vector<std::string>& rows) {
+  std::string text;
+  for (const std::string& row : rows) text += row + "\n";
+  return Parse(text, "map");
+}
+
+LakeMap FrozenLake8x8Map() {
+  return LakeMap::FromRows({"SFFFFFFF", "FFFFFFFF", "FFFHFFFF", "FFFFFHFF",
+                            "FFFHFFFF", "FHHFFFHF", "FHFFHFHF", "FFFHFFFG"});
+}
+
+LakeMap FrozenLake4x4Map() {
+  return LakeMap::FromRows({"SFFF", "FHFH", "FFFH", "HFFG"});
+}
+
+bool GoalReachableAvoidingHoles(const LakeMap& map) {
+  std::vector<uint8_t> seen(map.cells.size(), 0);
+  std::vector<int> frontier = {map.start_state()};
+  seen[frontier[0]] = 1;
+  while (!frontier.empty()) {
+    const int s = frontier.back();
+    frontier.pop_back();
+    if (map.cells[s] == 'G') return true;
+    const int row = s / map.cols;
+    const int col = s % map.cols;
+    for (int a = 0; a < kNumLakeActions; ++a) {
+      const int r = row + kRowStep[a];
+      const int c = col + kColStep[a];
+      if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) continue;
+      const int next = r * map.cols + c;
+      if (seen[next] || map.cells[next] == 'H') continue;
+      seen[next] = 1;
+      frontier.push_back(next);
+    }
+  }
+  return false;
+}
+
+LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
+                      uint64_t seed, int max_attempts) {
+  if (rows <= 0 || cols <= 0 || static_cast<int64_t>(rows) * cols < 2) {
+    throw InvalidInput(StrFormat(
+        "a random lake needs at least 2 cells, got %dx%d", rows, cols));
+  }
+  if (static_cast<int64_t>(rows) * cols > kMaxCells) {
+    throw InvalidInput(StrFormat("a %dx%d lake has more than %lld cells", rows,
+                                 cols, static_cast<long long>(kMaxCells)));
+  }
+  if (!(hole_probability >= 0.0 && hole_probability < 1.0)) {
+    throw InvalidInput("hole probability must be in [0, 1), got " +
+                       FormatNumber(hole_probability));
+  }
+  Rng rng(seed);
+  LakeMap map;
+  map.rows = rows;
+  map.cols = cols;
+  map.cells.resize(static_cast<size_t>(rows) * cols);
+  for (int attempt = 0; attempt < max_attempts; ++attempt) {
+    for (char& c : map.cells)
+      c = UniformDouble(rng) < hole_probability ? 'H' : 'F';
+    map.cells.front() = 'S';
+    map.cells.back() = 'G';
+    if (GoalReachableAvoidingHoles(map)) return map;
+  }
+  throw InvalidInput(StrFormat(
+      "no %dx%d lake with hole probability %s joined S to G "
+      "in %d draws; lower the hole probability",
+      rows, cols, FormatNumber(hole_probability).c_str(), max_attempts));
+}
+
+bool FrozenLakeDynamics::IsValid(std::string* error) const {
+  if (!(success_probability >= 0.0 && success_probability <= 1.0)) {
+    *error = "success probability must be in [0, 1], got " +
+             FormatNumber(success_probability);
+    return false;
+  }
+  for (double reward :
+       {reward_start, reward_frozen, reward_hole, reward_goal}) {
+    if (!std::isfinite(reward)) {
+      *error =
+          "cell rewards must be finite numbers, got " + FormatNumber(reward);
+      return false;
+    }
+  }
+  return true;
+}
+
+Mdp BuildFrozenLake(const LakeMap& map, const FrozenLakeDynamics& dynamics) {
+  std::string error;
+  if (!dynamics.IsValid(&error)) throw InvalidInput(error);
+  const int S = map.num_cells();
+  auto arrival_reward = [&](char c) {
+    switch (c) {
+      case 'S':
+        return dynamics.reward_start;
+      case 'H':
+        return dynamics.reward_hole;
+      case 'G':
+        return dynamics.reward_goal;
+      default:
+        return dynamics.reward_frozen;
+    }
+  };
+  auto terminal = [&](char c) {
+    return c == 'G' || (c == 'H' && dynamics.holes_terminal);
+  };
+  const double slip = (1.0 - dynamics.success_probability) / 2.0;
+
+  MdpBuilder builder(S, kNumLakeActions);
+  builder.Reserve(static_cast<int64_t>(S) * kNumLakeActions * 3);
+  // Action-major order (every state for action 0, then action 1, ...) is the
+  // model's row order, so the builder compacts in place without a second copy.
+  for (int a = 0; a < kNumLakeActions; ++a) {
+    const int directions[3] = {a, (a + kNumLakeActions - 1) % kNumLakeActions,
+                               (a + 1) % kNumLakeActions};
+    const double probabilities[3] = {dynamics.success_probability, slip, slip};
+    for (int s = 0; s < S; ++s) {
+      if (terminal(map.cells[s])) continue;
+      const int row = s / map.cols;
+      const int col = s % map.cols;
+      for (int k = 0; k < 3; ++k) {
+        if (probabilities[k] == 0.0) continue;
+        int r = row + kRowStep[directions[k]];
+        int c = col + kColStep[directions[k]];
+        if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) {
+          r = row;
+          c = col;
+        }
+        const int next = r * map.cols + c;
+        builder.AddTransition(s, a, next, probabilities[k],
+                              arrival_reward(map.cells[next]));
+      }
+    }
+  }
+  for (int s = 0; s < S; ++s) {
+    if (terminal(map.cells[s])) builder.SetTerminal(s);
+  }
+  builder.SetStartState(map.start_state());
+  builder.SetActionNames({"left", "down", "right", "up"});
+  builder.SetGrid(GridLayout{map.rows, map.cols, map.cells});
+  return std::move(builder).Build();
+}
+
+}  // namespace bellman

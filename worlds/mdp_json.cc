@@ -1,0 +1,576 @@
+#include "worlds/mdp_json.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "mdp/error.h"
+#include "mdp/mdp_builder.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr int kMaxCount = std::numeric_limits<int32_t>::max();
+
+std::string ReadFile(const std::string& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
+      std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (file == nullptr) {
+    throw InvalidInput(StrFormat("%s: cannot open MDP file: %s", path.c_str(),
+                                 std::strerror(errno)));
+  }
+  std::string text;
+  char buffer[1 << 16];
+  size_t read;
+  while ((read = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
+    text.append(buffer, read);
+  }
+  // A directory opens fine on Linux and fails only here, with EISDIR.
+  if (std::ferror(file.get())) {
+    throw InvalidInput(StrFormat("%s: cannot read MDP file: %s", path.c_str(),
+                                 std::strerror(errno)));
+  }
+  return text;
+}
+
+// A JSON value as a message quotes it, cut short when long.
+std::string Quote(const Json& value) {
+  // dump() would print a float as written back ("0.25"); FormatNumber matches
+  // the builder's messages.
+  std::string text =
+      value.is_number_float()
+          ? FormatNumber(value.get<double>())
+          : value.dump(-1, ' ', false, Json::error_handler_t::replace);
+  constexpr size_t kMaxLength = 40;
+  if (text.size() > kMaxLength) {
+    size_t cut = kMaxLength - 3;
+    // Never cut inside a UTF-8 sequence.
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
+      --cut;
+    text = text.substr(0, cut) + "...";
+  }
+  return text;
+}
+
+// Builds the same tree as Json::parse, with two differences that matter for
+// error messages: a number too large for a double is reported with its line and
+// column (nlohmann's DOM parser drops the position of that error), and a key
+// repeated in one object is an error (nlohmann keeps the last value silently).
+class TreeBuilder : public nlohmann::json_sax<Json> {
+ public:
+  // `root_name` starts the path of a duplicate key ("P" gives P[3][1]); empty,
+  // the path starts with the first key ("transitions[3]").
+  TreeBuilder(std::string_view text, const std::string& source,
+              std::string root_name)
+      : text_(text), source_(source), root_name_(std::move(root_name)) {}
+
+  Json Take() && { return std::move(root_); }
+
+  bool null() override { return Add(nullptr); }
+  bool boolean(bool value) override { return Add(value); }
+  bool number_integer(number_integer_t value) override { return Add(value); }
+  bool number_unsigned(number_unsigned_t value) override { return Add(value); }
+  bool number_float(number_float_t value, const string_t& /*text*/) override {
+    return Add(value);
+  }
+  bool string(string_t& value) override { return Add(std::move(value)); }
+  // Only binary formats (CBOR, ...) produce these; the interface requires it.
+  bool binary(binary_t& value) override {
+    return Add(Json::binary(std::move(value)));
+  }
+  bool start_object(std::size_t /*size*/) override {
+    return Open(Json::object());
+  }
+  bool key(string_t& key) override {
+    if (open_.back()->contains(key)) {
+      const std::string path = PathOfInnermost();
+      throw InvalidInput(
+          StrFormat("%s: %sduplicate key \"%s\"", source_.c_str(),
+                    path.empty() ? "" : (path + ": ").c_str(), key.c_str()));
+    }
+    keys_.back() = std::move(key);
+    return true;
+  }
+  bool end_object() override { return Close(); }
+  bool start_array(std::size_t /*size*/) override {
+    return Open(Json::array());
+  }
+  bool end_array() override { return Close(); }
+
+  bool parse_error(std::size_t position, const std::string& token,
+                   const nlohmann::detail::exception& error) override {
+    // `position` counts the bytes read, so it is the 1-based offset of the byte
+    // that failed; for a number overflow (id 406) that is the last byte of the
+    // number, and the message is clearer pointing at its first.
+    constexpr int kNumberOverflow = 406;
+    size_t offset = position > 0 ? position - 1 : 0;
+    if (error.id == kNumberOverflow && offset + 1 >= token.size()) {
+      offset = offset + 1 - token.size();
+    }
+    offset = std::min(offset, text_.size());
+    const std::string_view before = text_.substr(0, offset);
+    const size_t line = std::count(before.begin(), before.end(), '\n') + 1;
+    const size_t line_start = before.rfind('\n');
+    const size_t column =
+        line_start == std::string_view::npos ? offset + 1 : offset - line_start;
+
+    // nlohmann's message is "[json.exception.parse_error.101] parse error at
+    // line 1, column 5: <what went wrong>"; keep what went wrong.
+    std::string what = error.what();
+    const size_t tag_end = what.find("] ");
+    if (tag_end != std::string::npos) what.erase(0, tag_end + 2);
+    if (what.rfind("parse error", 0) == 0) {
+      const size_t colon = what.find(": ");
+      if (colon != std::string::npos) what.erase(0, colon + 2);
+    }
+    throw InvalidInput(StrFormat("%s:%zu:%zu: not valid JSON: %s",
+                                 source_.c_str(), line, column, what.c_str()));
+  }
+
+ private:
+  // Puts `value` where the parser is: the root, the next element of the
+  // innermost array, or the innermost object under the last key read.
+  Json* Place(Json value) {
+    if (open_.empty()) {
+      root_ = std::move(value);
+      return &root_;
+    }
+    Json& container = *open_.back();
+    if (container.is_array()) {
+      container.push_back(std::move(value));
+      return &container.back();
+    }
+    Json& slot = container[keys_.back()];
+    slot = std::move(value);
+    return &slot;
+  }
+  bool Add(Json value) {
+    Place(std::move(value));
+    return true;
+  }
+  // Pointers into the tree stay valid: only the innermost open container grows,
+  // and std::map nodes do not move.
+  bool Open(Json container) {
+    open_.push_back(Place(std::move(container)));
+    keys_.emplace_back();
+    return true;
+  }
+  bool Close() {
+    open_.pop_back();
+    keys_.pop_back();
+    return true;
+  }
+
+  std::string PathOfInnermost() const {
+    std::string path = root_name_;
+    for (size_t i = 0; i + 1 < open_.size(); ++i) {
+      const std::string step = open_[i]->is_array()
+                                   ? std::to_string(open_[i]->size() - 1)
+                                   : keys_[i];
+      path += path.empty() && open_[i]->is_object() ? step : "[" + step + "]";
+    }
+    return path;
+  }
+
+  std::string_view text_;
+  const std::string& source_;
+  std::string root_name_;
+  Json root_;
+  std::vector<Json*> open_;  // the containers being filled, outermost first
+  std::vector<std::string> keys_;  // per open container, its last key
+};
+
+Json ParseTree(std::string_view text, const std::string& source,
+               std::string root_name) {
+  TreeBuilder builder(text, source, std::move(root_name));
+  Json::sax_parse(text.begin(), text.end(), &builder);
+  return std::move(builder).Take();
+}
+
+// Checks of values in one file; every failure names the file.
+class Checker {
+ public:
+  explicit Checker(const std::string& source) : source_(source) {}
+
+  [[noreturn]] void Fail(const std::string& message) const {
+    throw InvalidInput(source_ + ": " + message);
+  }
+
+  // An index in [0, end): 3 or 3.0, not 3.5. `what` names it within `place`.
+  int Index(const Json& value, int end, const std::string& place,
+            const char* what) const {
+    bool integral = value.is_number_integer();
+    bool in_range = false;
+    if (value.is_number_unsigned()) {
+      in_range = value.get<uint64_t>() < static_cast<uint64_t>(end);
+    } else if (value.is_number_integer()) {
+      const int64_t i = value.get<int64_t>();
+      in_range = i >= 0 && i < end;
+    } else if (value.is_number_float()) {
+      const double x = value.get<double>();
+      integral = std::floor(x) == x;
+      in_range = x >= 0 && x < end;
+    }
+    if (!integral) {
+      Fail(StrFormat("%s: %s must be an integer, got %s", place.c_str(), what,
+                     Quote(value).c_str()));
+    }
+    if (!in_range) {
+      Fail(StrFormat("%s: %s %s out of range [0, %d)", place.c_str(), what,
+                     Quote(value).c_str(), end));
+    }
+    return static_cast<int>(value.get<double>());
+  }
+
+  double Probability(const Json& value, const std::string& place) const {
+    if (value.is_number()) {
+      const double p = value.get<double>();
+      if (p >= 0.0 && p <= 1.0) return p;
+    }
+    Fail(StrFormat("%s: probability must be a number in [0, 1], got %s",
+                   place.c_str(), Quote(value).c_str()));
+  }
+
+  // The parser refuses numbers that overflow a double, so any number is finite.
+  double Number(const Json& value, const std::string& place,
+                const char* what) const {
+    if (!value.is_number()) {
+      Fail(StrFormat("%s: %s must be a number, got %s", place.c_str(), what,
+                     Quote(value).c_str()));
+    }
+    return value.get<double>();
+  }
+
+  // "states" or "actions": an integer in [1, 2^31).
+  int Count(const Json& document, const char* key) const {
+    const auto it = document.find(key);
+    if (it == document.end()) Fail(StrFormat("missing \"%s\"", key));
+    const Json& value = *it;
+    const bool positive_integer =
+        value.is_number() &&
+        std::floor(value.get<double>()) == value.get<double>() &&
+        value.get<double>() >= 1.0;
+    if (!positive_integer) {
+      Fail(StrFormat("\"%s\" must be a positive integer, got %s", key,
+                     Quote(value).c_str()));
+    }
+    if (value.get<double>() > kMaxCount) {
+      Fail(StrFormat("\"%s\" is %s, more than the %d a model can index", key,
+                     Quote(value).c_str(), kMaxCount));
+    }
+    return static_cast<int>(value.get<double>());
+  }
+
+  // An array of `size` strings (one per `per`) under `key`, or nothing if
+  // absent.
+  std::vector<std::string> Names(const Json& document, const char* key,
+                                 int size, const char* per) const {
+    const auto it = document.find(key);
+    if (it == document.end()) return {};
+    if (!it->is_array() || it->size() != static_cast<size_t>(size)) {
+      Fail(StrFormat(
+          "\"%s\" must be an array of strings, one per %s (%d), got %s", key,
+          per, size, Quote(*it).c_str()));
+    }
+    std::vector<std::string> names;
+    names.reserve(size);
+    for (size_t i = 0; i < it->size(); ++i) {
+      const Json& name = (*it)[i];
+      if (!name.is_string()) {
+        Fail(StrFormat("%s[%zu] must be a string, got %s", key, i,
+                       Quote(name).c_str()));
+      }
+      names.push_back(name.get<std::string>());
+    }
+    return names;
+  }
+
+  // A key of a Gym table: the decimal index ("0", "12"; not "012" or "-1") of a
+  // state or action in [0, end). `why` says where `end` comes from.
+  int KeyIndex(const std::string& key, int end, const std::string& place,
+               const char* what, const char* why) const {
+    const bool decimal =
+        !key.empty() && key.size() <= 10 &&
+        std::all_of(key.begin(), key.end(),
+                    [](char c) { return c >= '0' && c <= '9'; }) &&
+        (key == "0" || key[0] != '0');
+    if (!decimal) {
+      Fail(StrFormat("%s: %s key \"%s\" is not an index (\"0\", \"1\", ...)",
+                     place.c_str(), what, key.c_str()));
+    }
+    const int64_t index = std::stoll(key);
+    if (index >= end) {
+      Fail(StrFormat(
+          "%s: %s key \"%s\" out of range: expected \"0\" .. \"%d\" (%s)",
+          place.c_str(), what, key.c_str(), end - 1, why));
+    }
+    return static_cast<int>(index);
+  }
+
+ private:
+  const std::string& source_;
+};
+
+// The builder checks the size before a context can be set; this puts the file
+// in front of that message too.
+MdpBuilder NewBuilder(int num_states, int num_actions,
+                      const std::string& source) {
+  try {
+    return MdpBuilder(num_states, num_actions);
+  } catch (const InvalidInput& error) {
+    throw InvalidInput(source + ": " + error.what());
+  }
+}
+
+constexpr const char* kKnownKeys[] = {"states",      "actions", "transitions",
+                                      "terminal",    "start",   "state_names",
+                                      "action_names"};
+
+}  // namespace
+
+Mdp ParseMdpJson(std::string_view text, const std::string& source,
+                 double row_sum_tolerance) {
+  const Json document = ParseTree(text, source, "");
+  const Checker check(source);
+  if (!document.is_object()) {
+    check.Fail(
+        "the top level must be an object {\"states\": ..., \"actions\": ..., "
+        "\"transitions\": [...]}, got " +
+        Quote(document));
+  }
+  for (const auto& item : document.items()) {
+    if (std::find(std::begin(kKnownKeys), std::end(kKnownKeys), item.key()) ==
+        std::end(kKnownKeys)) {
+      std::string known;
+      for (const char* key : kKnownKeys)
+        known += (known.empty() ? "" : ", ") + std::string(key);
+      check.Fail(StrFormat("unknown key \"%s\" (the known keys are %s)",
+                           item.key().c_str(), known.c_str()));
+    }
+  }
+  const int num_states = check.Count(document, "states");
+  const int num_actions = check.Count(document, "actions");
+
+  const auto transitions = document.find("transitions");
+  if (transitions == document.end()) check.Fail("missing \"transitions\"");
+  if (!transitions->is_array()) {
+    check.Fail("\"transitions\" must be an array of [s, a, s2, p, r], got " +
+               Quote(*transitions));
+  }
+  const auto terminal = document.find("terminal");
+  if (terminal != document.end() && !terminal->is_array()) {
+    check.Fail("\"terminal\" must be an array of state indices, got " +
+               Quote(*terminal));
+  }
+
+  // The builder allocates its S*A rows before it looks at one. Up to this many
+  // it may, and its message names the missing state and action; beyond, a file
+  // whose transitions cannot cover every row is refused before that allocation.
+  constexpr int64_t kRowsLeftToBuilder = int64_t{1} << 20;
+  const int64_t num_rows = static_cast<int64_t>(num_states) * num_actions;
+  const int64_t terminal_entries =
+      terminal == document.end() ? 0 : static_cast<int64_t>(terminal->size());
+  const int64_t rows_needed =
+      (num_states - std::min<int64_t>(num_states, terminal_entries)) *
+      num_actions;
+  if (num_rows > kRowsLeftToBuilder &&
+      rows_needed > static_cast<int64_t>(transitions->size())) {
+    check.Fail(
+        StrFormat("%d states x %d actions need at least %lld transitions "
+                  "(one per action of each non-terminal state), found %zu",
+                  num_states, num_actions, static_cast<long long>(rows_needed),
+                  transitions->size()));
+  }
+
+  MdpBuilder builder = NewBuilder(num_states, num_actions, source);
+  builder.SetContext(source);
+  builder.SetRowSumTolerance(row_sum_tolerance);
+  std::vector<uint8_t> is_terminal(num_states, 0);
+  if (terminal != document.end()) {
+    for (size_t i = 0; i < terminal->size(); ++i) {
+      const int s = check.Index((*terminal)[i], num_states,
+                                StrFormat("terminal[%zu]", i), "state");
+      is_terminal[s] = 1;
+      builder.SetTerminal(s);
+    }
+  }
+
+  builder.Reserve(static_cast<int64_t>(transitions->size()));
+  for (size_t k = 0; k < transitions->size(); ++k) {
+    const Json& transition = (*transitions)[k];
+    const std::string place = StrFormat("transitions[%zu]", k);
+    if (!transition.is_array() || transition.size() != 5) {
+      check.Fail(place +
+                 " must be an array of 5 numbers [s, a, s2, p, r], got " +
+                 Quote(transition));
+    }
+    const int s = check.Index(transition[0], num_states, place, "state");
+    const int a = check.Index(transition[1], num_actions, place, "action");
+    const int next_state =
+        check.Index(transition[2], num_states, place, "next state");
+    const double p = check.Probability(transition[3], place);
+    const double r = check.Number(transition[4], place, "reward");
+    if (is_terminal[s]) {
+      check.Fail(
+          StrFormat("%s: state %d is terminal; terminal states are absorbing "
+                    "and take no transitions",
+                    place.c_str(), s));
+    }
+    builder.AddTransition(s, a, next_state, p, r);
+  }
+
+  const auto start = document.find("start");
+  if (start != document.end()) {
+    if (!start->is_array() ||
+        start->size() != static_cast<size_t>(num_states)) {
+      check.Fail(
+          StrFormat("\"start\" must be an array of probabilities, one per "
+                    "state (%d), got %s",
+                    num_states, Quote(*start).c_str()));
+    }
+    std::vector<double> rho(num_states);
+    for (int s = 0; s < num_states; ++s) {
+      rho[s] = check.Probability((*start)[s], StrFormat("start[%d]", s));
+    }
+    builder.SetStartDistribution(std::move(rho));
+  }
+  builder.SetStateNames(
+      check.Names(document, "state_names", num_states, "state"));
+  builder.SetActionNames(
+      check.Names(document, "action_names", num_actions, "action"));
+  return std::move(builder).Build();
+}
+
+Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance) {
+  return ParseMdpJson(ReadFile(path), path, row_sum_tolerance);
+}
+
+Mdp ParseGymJson(std::string_view text, const std::string& source,
+                 double row_sum_tolerance) {
+  const Json table = ParseTree(text, source, "P");
+  const Checker check(source);
+  if (!table.is_object() || table.empty()) {
+    check.Fail(
+        "the top level must be an object of states {\"0\": {\"0\": [[p, s2, "
+        "r, done], ...], ...}, ...} (Gymnasium's env.unwrapped.P), got " +
+        Quote(table));
+  }
+  if (table.size() > static_cast<size_t>(kMaxCount)) {
+    check.Fail(StrFormat("%zu states, more than the %d a model can index",
+                         table.size(), kMaxCount));
+  }
+  const int num_states = static_cast<int>(table.size());
+  // Keys are unique and each below S, so all of 0 .. S-1 are there.
+  std::vector<const Json*> actions_of(num_states);
+  for (const auto& item : table.items()) {
+    actions_of[check.KeyIndex(item.key(), num_states, "P", "state",
+                              "one key per state")] = &item.value();
+  }
+
+  const Json& first = *actions_of[0];
+  if (!first.is_object() || first.empty()) {
+    check.Fail(
+        "P[0] must be an object of actions {\"0\": [[p, s2, r, done], ...], "
+        "...}, got " +
+        Quote(first));
+  }
+  if (first.size() > static_cast<size_t>(kMaxCount)) {
+    check.Fail(StrFormat("P[0] has %zu actions, more than a model can index",
+                         first.size()));
+  }
+  const int num_actions = static_cast<int>(first.size());
+
+  // Outcome lists in the builder's row order, a * S + s.
+  std::vector<const Json*> outcomes_of(static_cast<size_t>(num_states) *
+                                       num_actions);
+  for (int s = 0; s < num_states; ++s) {
+    const Json& actions = *actions_of[s];
+    const std::string place = StrFormat("P[%d]", s);
+    if (!actions.is_object() ||
+        actions.size() != static_cast<size_t>(num_actions)) {
+      check.Fail(
+          StrFormat("%s must be an object of actions like P[0] (every state "
+                    "needs the same actions; P[0] has %d), got %s",
+                    place.c_str(), num_actions, Quote(actions).c_str()));
+    }
+    for (const auto& item : actions.items()) {
+      const int a = check.KeyIndex(item.key(), num_actions, place, "action",
+                                   "the actions of P[0]");
+      outcomes_of[static_cast<size_t>(a) * num_states + s] = &item.value();
+    }
+  }
+
+  struct Transition {
+    int s;
+    int a;
+    int next_state;
+    double p;
+    double r;
+  };
+  std::vector<Transition> transitions;
+  std::vector<uint8_t> is_terminal(num_states, 0);
+  for (int a = 0; a < num_actions; ++a) {
+    for (int s = 0; s < num_states; ++s) {
+      const Json& outcomes =
+          *outcomes_of[static_cast<size_t>(a) * num_states + s];
+      if (!outcomes.is_array()) {
+        check.Fail(StrFormat(
+            "P[%d][%d] must be an array of outcomes [p, s2, r, done], "
+            "got %s",
+            s, a, Quote(outcomes).c_str()));
+      }
+      for (size_t k = 0; k < outcomes.size(); ++k) {
+        const Json& outcome = outcomes[k];
+        const std::string place = StrFormat("P[%d][%d][%zu]", s, a, k);
+        if (!outcome.is_array() || outcome.size() != 4) {
+          check.Fail(place + " must be an array [p, s2, r, done], got " +
+                     Quote(outcome));
+        }
+        const double p = check.Probability(outcome[0], place);
+        const int next_state =
+            check.Index(outcome[1], num_states, place, "next state");
+        const double r = check.Number(outcome[2], place, "reward");
+        if (!outcome[3].is_boolean()) {
+          check.Fail(StrFormat("%s: done must be true or false, got %s",
+                               place.c_str(), Quote(outcome[3]).c_str()));
+        }
+        // Terminal wins over a done = false arrival elsewhere (see the header).
+        if (outcome[3].get<bool>()) is_terminal[next_state] = 1;
+        transitions.push_back({s, a, next_state, p, r});
+      }
+    }
+  }
+
+  MdpBuilder builder = NewBuilder(num_states, num_actions, source);
+  builder.SetContext(source);
+  builder.SetRowSumTolerance(row_sum_tolerance);
+  for (int s = 0; s < num_states; ++s) {
+    if (is_terminal[s]) builder.SetTerminal(s);
+  }
+  // Gymnasium ends the episode on arrival in a terminal state, so what its
+  // table lists for that state's actions (self-loops with done = true) never
+  // happens.
+  builder.Reserve(static_cast<int64_t>(transitions.size()));
+  for (const Transition& t : transitions) {
+    if (!is_terminal[t.s])
+      builder.AddTransition(t.s, t.a, t.next_state, t.p, t.r);
+  }
+  return std::move(builder).Build();
+}
+
+Mdp ReadGymJson(const std::string& path, double row_sum_tolerance) {
+  return ParseGymJson(ReadFile(path), path, row_sum_tolerance);
+}
+
+}  // namespace bellman

@@ -1,0 +1,37 @@
+#include "worlds/world_registry.h"
+
+#include "mdp/error.h"
+
+namespace bellman {
+
+World LakeWorld(std::string name, std::string description, LakeMap (*map)()) {
+  return World{std::move(name), std::move(description),
+               [map](const WorldSettings& settings) {
+                 return BuildFrozenLake(map(), settings.lake);
+               },
+               map};
+}
+
+const std::vector<World>& BuiltinWorlds() {
+  static const std::vector<World> worlds = {
+      LakeWorld(
+          "frozenlake8x8",
+          "the course's 8x8 FrozenLake: 10 holes, the goal in the far corner",
+          FrozenLake8x8Map),
+      LakeWorld("frozenlake4x4", "the classic 4x4 FrozenLake: 4 holes",
+                FrozenLake4x4Map),
+  };
+  return worlds;
+}
+
+const World& FindWorld(std::string_view name) {
+  std::string names;
+  for (const World& world : BuiltinWorlds()) {
+    if (world.name == name) return world;
+    names += (names.empty() ? "" : ", ") + world.name;
+  }
+  throw InvalidInput("unknown world '" + std::string(name) +
+                     "'; available: " + names);
+}
+
+}  // namespace bellman
