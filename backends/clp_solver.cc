@@ -1,0 +1,242 @@
+#include "backends/clp_solver.h"
+
+#include <ClpSimplex.hpp>
+#include <ClpSolve.hpp>
+#include <CoinError.hpp>
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mdp/stopwatch.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+namespace {
+
+struct Outcome {
+  LpStatus status = LpStatus::kNotSolved;
+  LpCallStatus call_status = LpCallStatus::kError;
+  std::string message;
+};
+
+std::unique_ptr<ClpSimplex> Load(const LpProblem& problem, bool verbose) {
+  auto model = std::make_unique<ClpSimplex>();
+  model->setLogLevel(verbose ? 1 : 0);
+  // CLP loads the matrix by columns. Infinite bounds may be passed as they are:
+  // CLP turns every bound beyond 1e27 into its own infinity, COIN_DBL_MAX.
+  const LpColumnMatrix matrix = problem.ColumnMatrix();
+  const std::vector<CoinBigIndex> col_start(matrix.col_start.begin(),
+                                            matrix.col_start.end());
+  model->loadProblem(problem.num_cols(), problem.num_rows(), col_start.data(),
+                     matrix.row_index.data(), matrix.value.data(),
+                     problem.col_lower().data(), problem.col_upper().data(),
+                     problem.cost().data(), problem.row_lower().data(),
+                     problem.row_upper().data());
+  model->setOptimizationDirection(problem.sense() == LpSense::kMaximize ? -1.0
+                                                                        : 1.0);
+  // CLP subtracts its offset: objectiveValue() is c'x - objectiveOffset(), in
+  // either sense. Our offset is added, so CLP gets its negation.
+  model->setObjectiveOffset(-problem.objective_offset());
+  return model;
+}
+
+const char* SecondaryStatusName(int secondary) {
+  switch (secondary) {
+    case 0:
+      return "none";
+    case 1:
+      return "primal infeasible because dual limit reached, or probably "
+             "infeasible but not proven";
+    case 2:
+      return "scaled problem optimal, unscaled problem has primal "
+             "infeasibilities";
+    case 3:
+      return "scaled problem optimal, unscaled problem has dual "
+             "infeasibilities";
+    case 4:
+      return "scaled problem optimal, unscaled problem has primal and dual "
+             "infeasibilities";
+    case 5:
+      return "giving up in primal with flagged variables";
+    case 6:
+      return "failed due to empty problem check";
+    case 7:
+      return "postsolve says not optimal";
+    case 8:
+      return "failed due to bad element check";
+    case 9:
+      return "stopped on time";
+    case 10:
+      return "stopped as primal feasible";
+  }
+  return "unknown";
+}
+
+// Maps ClpSimplex::status() and secondaryStatus(). kInfeasibleOrUnbounded marks
+// an answer that a rerun may make conclusive.
+Outcome MapStatus(const ClpSimplex& model, const LpProblem& problem,
+                  const LpOptions& options) {
+  const int status = model.status();
+  const int secondary = model.secondaryStatus();
+  const std::string words =
+      StrFormat("CLP status %d, secondary status %d (%s)", status, secondary,
+                SecondaryStatusName(secondary));
+  switch (status) {
+    case 0:
+      if (secondary >= 2 && secondary <= 4) {
+        return {LpStatus::kOptimal, LpCallStatus::kWarning, words};
+      }
+      return {LpStatus::kOptimal, LpCallStatus::kOk, "CLP: optimal"};
+    case 1:
+      return {LpStatus::kInfeasible, LpCallStatus::kOk,
+              "CLP: primal infeasible; " + words};
+    case 2: {
+      // "Dual infeasible" means unbounded only from a feasible point, and the
+      // status alone does not say whether CLP holds one: check the point it
+      // returns.
+      const std::span<const double> x(model.primalColumnSolution(),
+                                      problem.num_cols());
+      double scale = 1.0;
+      for (const double value : x) scale = std::max(scale, std::abs(value));
+      const bool feasible = problem.MaxBoundViolation(x) <=
+                            options.primal_feasibility_tolerance * scale;
+      return {
+          feasible ? LpStatus::kUnbounded : LpStatus::kInfeasibleOrUnbounded,
+          LpCallStatus::kOk, "CLP: dual infeasible; " + words};
+    }
+    case 3:
+      return {secondary == 9 ? LpStatus::kTimeLimit : LpStatus::kIterationLimit,
+              LpCallStatus::kWarning,
+              "CLP: stopped on iterations or time; " + words};
+    case 4:
+      return {LpStatus::kError, LpCallStatus::kError,
+              "CLP: stopped due to errors; " + words};
+    default:
+      return {LpStatus::kError, LpCallStatus::kError, words};
+  }
+}
+
+// After a successful crossover every column and row is basic or at a bound.
+bool HasSuperbasic(const ClpSimplex& model) {
+  for (int j = 0; j < model.numberColumns(); ++j) {
+    if (model.getColumnStatus(j) == ClpSimplex::superBasic) return true;
+  }
+  for (int i = 0; i < model.numberRows(); ++i) {
+    if (model.getRowStatus(i) == ClpSimplex::superBasic) return true;
+  }
+  return false;
+}
+
+ClpSolve::SolveType SolveType(LpMethod method) {
+  switch (method) {
+    case LpMethod::kAutomatic:
+      return ClpSolve::automatic;
+    case LpMethod::kPrimalSimplex:
+      return ClpSolve::usePrimal;
+    case LpMethod::kDualSimplex:
+      return ClpSolve::useDual;
+    case LpMethod::kBarrier:
+      return ClpSolve::useBarrier;
+  }
+  return ClpSolve::automatic;
+}
+
+class ClpSolver final : public LpSolver {
+ public:
+  std::string name() const override { return "clp"; }
+
+  LpResult Solve(const LpProblem& problem,
+                 const LpOptions& options) const override {
+    const Stopwatch stopwatch;
+    ValidateLpInput(problem, options);
+    LpResult result;
+    const auto finish = [&result, &stopwatch](Outcome outcome) {
+      result.status = outcome.status;
+      result.call_status = outcome.call_status;
+      result.message = std::move(outcome.message);
+      result.seconds = stopwatch.Seconds();
+      return std::move(result);
+    };
+    if (options.method == LpMethod::kBarrier &&
+        (!std::isinf(options.time_limit_seconds) ||
+         options.iteration_limit != INT_MAX)) {
+      // initialSolve hands the barrier neither limit (only the crossover after
+      // it sees them), so a limit would be silently exceeded.
+      return finish({LpStatus::kError, LpCallStatus::kError,
+                     "CLP's barrier supports neither a time limit nor an "
+                     "iteration limit"});
+    }
+
+    std::unique_ptr<ClpSimplex> model;
+    int iterations = 0;
+    // One initialSolve on a fresh model, within what is left of the limits.
+    const auto run = [&](ClpSolve::SolveType type, bool presolve) {
+      model = Load(problem, options.verbose);
+      model->setPrimalTolerance(options.primal_feasibility_tolerance);
+      model->setDualTolerance(options.dual_feasibility_tolerance);
+      model->setMaximumIterations(
+          std::max(0, options.iteration_limit - iterations));
+      if (!std::isinf(options.time_limit_seconds)) {
+        model->setMaximumWallSeconds(
+            std::max(0.0, options.time_limit_seconds - stopwatch.Seconds()));
+      }
+      ClpSolve solve;
+      solve.setSolveType(type);
+      solve.setPresolveType(presolve ? ClpSolve::presolveOn
+                                     : ClpSolve::presolveOff);
+      model->initialSolve(solve);
+      iterations += model->numberIterations();
+      return MapStatus(*model, problem, options);
+    };
+
+    Outcome outcome;
+    try {
+      outcome = run(SolveType(options.method), true);
+      std::string unsettled;
+      if (outcome.status == LpStatus::kInfeasibleOrUnbounded) {
+        unsettled = outcome.message;
+      } else if (options.method == LpMethod::kBarrier &&
+                 outcome.status == LpStatus::kOptimal &&
+                 HasSuperbasic(*model)) {
+        unsettled = "CLP barrier: crossover left superbasic variables";
+      }
+      if (!unsettled.empty()) {
+        outcome = run(ClpSolve::usePrimal, false);
+        outcome.message =
+            unsettled + "; then primal simplex: " + outcome.message;
+      }
+    } catch (const CoinError& error) {
+      return finish(
+          {LpStatus::kError, LpCallStatus::kError,
+           StrFormat("CLP threw in %s::%s: %s", error.className().c_str(),
+                     error.methodName().c_str(), error.message().c_str())});
+    }
+
+    result.iterations = iterations;
+    if (outcome.status == LpStatus::kOptimal) {
+      const int m = problem.num_rows();
+      const int n = problem.num_cols();
+      result.objective = model->objectiveValue();
+      result.primal.assign(model->primalColumnSolution(),
+                           model->primalColumnSolution() + n);
+      result.reduced_costs.assign(model->dualColumnSolution(),
+                                  model->dualColumnSolution() + n);
+      result.dual.assign(model->dualRowSolution(),
+                         model->dualRowSolution() + m);
+    }
+    return finish(std::move(outcome));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<LpSolver> NewClpSolver() {
+  return std::make_unique<ClpSolver>();
+}
+
+}  // namespace bellman

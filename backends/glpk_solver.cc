@@ -1,0 +1,353 @@
+#include "backends/glpk_solver.h"
+
+#include <glpk.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mdp/stopwatch.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+namespace {
+
+struct ProbDeleter {
+  void operator()(glp_prob* lp) const { glp_delete_prob(lp); }
+};
+using GlpProb = std::unique_ptr<glp_prob, ProbDeleter>;
+
+// glp_term_out is one switch for the whole GLPK environment; put back whatever
+// the caller had.
+class TerminalOutput {
+ public:
+  explicit TerminalOutput(bool on)
+      : previous_(glp_term_out(on ? GLP_ON : GLP_OFF)) {}
+  ~TerminalOutput() { glp_term_out(previous_); }
+  TerminalOutput(const TerminalOutput&) = delete;
+  TerminalOutput& operator=(const TerminalOutput&) = delete;
+
+ private:
+  int previous_;
+};
+
+// What one GLPK call concluded.
+struct Outcome {
+  LpStatus status = LpStatus::kNotSolved;
+  LpCallStatus call_status = LpCallStatus::kError;
+  std::string message;
+};
+
+Outcome Ok(LpStatus status, std::string message) {
+  return {status, LpCallStatus::kOk, std::move(message)};
+}
+Outcome Warning(LpStatus status, std::string message) {
+  return {status, LpCallStatus::kWarning, std::move(message)};
+}
+Outcome Error(std::string message) {
+  return {LpStatus::kError, LpCallStatus::kError, std::move(message)};
+}
+
+// GLPK wants a bound type beside the values; GLP_DB with equal bounds is an
+// error (GLP_EBOUND), so equal bounds must be GLP_FX.
+int BoundType(double lower, double upper) {
+  const bool has_lower = lower > -LpProblem::kInfinity;
+  const bool has_upper = upper < LpProblem::kInfinity;
+  if (has_lower && has_upper) return lower == upper ? GLP_FX : GLP_DB;
+  if (has_lower) return GLP_LO;
+  if (has_upper) return GLP_UP;
+  return GLP_FR;
+}
+
+// GLPK counts rows, columns and matrix entries from 1. Every call below gets
+// valid arguments: GLPK reports a bad one through glp_error, which aborts the
+// process.
+GlpProb Load(const LpProblem& problem) {
+  GlpProb lp(glp_create_prob());
+  glp_set_obj_dir(lp.get(),
+                  problem.sense() == LpSense::kMaximize ? GLP_MAX : GLP_MIN);
+  // Column 0 of the objective is GLPK's constant term.
+  glp_set_obj_coef(lp.get(), 0, problem.objective_offset());
+  const int m = problem.num_rows();
+  const int n = problem.num_cols();
+  // glp_add_rows and glp_add_cols reject a count of 0.
+  if (m > 0) glp_add_rows(lp.get(), m);
+  if (n > 0) glp_add_cols(lp.get(), n);
+  for (int i = 0; i < m; ++i) {
+    const double lower = problem.row_lower()[i];
+    const double upper = problem.row_upper()[i];
+    glp_set_row_bnds(lp.get(), i + 1, BoundType(lower, upper), lower, upper);
+  }
+  for (int j = 0; j < n; ++j) {
+    const double lower = problem.col_lower()[j];
+    const double upper = problem.col_upper()[j];
+    glp_set_col_bnds(lp.get(), j + 1, BoundType(lower, upper), lower, upper);
+    glp_set_obj_coef(lp.get(), j + 1, problem.cost()[j]);
+  }
+  // glp_load_matrix rejects duplicate (row, col) pairs; ColumnMatrix has summed
+  // them.
+  const LpColumnMatrix matrix = problem.ColumnMatrix();
+  const int nnz = static_cast<int>(matrix.value.size());
+  std::vector<int> ia(nnz + 1), ja(nnz + 1);
+  std::vector<double> ar(nnz + 1);
+  for (int j = 0; j < n; ++j) {
+    for (int k = matrix.col_start[j]; k < matrix.col_start[j + 1]; ++k) {
+      ia[k + 1] = matrix.row_index[k] + 1;
+      ja[k + 1] = j + 1;
+      ar[k + 1] = matrix.value[k];
+    }
+  }
+  glp_load_matrix(lp.get(), nnz, ia.data(), ja.data(), ar.data());
+  return lp;
+}
+
+// The limits are for the whole Solve, which may call glp_simplex twice.
+class Budget {
+ public:
+  Budget(const LpOptions& options, const Stopwatch& stopwatch)
+      : options_(options), stopwatch_(stopwatch) {}
+
+  // GLPK's time limit is an int of milliseconds, INT_MAX meaning none.
+  int RemainingMilliseconds() const {
+    if (std::isinf(options_.time_limit_seconds)) return INT_MAX;
+    const double ms =
+        std::ceil(1000.0 * std::max(0.0, options_.time_limit_seconds -
+                                             stopwatch_.Seconds()));
+    return ms >= INT_MAX ? INT_MAX : static_cast<int>(ms);
+  }
+
+  // glp_get_it_cnt counts every iteration spent on the problem object so far.
+  int RemainingIterations(glp_prob* lp) const {
+    if (options_.iteration_limit == INT_MAX) return INT_MAX;
+    return std::max(0, options_.iteration_limit - glp_get_it_cnt(lp));
+  }
+
+ private:
+  const LpOptions& options_;
+  const Stopwatch& stopwatch_;
+};
+
+const char* SolutionStatusName(int status) {
+  switch (status) {
+    case GLP_OPT:
+      return "GLP_OPT (solution is optimal)";
+    case GLP_FEAS:
+      return "GLP_FEAS (solution is feasible)";
+    case GLP_INFEAS:
+      return "GLP_INFEAS (solution is infeasible)";
+    case GLP_NOFEAS:
+      return "GLP_NOFEAS (problem has no feasible solution)";
+    case GLP_UNBND:
+      return "GLP_UNBND (problem has unbounded solution)";
+    case GLP_UNDEF:
+      return "GLP_UNDEF (solution is undefined)";
+  }
+  return "unknown solution status";
+}
+
+// The status of glp_simplex's return code, or, for 0, of the basic solution.
+// kInfeasibleOrUnbounded marks an answer that a rerun may make conclusive.
+Outcome SimplexOutcome(int code, glp_prob* lp) {
+  switch (code) {
+    case 0:
+      break;
+    case GLP_EITLIM:
+      return Warning(LpStatus::kIterationLimit,
+                     "glp_simplex: GLP_EITLIM (iteration limit exceeded)");
+    case GLP_ETMLIM:
+      return Warning(LpStatus::kTimeLimit,
+                     "glp_simplex: GLP_ETMLIM (time limit exceeded)");
+    // With the presolver on, these two come back as return codes and the
+    // solution status is left undefined.
+    case GLP_ENOPFS:
+      return Ok(LpStatus::kInfeasible,
+                "glp_simplex: GLP_ENOPFS (the presolver found no primal "
+                "feasible solution)");
+    case GLP_ENODFS:
+      return Ok(LpStatus::kInfeasibleOrUnbounded,
+                "glp_simplex: GLP_ENODFS (the presolver found no dual feasible "
+                "solution)");
+    case GLP_EBADB:
+      return Error("glp_simplex: GLP_EBADB (initial basis is invalid)");
+    case GLP_ESING:
+      return Error("glp_simplex: GLP_ESING (basis matrix is singular)");
+    case GLP_ECOND:
+      return Error("glp_simplex: GLP_ECOND (basis matrix is ill-conditioned)");
+    case GLP_EBOUND:
+      return Error("glp_simplex: GLP_EBOUND (incorrect bounds)");
+    case GLP_EFAIL:
+      return Error("glp_simplex: GLP_EFAIL (solver failure)");
+    default:
+      return Error(StrFormat("glp_simplex: unexpected return code %d", code));
+  }
+  const int status = glp_get_status(lp);
+  const std::string message =
+      std::string("glp_simplex: ") + SolutionStatusName(status);
+  switch (status) {
+    case GLP_OPT:
+      return Ok(LpStatus::kOptimal, message);
+    case GLP_NOFEAS:
+      return Ok(LpStatus::kInfeasible, message);
+    case GLP_UNBND:
+      // An unbounded ray proves unboundedness only from a feasible point.
+      return glp_get_prim_stat(lp) == GLP_FEAS
+                 ? Ok(LpStatus::kUnbounded, message)
+                 : Ok(LpStatus::kInfeasibleOrUnbounded, message);
+    case GLP_INFEAS:
+      // The dual simplex stops here when it proves the dual infeasible.
+      if (glp_get_dual_stat(lp) == GLP_NOFEAS) {
+        return Ok(LpStatus::kInfeasibleOrUnbounded,
+                  message + ", no dual feasible solution");
+      }
+      return Error(message);
+    default:
+      return Error(message);
+  }
+}
+
+Outcome RunSimplex(glp_prob* lp, const LpOptions& options, const Budget& budget,
+                   int method, bool presolve) {
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
+  parm.meth = method;
+  parm.tol_bnd = options.primal_feasibility_tolerance;
+  parm.tol_dj = options.dual_feasibility_tolerance;
+  parm.it_lim = budget.RemainingIterations(lp);
+  parm.tm_lim = budget.RemainingMilliseconds();
+  parm.presolve = presolve ? GLP_ON : GLP_OFF;
+  if (!presolve) {
+    // Without the presolver glp_simplex starts from the stored basis; a rerun
+    // starts from the standard one (all rows basic), which is always valid,
+    // rather than from whatever the first run left.
+    glp_std_basis(lp);
+  }
+  return SimplexOutcome(glp_simplex(lp, &parm), lp);
+}
+
+Outcome RunInterior(glp_prob* lp, const LpOptions& options) {
+  glp_iptcp parm;
+  glp_init_iptcp(&parm);
+  parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
+  switch (const int code = glp_interior(lp, &parm)) {
+    case 0:
+      break;
+    case GLP_EFAIL:
+      return Error(
+          "glp_interior: GLP_EFAIL (the problem has no rows or "
+          "columns)");
+    case GLP_ENOFEAS:
+      return Ok(LpStatus::kInfeasibleOrUnbounded,
+                "glp_interior: GLP_ENOFEAS (no primal or dual feasible "
+                "solution)");
+    case GLP_ENOCVG:
+      return Error(
+          "glp_interior: GLP_ENOCVG (very slow convergence or "
+          "divergence)");
+    case GLP_EITLIM:
+      return Warning(LpStatus::kIterationLimit,
+                     "glp_interior: GLP_EITLIM (its own iteration limit "
+                     "exceeded)");
+    case GLP_EINSTAB:
+      return Error(
+          "glp_interior: GLP_EINSTAB (numerical instability on "
+          "solving the Newtonian system)");
+    default:
+      return Error(StrFormat("glp_interior: unexpected return code %d", code));
+  }
+  const int status = glp_ipt_status(lp);
+  const std::string message =
+      std::string("glp_interior: ") + SolutionStatusName(status);
+  switch (status) {
+    case GLP_OPT:
+      return Ok(LpStatus::kOptimal, message);
+    case GLP_NOFEAS:
+      return Ok(LpStatus::kInfeasibleOrUnbounded, message);
+    default:
+      return Error(message);
+  }
+}
+
+class GlpkSolver final : public LpSolver {
+ public:
+  std::string name() const override { return "glpk"; }
+
+  LpResult Solve(const LpProblem& problem,
+                 const LpOptions& options) const override {
+    const Stopwatch stopwatch;
+    ValidateLpInput(problem, options);
+    LpResult result;
+    const auto finish = [&result, &stopwatch](Outcome outcome) {
+      result.status = outcome.status;
+      result.call_status = outcome.call_status;
+      result.message = std::move(outcome.message);
+      result.seconds = stopwatch.Seconds();
+      return std::move(result);
+    };
+    const bool barrier = options.method == LpMethod::kBarrier;
+    if (barrier && (!std::isinf(options.time_limit_seconds) ||
+                    options.iteration_limit != INT_MAX)) {
+      return finish(Error(
+          "glp_interior supports neither a time limit nor an iteration limit"));
+    }
+
+    const TerminalOutput terminal(options.verbose);
+    const GlpProb lp = Load(problem);
+    const Budget budget(options, stopwatch);
+    const int method =
+        options.method == LpMethod::kPrimalSimplex ? GLP_PRIMAL : GLP_DUALP;
+    Outcome outcome = barrier
+                          ? RunInterior(lp.get(), options)
+                          : RunSimplex(lp.get(), options, budget, method, true);
+    const bool interior_optimum =
+        barrier && outcome.status == LpStatus::kOptimal;
+    if (barrier ? !interior_optimum
+                : outcome.status == LpStatus::kInfeasibleOrUnbounded) {
+      Outcome settled =
+          RunSimplex(lp.get(), options, budget, GLP_PRIMAL, false);
+      settled.message = outcome.message + "; then " + settled.message;
+      outcome = std::move(settled);
+    }
+
+    result.iterations = interior_optimum ? -1 : glp_get_it_cnt(lp.get());
+    if (outcome.status == LpStatus::kOptimal) {
+      const int m = problem.num_rows();
+      const int n = problem.num_cols();
+      result.primal.resize(n);
+      result.reduced_costs.resize(n);
+      result.dual.resize(m);
+      if (interior_optimum) {
+        result.objective = glp_ipt_obj_val(lp.get());
+        for (int j = 0; j < n; ++j) {
+          result.primal[j] = glp_ipt_col_prim(lp.get(), j + 1);
+          result.reduced_costs[j] = glp_ipt_col_dual(lp.get(), j + 1);
+        }
+        for (int i = 0; i < m; ++i) {
+          result.dual[i] = glp_ipt_row_dual(lp.get(), i + 1);
+        }
+      } else {
+        result.objective = glp_get_obj_val(lp.get());
+        for (int j = 0; j < n; ++j) {
+          result.primal[j] = glp_get_col_prim(lp.get(), j + 1);
+          result.reduced_costs[j] = glp_get_col_dual(lp.get(), j + 1);
+        }
+        for (int i = 0; i < m; ++i) {
+          result.dual[i] = glp_get_row_dual(lp.get(), i + 1);
+        }
+      }
+    }
+    return finish(std::move(outcome));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<LpSolver> NewGlpkSolver() {
+  return std::make_unique<GlpkSolver>();
+}
+
+}  // namespace bellman

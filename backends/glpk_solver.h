@@ -1,0 +1,36 @@
+#ifndef BELLMAN_BACKENDS_GLPK_SOLVER_H_
+#define BELLMAN_BACKENDS_GLPK_SOLVER_H_
+
+#include <memory>
+
+#include "backends/lp_solver.h"
+
+namespace bellman {
+
+// The GLPK backend ("glpk"), defined only when the library is built with GLPK
+// (BELLMAN_HAVE_GLPK, CMake option BELLMAN_WITH_GLPK); code that does not care
+// which backend it gets should use CreateLpSolver("glpk") instead.
+//
+// Methods: kAutomatic and kDualSimplex run glp_simplex's dual simplex
+// (GLP_DUALP, which falls back to the primal simplex where the dual fails),
+// kPrimalSimplex its primal simplex, all after GLPK's LP presolver. When the
+// answer is not conclusive (the presolver only says that no dual feasible
+// solution exists; the dual simplex stops on dual infeasibility), the primal
+// simplex is rerun without the presolver to tell infeasible from unbounded,
+// within what is left of the limits.
+//
+// kBarrier runs glp_interior, which takes no tolerances, no iteration limit and
+// no time limit: with kBarrier, a finite time limit or an iteration limit is
+// reported as kError rather than ignored. When glp_interior does not find an
+// optimum (it cannot tell infeasible from unbounded, and fails outright on some
+// infeasible problems), the primal simplex settles the status. Iterations of
+// glp_interior are not counted (iterations is -1 for a barrier optimum).
+//
+// GLPK writes to the terminal through a per-environment switch; Solve turns it
+// off unless verbose and restores it afterwards. Not safe to call from several
+// threads.
+std::unique_ptr<LpSolver> NewGlpkSolver();
+
+}  // namespace bellman
+
+#endif  // BELLMAN_BACKENDS_GLPK_SOLVER_H_

@@ -1,0 +1,23 @@
+#ifndef BELLMAN_BACKENDS_LP_REGISTRY_H_
+#define BELLMAN_BACKENDS_LP_REGISTRY_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backends/lp_solver.h"
+
+namespace bellman {
+
+// The names of the LP backends compiled into this build, in a fixed order:
+// "glpk" first, then "clp". Empty when the library was built with neither.
+std::vector<std::string> AvailableLpBackends();
+
+// A new solver for the backend called name. Throws InvalidInput for a name that
+// is unknown or not compiled in, listing the available ones:
+//   unknown LP backend 'foo'; available: glpk, clp
+std::unique_ptr<LpSolver> CreateLpSolver(const std::string& name);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_BACKENDS_LP_REGISTRY_H_

@@ -1,0 +1,100 @@
+#include "backends/lp_solver.h"
+
+#include <utility>
+
+#include "mdp/error.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+
+const char* LpMethodName(LpMethod method) {
+  switch (method) {
+    case LpMethod::kAutomatic:
+      return "automatic";
+    case LpMethod::kPrimalSimplex:
+      return "primal_simplex";
+    case LpMethod::kDualSimplex:
+      return "dual_simplex";
+    case LpMethod::kBarrier:
+      return "barrier";
+  }
+  return "unknown";
+}
+
+const char* LpStatusName(LpStatus status) {
+  switch (status) {
+    case LpStatus::kNotSolved:
+      return "not_solved";
+    case LpStatus::kOptimal:
+      return "optimal";
+    case LpStatus::kInfeasible:
+      return "infeasible";
+    case LpStatus::kUnbounded:
+      return "unbounded";
+    case LpStatus::kInfeasibleOrUnbounded:
+      return "infeasible_or_unbounded";
+    case LpStatus::kIterationLimit:
+      return "iteration_limit";
+    case LpStatus::kTimeLimit:
+      return "time_limit";
+    case LpStatus::kError:
+      return "error";
+  }
+  return "unknown";
+}
+
+const char* LpCallStatusName(LpCallStatus status) {
+  switch (status) {
+    case LpCallStatus::kOk:
+      return "ok";
+    case LpCallStatus::kWarning:
+      return "warning";
+    case LpCallStatus::kError:
+      return "error";
+  }
+  return "unknown";
+}
+
+bool LpOptions::IsValid(std::string* error) const {
+  const auto fail = [error](std::string message) {
+    if (error != nullptr) *error = std::move(message);
+    return false;
+  };
+  // Written so that NaN fails every comparison and is rejected.
+  if (!(primal_feasibility_tolerance > 0 && primal_feasibility_tolerance < 1)) {
+    return fail(
+        "LpOptions.primal_feasibility_tolerance must be in (0, 1), is " +
+        FormatNumber(primal_feasibility_tolerance));
+  }
+  if (!(dual_feasibility_tolerance > 0 && dual_feasibility_tolerance < 1)) {
+    return fail("LpOptions.dual_feasibility_tolerance must be in (0, 1), is " +
+                FormatNumber(dual_feasibility_tolerance));
+  }
+  if (!(time_limit_seconds >= 0)) {
+    return fail("LpOptions.time_limit_seconds must be >= 0, is " +
+                FormatNumber(time_limit_seconds));
+  }
+  if (iteration_limit < 0) {
+    return fail(StrFormat("LpOptions.iteration_limit must be >= 0, is %d",
+                          iteration_limit));
+  }
+  return true;
+}
+
+std::string LpResult::BriefReport() const {
+  std::string report = LpStatusName(status);
+  if (status == LpStatus::kOptimal) {
+    report += ", objective " + FormatNumber(objective);
+  }
+  report += StrFormat(", %d iterations, %.3g s", iterations, seconds);
+  if (call_status != LpCallStatus::kOk) report += ": " + message;
+  return report;
+}
+
+void ValidateLpInput(const LpProblem& problem, const LpOptions& options) {
+  problem.Validate();
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+}
+
+}  // namespace bellman

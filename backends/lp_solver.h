@@ -1,0 +1,142 @@
+#ifndef BELLMAN_BACKENDS_LP_SOLVER_H_
+#define BELLMAN_BACKENDS_LP_SOLVER_H_
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "backends/lp_problem.h"
+
+namespace bellman {
+
+// The algorithm a backend runs. kAutomatic lets the backend choose: GLPK runs
+// its dual simplex, CLP picks one from the problem's shape. Each backend's
+// header says what it does for each method.
+enum class LpMethod { kAutomatic, kPrimalSimplex, kDualSimplex, kBarrier };
+
+// "automatic", "primal_simplex", "dual_simplex", "barrier".
+const char* LpMethodName(LpMethod method);
+
+struct LpOptions {
+  // Largest violation of a bound that still counts as feasible, and largest
+  // reduced cost of the wrong sign that still counts as optimal. Backends apply
+  // them as they do internally (GLPK relative to the bound's magnitude, CLP to
+  // the scaled problem), so a returned solution may exceed them slightly in
+  // absolute terms.
+  double primal_feasibility_tolerance = 1e-7;
+  double dual_feasibility_tolerance = 1e-7;
+  // Wall-clock seconds for the whole Solve, >= 0; 0 stops at the first check.
+  double time_limit_seconds = std::numeric_limits<double>::infinity();
+  // Simplex (or barrier) iterations, >= 0.
+  int iteration_limit = std::numeric_limits<int>::max();
+  LpMethod method = LpMethod::kAutomatic;
+  // Let the backend print its log to stdout.
+  bool verbose = false;
+
+  // False, with the violated constraint in *error (when error is not null), if
+  // a tolerance is not in (0, 1), the time limit is negative or NaN, or the
+  // iteration limit is negative.
+  bool IsValid(std::string* error) const;
+};
+
+// What the answer is. Only kOptimal comes with a solution.
+enum class LpStatus {
+  // Solve has not run (the initial value of LpResult::status).
+  kNotSolved,
+  // A solution feasible and optimal within the tolerances was found.
+  kOptimal,
+  // The backend proved that no x satisfies the bounds and rows.
+  kInfeasible,
+  // The backend found a feasible x and a direction along which the objective
+  // improves without limit.
+  kUnbounded,
+  // The backend proved that the dual has no feasible solution, so the problem
+  // is infeasible or unbounded, but could not tell which. Both backends rerun
+  // the primal simplex before settling for this answer, so it is rare.
+  kInfeasibleOrUnbounded,
+  // Stopped by LpOptions::iteration_limit (or the backend's own limit).
+  kIterationLimit,
+  // Stopped by LpOptions::time_limit_seconds.
+  kTimeLimit,
+  // The backend failed (numerical trouble, an unsupported request); message
+  // says why.
+  kError,
+};
+
+// "not_solved", "optimal", "infeasible", "unbounded",
+// "infeasible_or_unbounded", "iteration_limit", "time_limit", "error".
+const char* LpStatusName(LpStatus status);
+
+// Whether the call worked, kept apart from what the answer is (as HiGHS does).
+enum class LpCallStatus {
+  // The backend ran to a conclusion: status is kOptimal, kInfeasible,
+  // kUnbounded or kInfeasibleOrUnbounded.
+  kOk,
+  // The backend returned, but stopped at a limit or flagged its answer (CLP's
+  // "optimal for the scaled problem, infeasible unscaled": status kOptimal, the
+  // solution may violate the tolerances slightly); message says what.
+  kWarning,
+  // The backend failed; status is kError (or kNotSolved before Solve).
+  kError,
+};
+
+// "ok", "warning", "error".
+const char* LpCallStatusName(LpCallStatus status);
+
+// The outcome of LpSolver::Solve. Fields start as sentinels, so an unsolved
+// result cannot be mistaken for a solution.
+//
+// Sign convention of the duals, the same for both senses: the row duals y and
+// the reduced costs d satisfy c = A'y + d at the solution, so dual[i] is the
+// rate of change of the optimal objective per unit increase of row i's active
+// bound and reduced_costs[j] that per unit increase of column j's active bound.
+// When minimising, y_i >= 0 at an active lower bound and y_i <= 0 at an active
+// upper bound (the other way round when maximising), and y_i = 0 for a row that
+// is not active; equality rows may have either sign.
+struct LpResult {
+  LpCallStatus call_status = LpCallStatus::kError;
+  LpStatus status = LpStatus::kNotSolved;
+  // The backend's own words: its return code and status, and any warning.
+  std::string message = "not solved yet";
+  // c'x + objective_offset; NaN unless status is kOptimal.
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  // Sized num_cols, num_rows and num_cols when status is kOptimal, else empty.
+  std::vector<double> primal;
+  std::vector<double> dual;
+  std::vector<double> reduced_costs;
+  // Simplex or barrier iterations as the backend counts them; -1 if unknown.
+  int iterations = -1;
+  // Wall-clock seconds spent in Solve, loading the problem included.
+  double seconds = 0.0;
+
+  bool optimal() const { return status == LpStatus::kOptimal; }
+
+  // One line: "optimal, objective 36, 2 iterations, 0.0001 s".
+  std::string BriefReport() const;
+};
+
+// A linear-programming backend. Implementations are stateless: Solve may be
+// called any number of times, on any problems. Whether two calls may run at
+// once on different threads depends on the backend; assume not.
+class LpSolver {
+ public:
+  virtual ~LpSolver() = default;
+
+  // The registry name: "glpk", "clp".
+  virtual std::string name() const = 0;
+
+  // Solves problem with options. Throws InvalidInput if problem.Validate()
+  // throws or options.IsValid() fails; every other outcome, failures of the
+  // backend included, is reported in the result.
+  virtual LpResult Solve(const LpProblem& problem,
+                         const LpOptions& options) const = 0;
+};
+
+// Throws InvalidInput unless problem and options are valid. Every backend
+// starts with it, so that no malformed input reaches a solver library (GLPK
+// aborts the process on some).
+void ValidateLpInput(const LpProblem& problem, const LpOptions& options);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_BACKENDS_LP_SOLVER_H_
