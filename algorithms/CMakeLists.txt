@@ -1,2 +1,2 @@
-bellman_module(algorithms DEPS bellman::mdp PRIVATE_DEPS Eigen3::Eigen
-               TEST_DEPS bellman::testing bellman::worlds)
+bellman_module(algorithms DEPS bellman::mdp bellman::backends PRIVATE_DEPS Eigen3::Eigen
+               TEST_DEPS bellman::testing bellman::worlds Eigen3::Eigen)
