@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "algorithms/backup.h"
+#include "algorithms/iteration_settings.h"
 #include "algorithms/policy_evaluation.h"
 #include "mdp/analysis.h"
 #include "mdp/error.h"
@@ -228,27 +229,12 @@ PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name) {
   for (PlanningAlgorithm algorithm : kAllAlgorithms) {
     if (name == PlanningAlgorithmName(algorithm)) return algorithm;
   }
-  std::string names;
-  for (const std::string& valid : PlanningAlgorithmNames()) {
-    names += (names.empty() ? "" : ", ") + valid;
-  }
   throw InvalidInput("unknown algorithm '" + std::string(name) +
-                     "'; available: " + names);
+                     "'; available: " + JoinNames(PlanningAlgorithmNames()));
 }
 
 bool PlanningOptions::IsValid(std::string* error) const {
-  if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    *error = "gamma must be in [0, 1), got " + FormatNumber(gamma);
-    return false;
-  }
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    *error =
-        "tolerance must be a positive number, got " + FormatNumber(tolerance);
-    return false;
-  }
-  if (max_iterations < 1) {
-    *error =
-        StrFormat("max iterations must be at least 1, got %d", max_iterations);
+  if (!IterationSettingsAreValid(gamma, tolerance, max_iterations, error)) {
     return false;
   }
   if (evaluation_sweeps < 1) {

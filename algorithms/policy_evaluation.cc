@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "algorithms/backup.h"
+#include "algorithms/iteration_settings.h"
 #include "mdp/analysis.h"
 #include "mdp/error.h"
 #include "mdp/stopwatch.h"
@@ -122,7 +123,14 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
   solver.setMaxIterations(kKrylovMaxIterations);
   solver.compute(system.matrix);
   Eigen::VectorXd v;
-  if (static_cast<int>(initial_guess.size()) == mdp.num_states()) {
+  if (!initial_guess.empty() &&
+      static_cast<int>(initial_guess.size()) != mdp.num_states()) {
+    throw InvalidInput(
+        StrFormat("policy evaluation: initial guess has %zu values for "
+                  "%d states",
+                  initial_guess.size(), mdp.num_states()));
+  }
+  if (!initial_guess.empty()) {
     v = solver.solveWithGuess(system.rewards,
                               Eigen::Map<const Eigen::VectorXd>(
                                   initial_guess.data(), initial_guess.size()));
@@ -140,21 +148,7 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
 }
 
 bool IterativeEvaluationOptions::IsValid(std::string* error) const {
-  if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    *error = "gamma must be in [0, 1), got " + FormatNumber(gamma);
-    return false;
-  }
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    *error =
-        "tolerance must be a positive number, got " + FormatNumber(tolerance);
-    return false;
-  }
-  if (max_iterations < 1) {
-    *error =
-        StrFormat("max iterations must be at least 1, got %d", max_iterations);
-    return false;
-  }
-  return true;
+  return IterationSettingsAreValid(gamma, tolerance, max_iterations, error);
 }
 
 EvaluationResult EvaluatePolicyIterative(

@@ -9,30 +9,49 @@
 namespace bellman {
 namespace {
 
-// The set X of EveryPolicyTerminates, as flags.
+// The set X of EveryPolicyTerminates, as flags, in O(entries): a state leaves X once
+// every one of its actions has an outcome outside X, and a state's leaving can only
+// spoil the actions that lead to it, found through the transposed transitions.
 std::vector<uint8_t> StatesThatCanAvoidTermination(const Mdp& mdp) {
   const int S = mdp.num_states();
+  const int A = mdp.num_actions();
   const auto offsets = mdp.row_offsets();
   const auto next = mdp.next_states();
-  std::vector<uint8_t> inside(S);
-  for (int s = 0; s < S; ++s) inside[s] = !mdp.is_terminal(s);
-  bool changed = true;
-  while (changed) {
-    changed = false;
-    for (int s = 0; s < S; ++s) {
-      if (!inside[s]) continue;
-      bool some_action_stays = false;
-      for (int a = 0; a < mdp.num_actions() && !some_action_stays; ++a) {
-        const int64_t row = mdp.row(s, a);
-        bool stays = true;
-        for (int32_t k = offsets[row]; k < offsets[row + 1] && stays; ++k) {
-          stays = inside[next[k]] != 0;
-        }
-        some_action_stays = stays;
+  const int64_t num_rows = static_cast<int64_t>(S) * A;
+
+  // Predecessor rows of each state: CSR of the transpose, by next state.
+  std::vector<int32_t> incoming_offsets(S + 1, 0);
+  for (int32_t target : next) ++incoming_offsets[target + 1];
+  for (int s = 0; s < S; ++s) incoming_offsets[s + 1] += incoming_offsets[s];
+  std::vector<int32_t> incoming_rows(next.size());
+  {
+    std::vector<int32_t> fill(incoming_offsets.begin(), incoming_offsets.end() - 1);
+    for (int64_t row = 0; row < num_rows; ++row) {
+      for (int32_t k = offsets[row]; k < offsets[row + 1]; ++k) {
+        incoming_rows[fill[next[k]]++] = static_cast<int32_t>(row);
       }
-      if (!some_action_stays) {
+    }
+  }
+
+  std::vector<uint8_t> inside(S);
+  std::vector<uint8_t> row_leaves(num_rows, 0);
+  std::vector<int> actions_that_stay(S, A);
+  std::vector<int> left;  // states that have left X, not yet propagated
+  for (int s = 0; s < S; ++s) {
+    inside[s] = !mdp.is_terminal(s);
+    if (!inside[s]) left.push_back(s);
+  }
+  while (!left.empty()) {
+    const int target = left.back();
+    left.pop_back();
+    for (int32_t k = incoming_offsets[target]; k < incoming_offsets[target + 1]; ++k) {
+      const int32_t row = incoming_rows[k];
+      if (row_leaves[row]) continue;
+      row_leaves[row] = 1;
+      const int s = static_cast<int>(row % S);
+      if (inside[s] && --actions_that_stay[s] == 0) {
         inside[s] = 0;
-        changed = true;
+        left.push_back(s);
       }
     }
   }
@@ -62,11 +81,10 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
     ++count;
   }
   if (count > 0) {
-    throw InvalidInput(
-        StrFormat("gamma = 1 needs every policy to reach a terminal state, but "
-                  "from %d states "
-                  "(first: %s) some policy never does; use gamma < 1",
-                  count, mdp.state_name(first).c_str()));
+    throw InvalidInput(StrFormat(
+        "gamma = 1 needs every policy to reach a terminal state, but from %d states "
+        "(first: %s) some policy never does; use gamma < 1",
+        count, mdp.state_name(first).c_str()));
   }
 }
 

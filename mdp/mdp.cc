@@ -41,16 +41,7 @@ Outcome Mdp::Step(int s, int a, Rng& rng) const {
 }
 
 int Mdp::SampleStartState(Rng& rng) const {
-  const double u = UniformDouble(rng);
-  double cumulative = 0.0;
-  int last_possible = 0;
-  for (int s = 0; s < num_states_; ++s) {
-    if (start_[s] == 0.0) continue;
-    last_possible = s;
-    cumulative += start_[s];
-    if (u < cumulative) return s;
-  }
-  return last_possible;
+  return SampleIndex(start_.data(), num_states_, rng);
 }
 
 DenseTransitions Mdp::ToDense() const {

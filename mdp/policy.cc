@@ -7,19 +7,26 @@
 
 namespace bellman {
 
+namespace {
+
+void CheckActionsInRange(const DeterministicPolicy& policy, int num_actions) {
+  for (size_t s = 0; s < policy.size(); ++s) {
+    if (policy[s] < 0 || policy[s] >= num_actions) {
+      throw InvalidInput(
+          StrFormat("policy: state %zu has action %d, out of range [0, %d)", s,
+                    policy[s], num_actions));
+    }
+  }
+}
+
+}  // namespace
+
 void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy) {
   if (static_cast<int>(policy.size()) != mdp.num_states()) {
     throw InvalidInput(StrFormat("policy has %zu actions for %d states",
                                  policy.size(), mdp.num_states()));
   }
-  for (int s = 0; s < mdp.num_states(); ++s) {
-    if (policy[s] < 0 || policy[s] >= mdp.num_actions()) {
-      throw InvalidInput(
-          StrFormat("policy: state %d has action %d, out of range "
-                    "[0, %d)",
-                    s, policy[s], mdp.num_actions()));
-    }
-  }
+  CheckActionsInRange(policy, mdp.num_actions());
 }
 
 StochasticPolicy::StochasticPolicy(int num_states, int num_actions)
@@ -30,6 +37,7 @@ StochasticPolicy::StochasticPolicy(int num_states, int num_actions)
 
 StochasticPolicy StochasticPolicy::FromDeterministic(
     const DeterministicPolicy& policy, int num_actions) {
+  CheckActionsInRange(policy, num_actions);
   StochasticPolicy result(static_cast<int>(policy.size()), num_actions);
   for (int s = 0; s < result.num_states(); ++s) {
     std::span<double> row = result.mutable_row(s);
@@ -40,17 +48,7 @@ StochasticPolicy StochasticPolicy::FromDeterministic(
 }
 
 int StochasticPolicy::Sample(int s, Rng& rng) const {
-  const double u = UniformDouble(rng);
-  std::span<const double> p = row(s);
-  double cumulative = 0.0;
-  int last_possible = 0;
-  for (int a = 0; a < num_actions_; ++a) {
-    if (p[a] == 0.0) continue;
-    last_possible = a;
-    cumulative += p[a];
-    if (u < cumulative) return a;
-  }
-  return last_possible;
+  return SampleIndex(row(s).data(), num_actions_, rng);
 }
 
 void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {

@@ -22,7 +22,7 @@ class StochasticPolicy {
  public:
   // The uniform policy.
   StochasticPolicy(int num_states, int num_actions);
-  // All mass on policy[s].
+  // All mass on policy[s]; throws InvalidInput for an action out of range.
   static StochasticPolicy FromDeterministic(const DeterministicPolicy& policy,
                                             int num_actions);
 

@@ -33,6 +33,22 @@ inline uint64_t UniformIndex(Rng& rng, uint64_t n) {
   return static_cast<uint64_t>(m >> 64);
 }
 
+// Draws index i with probability weights[i]; the weights sum to 1 up to
+// rounding, and the last index with a positive weight takes whatever rounding
+// leaves.
+inline int SampleIndex(const double* weights, int n, Rng& rng) {
+  const double u = UniformDouble(rng);
+  double cumulative = 0.0;
+  int last_possible = 0;
+  for (int i = 0; i < n; ++i) {
+    if (weights[i] == 0.0) continue;
+    last_possible = i;
+    cumulative += weights[i];
+    if (u < cumulative) return i;
+  }
+  return last_possible;
+}
+
 }  // namespace bellman
 
 #endif  // BELLMAN_MDP_RANDOM_H_

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace bellman {
 
@@ -19,6 +20,16 @@ std::string StrFormat(const char* format, Args... args) {
 // digits.
 inline std::string FormatNumber(double value) {
   return StrFormat("%.12g", value);
+}
+
+// "a, b, c": for messages that list the valid choices.
+inline std::string JoinNames(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const std::string& name : names) {
+    if (!joined.empty()) joined += ", ";
+    joined += name;
+  }
+  return joined;
 }
 
 }  // namespace bellman

@@ -213,16 +213,16 @@ TEST_F(CliTest, BadMapFiles) {
   ExpectFailure("solve --map " + (dir_ / "missing.txt").string(), 1,
                 "missing.txt: cannot open map file: No such file or directory");
   ExpectFailure("solve --map " + Write("two.txt", "SF\nSG\n").string(), 1,
-                "exactly one start cell 'S', found 2");
+                "two.txt:2:1: a second start cell 'S' (the first is at 1:1)");
   ExpectFailure("solve --map " + Write("none.txt", "FF\nFG\n").string(), 1,
-                "exactly one start cell 'S', found 0");
+                "exactly one start cell 'S', found none");
   ExpectFailure("solve --map " + Write("nogoal.txt", "SF\nFF\n").string(), 1,
                 "at least one goal cell 'G'");
   ExpectFailure("solve --map " + Write("bad.txt", "SFF\nFXG\n").string(), 1,
                 "bad.txt:2:2: unknown cell 'X'");
   ExpectFailure(
       "solve --map " + Write("ragged.txt", "SFF\nFG\n").string(), 1,
-      "ragged.txt:2: row has 2 cells but the first row (line 1) has 3");
+      "ragged.txt:2:3: row ends after 2 cells but the first row (line 1) has 3");
   ExpectFailure("solve --map " + Write("empty.txt", "").string(), 1,
                 "empty.txt: the map has no rows");
   ExpectFailure(

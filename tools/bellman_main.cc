@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mdp/error.h"
+#include "mdp/strings.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
 
@@ -72,11 +73,9 @@ int main(int argc, char** argv) {
       return bellman::kExitError;
     }
   }
-  std::string names;
-  for (const Subcommand& command : kSubcommands) {
-    names += (names.empty() ? "" : ", ") + std::string(command.name);
-  }
+  std::vector<std::string> names;
+  for (const Subcommand& command : kSubcommands) names.push_back(command.name);
   std::cerr << "bellman: error: unknown command '" << name
-            << "'; available: " << names << "\n";
+            << "'; available: " << bellman::JoinNames(names) << "\n";
   return bellman::kExitUsage;
 }

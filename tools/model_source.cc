@@ -25,21 +25,14 @@ bool Given(const po::variables_map& variables, const char* name) {
   return variables.count(name) > 0 && !variables[name].defaulted();
 }
 
-std::string WorldNames() {
-  std::string names;
-  for (const World& world : BuiltinWorlds()) {
-    names += (names.empty() ? "" : ", ") + world.name;
-  }
-  return names;
-}
-
 }  // namespace
 
 po::options_description ModelSourceDescription(ModelSourceOptions& options) {
   po::options_description model = OptionGroup("Model (choose one source)");
   model.add_options()(
       "world", po::value(&options.world)->default_value(options.world),
-      ("a built-in world: " + WorldNames() + " (see `bellman worlds`)")
+      ("a built-in world: " + JoinNames(BuiltinWorldNames()) +
+       " (see `bellman worlds`)")
           .c_str())("map", po::value(&options.map_file)->value_name("FILE"),
                     "a lake map file: rows of S F H G, '#' starts a comment")(
       "mdp", po::value(&options.mdp_file)->value_name("FILE.json"),

@@ -109,10 +109,7 @@ int RunSolve(const std::vector<std::string>& args) {
   std::string algorithm = PlanningAlgorithmName(planning.algorithm);
   bool ascii = false;
 
-  std::string algorithm_names;
-  for (const std::string& name : PlanningAlgorithmNames()) {
-    algorithm_names += (algorithm_names.empty() ? "" : ", ") + name;
-  }
+  const std::string algorithm_names = JoinNames(PlanningAlgorithmNames());
   po::options_description solver = OptionGroup("Planning");
   solver.add_options()("algorithm",
                        po::value(&algorithm)->default_value(algorithm),

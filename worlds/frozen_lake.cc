@@ -1,14 +1,12 @@
 #include "worlds/frozen_lake.h"
 
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "mdp/error.h"
 #include "mdp/mdp_builder.h"
 #include "mdp/random.h"
+#include "mdp/read_file.h"
 #include "mdp/strings.h"
 
 namespace bellman {
@@ -23,24 +21,6 @@ constexpr int kColStep[kNumLakeActions] = {-1, 0, 1, 0};
 constexpr int64_t kMaxCells = int64_t{1} << 27;
 
 bool IsCell(char c) { return c == 'S' || c == 'F' || c == 'H' || c == 'G'; }
-
-void CheckStartAndGoal(const LakeMap& map, const std::string& source) {
-  int starts = 0;
-  int goals = 0;
-  for (char c : map.cells) {
-    starts += c == 'S';
-    goals += c == 'G';
-  }
-  if (starts != 1) {
-    throw InvalidInput(
-        StrFormat("%s: the map needs exactly one start cell 'S', found %d",
-                  source.c_str(), starts));
-  }
-  if (goals == 0) {
-    throw InvalidInput(
-        source + ": the map needs at least one goal cell 'G', found none");
-  }
-}
 
 }  // namespace
 
@@ -65,6 +45,8 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
   LakeMap map;
   int line_number = 0;
   int first_row_line = 0;
+  int start_line = 0;
+  size_t start_column = 0;
   size_t pos = 0;
   while (pos <= text.size()) {
     size_t end = text.find('\n', pos);
@@ -77,6 +59,7 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
     if (comment != std::string_view::npos) line = line.substr(0, comment);
 
     int row_cells = 0;
+    size_t last_column = 0;
     for (size_t column = 0; column < line.size(); ++column) {
       const char c = line[column];
       if (c == ' ' || c == '\t') continue;
@@ -89,18 +72,40 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
                       : StrFormat("byte 0x%02x", static_cast<unsigned char>(c))
                             .c_str()));
       }
+      if (c == 'S') {
+        if (start_line > 0) {
+          throw InvalidInput(
+              StrFormat("%s:%d:%zu: a second start cell 'S' (the first is at "
+                        "%d:%zu); the map "
+                        "needs exactly one",
+                        source.c_str(), line_number, column + 1, start_line,
+                        start_column));
+        }
+        start_line = line_number;
+        start_column = column + 1;
+      }
+      if (map.rows > 0 && row_cells == map.cols) {
+        throw InvalidInput(StrFormat(
+            "%s:%d:%zu: row is longer than the first row (line %d), which has "
+            "%d "
+            "cells; rows must all be the same length",
+            source.c_str(), line_number, column + 1, first_row_line, map.cols));
+      }
       map.cells.push_back(c);
       ++row_cells;
+      last_column = column + 1;
     }
     if (row_cells == 0) continue;
     if (map.rows == 0) {
       map.cols = row_cells;
       first_row_line = line_number;
     } else if (row_cells != map.cols) {
-      throw InvalidInput(StrFormat(
-          "%s:%d: row has %d cells but the first row (line %d) "
-          "has %d; rows must all be the same length",
-          source.c_str(), line_number, row_cells, first_row_line, map.cols));
+      throw InvalidInput(
+          StrFormat("%s:%d:%zu: row ends after %d cells but the first row "
+                    "(line %d) has %d; "
+                    "rows must all be the same length",
+                    source.c_str(), line_number, last_column + 1, row_cells,
+                    first_row_line, map.cols));
     }
     ++map.rows;
     if (static_cast<int64_t>(map.cells.size()) > kMaxCells) {
@@ -110,23 +115,19 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
     }
   }
   if (map.rows == 0) throw InvalidInput(source + ": the map has no rows");
-  CheckStartAndGoal(map, source);
+  if (start_line == 0) {
+    throw InvalidInput(
+        source + ": the map needs exactly one start cell 'S', found none");
+  }
+  if (std::find(map.cells.begin(), map.cells.end(), 'G') == map.cells.end()) {
+    throw InvalidInput(
+        source + ": the map needs at least one goal cell 'G', found none");
+  }
   return map;
 }
 
 LakeMap LakeMap::FromFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InvalidInput(StrFormat("%s: cannot open map file: %s", path.c_str(),
-                                 std::strerror(errno)));
-  }
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) {
-    throw InvalidInput(StrFormat("%s: cannot read map file: %s", path.c_str(),
-                                 std::strerror(errno)));
-  }
-  return Parse(contents.view(), path);
+  return Parse(ReadWholeFile(path, "map"), path);
 }
 
 LakeMap LakeMap::FromRows(const std::vector<std::string>& rows) {

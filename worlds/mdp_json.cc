@@ -1,19 +1,16 @@
 #include "worlds/mdp_json.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <limits>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
 
 #include "mdp/error.h"
 #include "mdp/mdp_builder.h"
+#include "mdp/read_file.h"
 #include "mdp/strings.h"
 
 namespace bellman {
@@ -22,27 +19,6 @@ namespace {
 using Json = nlohmann::json;
 
 constexpr int kMaxCount = std::numeric_limits<int32_t>::max();
-
-std::string ReadFile(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
-      std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (file == nullptr) {
-    throw InvalidInput(StrFormat("%s: cannot open MDP file: %s", path.c_str(),
-                                 std::strerror(errno)));
-  }
-  std::string text;
-  char buffer[1 << 16];
-  size_t read;
-  while ((read = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
-    text.append(buffer, read);
-  }
-  // A directory opens fine on Linux and fails only here, with EISDIR.
-  if (std::ferror(file.get())) {
-    throw InvalidInput(StrFormat("%s: cannot read MDP file: %s", path.c_str(),
-                                 std::strerror(errno)));
-  }
-  return text;
-}
 
 // A JSON value as a message quotes it, cut short when long.
 std::string Quote(const Json& value) {
@@ -453,7 +429,7 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
 }
 
 Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance) {
-  return ParseMdpJson(ReadFile(path), path, row_sum_tolerance);
+  return ParseMdpJson(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
 }
 
 Mdp ParseGymJson(std::string_view text, const std::string& source,
@@ -570,7 +546,7 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
 }
 
 Mdp ReadGymJson(const std::string& path, double row_sum_tolerance) {
-  return ParseGymJson(ReadFile(path), path, row_sum_tolerance);
+  return ParseGymJson(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
 }
 
 }  // namespace bellman

@@ -1,6 +1,7 @@
 #include "worlds/world_registry.h"
 
 #include "mdp/error.h"
+#include "mdp/strings.h"
 
 namespace bellman {
 
@@ -24,14 +25,18 @@ const std::vector<World>& BuiltinWorlds() {
   return worlds;
 }
 
+std::vector<std::string> BuiltinWorldNames() {
+  std::vector<std::string> names;
+  for (const World& world : BuiltinWorlds()) names.push_back(world.name);
+  return names;
+}
+
 const World& FindWorld(std::string_view name) {
-  std::string names;
   for (const World& world : BuiltinWorlds()) {
     if (world.name == name) return world;
-    names += (names.empty() ? "" : ", ") + world.name;
   }
   throw InvalidInput("unknown world '" + std::string(name) +
-                     "'; available: " + names);
+                     "'; available: " + JoinNames(BuiltinWorldNames()));
 }
 
 }  // namespace bellman

@@ -35,6 +35,9 @@ World LakeWorld(std::string name, std::string description, LakeMap (*map)());
 // a file with its builder and one line in world_registry.cc.
 const std::vector<World>& BuiltinWorlds();
 
+// The names of BuiltinWorlds(), in order.
+std::vector<std::string> BuiltinWorldNames();
+
 // Throws InvalidInput naming the valid worlds when `name` is not one of them.
 const World& FindWorld(std::string_view name);
 
