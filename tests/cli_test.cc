@@ -161,6 +161,68 @@ TEST_F(CliTest, MapFileIsSolved) {
   EXPECT_EQ(json["grid"]["cells"][0], "SFG");
 }
 
+std::string DataFile(const std::string& name) {
+  return std::string(std::getenv("BELLMAN_SOURCE_DIR")) + "/tests/data/json/" +
+         name;
+}
+
+// chain2.json: "go" reaches the terminal state with 0.9 (paying 1) and stays
+// with 0.1, so V(start) = 0.9 + 0.1 gamma V(start) = 0.9 / (1 - 0.1 gamma).
+TEST_F(CliTest, MdpFileIsSolvedExactly) {
+  const CommandResult result =
+      Run("solve --algorithm policy-iteration --format json --mdp " +
+          DataFile("chain2.json"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_NEAR(json["values"][0].get<double>(), 0.9 / (1.0 - 0.1 * 0.9), 1e-12);
+  EXPECT_EQ(json["policy"][0], 1);
+  EXPECT_EQ(json["action_names"][1], "go");
+  EXPECT_FALSE(json.contains("grid"));
+  const CommandResult text = Run("solve --mdp " + DataFile("chain2.json"));
+  EXPECT_THAT(text.out, HasSubstr("start"));
+  EXPECT_THAT(text.out, HasSubstr("(terminal)"));
+}
+
+// The Gymnasium table of the 4x4 lake under the course's rules is the built-in
+// world.
+TEST_F(CliTest, GymTableSolvesLikeTheBuiltInLake) {
+  const nlohmann::json gym = nlohmann::json::parse(
+      Run("solve --format json --gym " + DataFile("frozenlake4x4_gym.json"))
+          .out);
+  const nlohmann::json world = nlohmann::json::parse(
+      Run("solve --format json --world frozenlake4x4").out);
+  EXPECT_EQ(gym["policy"], world["policy"]);
+  EXPECT_EQ(gym["iterations"], world["iterations"]);
+  const auto gym_values = gym["values"].get<std::vector<double>>();
+  const auto world_values = world["values"].get<std::vector<double>>();
+  ASSERT_EQ(gym_values.size(), world_values.size());
+  // The same sums in the same order up to merged duplicates: a few ulps at
+  // most.
+  for (size_t s = 0; s < gym_values.size(); ++s) {
+    EXPECT_NEAR(gym_values[s], world_values[s], 1e-14);
+  }
+}
+
+TEST_F(CliTest, BadMdpFiles) {
+  ExpectFailure("solve --mdp " + DataFile("typo_termnal.json"), 1, "termnal");
+  ExpectFailure(
+      "solve --mdp " + Write("broken.json", "{\"states\": 2,").string(), 1,
+      "broken.json:1:");
+  ExpectFailure(
+      "solve --mdp " +
+          Write(
+              "sum.json",
+              R"({"states": 2, "actions": 1, "transitions": [[0, 0, 1, 0.5, 0]],)"
+              R"( "terminal": [1]})")
+              .string(),
+      1, "state 0, action 0: probabilities sum to 0.5, not 1");
+  ExpectFailure("solve --mdp " + (dir_ / "absent.json").string(), 1,
+                "absent.json: cannot open MDP file: No such file or directory");
+  ExpectFailure(
+      "solve --mdp " + DataFile("chain2.json") + " --holes-terminal", 1,
+      "--holes-terminal applies to lakes, not to --mdp or --gym files");
+}
+
 TEST_F(CliTest, MapCommandWritesWhatMapReads) {
   const fs::path map = dir_ / "random.txt";
   ASSERT_EQ(
@@ -220,9 +282,9 @@ TEST_F(CliTest, BadMapFiles) {
                 "at least one goal cell 'G'");
   ExpectFailure("solve --map " + Write("bad.txt", "SFF\nFXG\n").string(), 1,
                 "bad.txt:2:2: unknown cell 'X'");
-  ExpectFailure(
-      "solve --map " + Write("ragged.txt", "SFF\nFG\n").string(), 1,
-      "ragged.txt:2:3: row ends after 2 cells but the first row (line 1) has 3");
+  ExpectFailure("solve --map " + Write("ragged.txt", "SFF\nFG\n").string(), 1,
+                "ragged.txt:2:3: row ends after 2 cells but the first row "
+                "(line 1) has 3");
   ExpectFailure("solve --map " + Write("empty.txt", "").string(), 1,
                 "empty.txt: the map has no rows");
   ExpectFailure(
