@@ -18,12 +18,6 @@
 namespace bellman {
 namespace {
 
-struct Outcome {
-  LpStatus status = LpStatus::kNotSolved;
-  LpCallStatus call_status = LpCallStatus::kError;
-  std::string message;
-};
-
 std::unique_ptr<ClpSimplex> Load(const LpProblem& problem, bool verbose) {
   auto model = std::make_unique<ClpSimplex>();
   model->setLogLevel(verbose ? 1 : 0);
@@ -79,8 +73,8 @@ const char* SecondaryStatusName(int secondary) {
 
 // Maps ClpSimplex::status() and secondaryStatus(). kInfeasibleOrUnbounded marks
 // an answer that a rerun may make conclusive.
-Outcome MapStatus(const ClpSimplex& model, const LpProblem& problem,
-                  const LpOptions& options) {
+LpOutcome MapStatus(const ClpSimplex& model, const LpProblem& problem,
+                    const LpOptions& options) {
   const int status = model.status();
   const int secondary = model.secondaryStatus();
   const std::string words =
@@ -150,28 +144,8 @@ class ClpSolver final : public LpSolver {
  public:
   std::string name() const override { return "clp"; }
 
-  LpResult Solve(const LpProblem& problem,
-                 const LpOptions& options) const override {
-    const Stopwatch stopwatch;
-    ValidateLpInput(problem, options);
-    LpResult result;
-    const auto finish = [&result, &stopwatch](Outcome outcome) {
-      result.status = outcome.status;
-      result.call_status = outcome.call_status;
-      result.message = std::move(outcome.message);
-      result.seconds = stopwatch.Seconds();
-      return std::move(result);
-    };
-    if (options.method == LpMethod::kBarrier &&
-        (!std::isinf(options.time_limit_seconds) ||
-         options.iteration_limit != INT_MAX)) {
-      // initialSolve hands the barrier neither limit (only the crossover after
-      // it sees them), so a limit would be silently exceeded.
-      return finish({LpStatus::kError, LpCallStatus::kError,
-                     "CLP's barrier supports neither a time limit nor an "
-                     "iteration limit"});
-    }
-
+  LpOutcome Run(const LpProblem& problem, const LpOptions& options,
+                const Stopwatch& stopwatch, LpResult& result) const override {
     std::unique_ptr<ClpSimplex> model;
     int iterations = 0;
     // One initialSolve on a fresh model, within what is left of the limits.
@@ -194,7 +168,7 @@ class ClpSolver final : public LpSolver {
       return MapStatus(*model, problem, options);
     };
 
-    Outcome outcome;
+    LpOutcome outcome;
     try {
       outcome = run(SolveType(options.method), true);
       std::string unsettled;
@@ -211,10 +185,9 @@ class ClpSolver final : public LpSolver {
             unsettled + "; then primal simplex: " + outcome.message;
       }
     } catch (const CoinError& error) {
-      return finish(
-          {LpStatus::kError, LpCallStatus::kError,
-           StrFormat("CLP threw in %s::%s: %s", error.className().c_str(),
-                     error.methodName().c_str(), error.message().c_str())});
+      return LpOutcome::Error(
+          StrFormat("CLP threw in %s::%s: %s", error.className().c_str(),
+                    error.methodName().c_str(), error.message().c_str()));
     }
 
     result.iterations = iterations;
@@ -229,7 +202,7 @@ class ClpSolver final : public LpSolver {
       result.dual.assign(model->dualRowSolution(),
                          model->dualRowSolution() + m);
     }
-    return finish(std::move(outcome));
+    return outcome;
   }
 };
 

@@ -35,23 +35,6 @@ class TerminalOutput {
   int previous_;
 };
 
-// What one GLPK call concluded.
-struct Outcome {
-  LpStatus status = LpStatus::kNotSolved;
-  LpCallStatus call_status = LpCallStatus::kError;
-  std::string message;
-};
-
-Outcome Ok(LpStatus status, std::string message) {
-  return {status, LpCallStatus::kOk, std::move(message)};
-}
-Outcome Warning(LpStatus status, std::string message) {
-  return {status, LpCallStatus::kWarning, std::move(message)};
-}
-Outcome Error(std::string message) {
-  return {LpStatus::kError, LpCallStatus::kError, std::move(message)};
-}
-
 // GLPK wants a bound type beside the values; GLP_DB with equal bounds is an
 // error (GLP_EBOUND), so equal bounds must be GLP_FX.
 int BoundType(double lower, double upper) {
@@ -151,66 +134,74 @@ const char* SolutionStatusName(int status) {
 
 // The status of glp_simplex's return code, or, for 0, of the basic solution.
 // kInfeasibleOrUnbounded marks an answer that a rerun may make conclusive.
-Outcome SimplexOutcome(int code, glp_prob* lp) {
+LpOutcome SimplexOutcome(int code, glp_prob* lp) {
   switch (code) {
     case 0:
       break;
     case GLP_EITLIM:
-      return Warning(LpStatus::kIterationLimit,
-                     "glp_simplex: GLP_EITLIM (iteration limit exceeded)");
+      return LpOutcome::Warning(
+          LpStatus::kIterationLimit,
+          "glp_simplex: GLP_EITLIM (iteration limit exceeded)");
     case GLP_ETMLIM:
-      return Warning(LpStatus::kTimeLimit,
-                     "glp_simplex: GLP_ETMLIM (time limit exceeded)");
+      return LpOutcome::Warning(
+          LpStatus::kTimeLimit,
+          "glp_simplex: GLP_ETMLIM (time limit exceeded)");
     // With the presolver on, these two come back as return codes and the
     // solution status is left undefined.
     case GLP_ENOPFS:
-      return Ok(LpStatus::kInfeasible,
-                "glp_simplex: GLP_ENOPFS (the presolver found no primal "
-                "feasible solution)");
+      return LpOutcome::Ok(
+          LpStatus::kInfeasible,
+          "glp_simplex: GLP_ENOPFS (the presolver found no primal "
+          "feasible solution)");
     case GLP_ENODFS:
-      return Ok(LpStatus::kInfeasibleOrUnbounded,
-                "glp_simplex: GLP_ENODFS (the presolver found no dual feasible "
-                "solution)");
+      return LpOutcome::Ok(
+          LpStatus::kInfeasibleOrUnbounded,
+          "glp_simplex: GLP_ENODFS (the presolver found no dual feasible "
+          "solution)");
     case GLP_EBADB:
-      return Error("glp_simplex: GLP_EBADB (initial basis is invalid)");
+      return LpOutcome::Error(
+          "glp_simplex: GLP_EBADB (initial basis is invalid)");
     case GLP_ESING:
-      return Error("glp_simplex: GLP_ESING (basis matrix is singular)");
+      return LpOutcome::Error(
+          "glp_simplex: GLP_ESING (basis matrix is singular)");
     case GLP_ECOND:
-      return Error("glp_simplex: GLP_ECOND (basis matrix is ill-conditioned)");
+      return LpOutcome::Error(
+          "glp_simplex: GLP_ECOND (basis matrix is ill-conditioned)");
     case GLP_EBOUND:
-      return Error("glp_simplex: GLP_EBOUND (incorrect bounds)");
+      return LpOutcome::Error("glp_simplex: GLP_EBOUND (incorrect bounds)");
     case GLP_EFAIL:
-      return Error("glp_simplex: GLP_EFAIL (solver failure)");
+      return LpOutcome::Error("glp_simplex: GLP_EFAIL (solver failure)");
     default:
-      return Error(StrFormat("glp_simplex: unexpected return code %d", code));
+      return LpOutcome::Error(
+          StrFormat("glp_simplex: unexpected return code %d", code));
   }
   const int status = glp_get_status(lp);
   const std::string message =
       std::string("glp_simplex: ") + SolutionStatusName(status);
   switch (status) {
     case GLP_OPT:
-      return Ok(LpStatus::kOptimal, message);
+      return LpOutcome::Ok(LpStatus::kOptimal, message);
     case GLP_NOFEAS:
-      return Ok(LpStatus::kInfeasible, message);
+      return LpOutcome::Ok(LpStatus::kInfeasible, message);
     case GLP_UNBND:
       // An unbounded ray proves unboundedness only from a feasible point.
       return glp_get_prim_stat(lp) == GLP_FEAS
-                 ? Ok(LpStatus::kUnbounded, message)
-                 : Ok(LpStatus::kInfeasibleOrUnbounded, message);
+                 ? LpOutcome::Ok(LpStatus::kUnbounded, message)
+                 : LpOutcome::Ok(LpStatus::kInfeasibleOrUnbounded, message);
     case GLP_INFEAS:
       // The dual simplex stops here when it proves the dual infeasible.
       if (glp_get_dual_stat(lp) == GLP_NOFEAS) {
-        return Ok(LpStatus::kInfeasibleOrUnbounded,
-                  message + ", no dual feasible solution");
+        return LpOutcome::Ok(LpStatus::kInfeasibleOrUnbounded,
+                             message + ", no dual feasible solution");
       }
-      return Error(message);
+      return LpOutcome::Error(message);
     default:
-      return Error(message);
+      return LpOutcome::Error(message);
   }
 }
 
-Outcome RunSimplex(glp_prob* lp, const LpOptions& options, const Budget& budget,
-                   int method, bool presolve) {
+LpOutcome RunSimplex(glp_prob* lp, const LpOptions& options,
+                     const Budget& budget, int method, bool presolve) {
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
@@ -229,7 +220,7 @@ Outcome RunSimplex(glp_prob* lp, const LpOptions& options, const Budget& budget,
   return SimplexOutcome(glp_simplex(lp, &parm), lp);
 }
 
-Outcome RunInterior(glp_prob* lp, const LpOptions& options) {
+LpOutcome RunInterior(glp_prob* lp, const LpOptions& options) {
   glp_iptcp parm;
   glp_init_iptcp(&parm);
   parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
@@ -237,38 +228,41 @@ Outcome RunInterior(glp_prob* lp, const LpOptions& options) {
     case 0:
       break;
     case GLP_EFAIL:
-      return Error(
+      return LpOutcome::Error(
           "glp_interior: GLP_EFAIL (the problem has no rows or "
           "columns)");
     case GLP_ENOFEAS:
-      return Ok(LpStatus::kInfeasibleOrUnbounded,
-                "glp_interior: GLP_ENOFEAS (no primal or dual feasible "
-                "solution)");
+      return LpOutcome::Ok(
+          LpStatus::kInfeasibleOrUnbounded,
+          "glp_interior: GLP_ENOFEAS (no primal or dual feasible "
+          "solution)");
     case GLP_ENOCVG:
-      return Error(
+      return LpOutcome::Error(
           "glp_interior: GLP_ENOCVG (very slow convergence or "
           "divergence)");
     case GLP_EITLIM:
-      return Warning(LpStatus::kIterationLimit,
-                     "glp_interior: GLP_EITLIM (its own iteration limit "
-                     "exceeded)");
+      return LpOutcome::Warning(
+          LpStatus::kIterationLimit,
+          "glp_interior: GLP_EITLIM (its own iteration limit "
+          "exceeded)");
     case GLP_EINSTAB:
-      return Error(
+      return LpOutcome::Error(
           "glp_interior: GLP_EINSTAB (numerical instability on "
           "solving the Newtonian system)");
     default:
-      return Error(StrFormat("glp_interior: unexpected return code %d", code));
+      return LpOutcome::Error(
+          StrFormat("glp_interior: unexpected return code %d", code));
   }
   const int status = glp_ipt_status(lp);
   const std::string message =
       std::string("glp_interior: ") + SolutionStatusName(status);
   switch (status) {
     case GLP_OPT:
-      return Ok(LpStatus::kOptimal, message);
+      return LpOutcome::Ok(LpStatus::kOptimal, message);
     case GLP_NOFEAS:
-      return Ok(LpStatus::kInfeasibleOrUnbounded, message);
+      return LpOutcome::Ok(LpStatus::kInfeasibleOrUnbounded, message);
     default:
-      return Error(message);
+      return LpOutcome::Error(message);
   }
 }
 
@@ -276,38 +270,22 @@ class GlpkSolver final : public LpSolver {
  public:
   std::string name() const override { return "glpk"; }
 
-  LpResult Solve(const LpProblem& problem,
-                 const LpOptions& options) const override {
-    const Stopwatch stopwatch;
-    ValidateLpInput(problem, options);
-    LpResult result;
-    const auto finish = [&result, &stopwatch](Outcome outcome) {
-      result.status = outcome.status;
-      result.call_status = outcome.call_status;
-      result.message = std::move(outcome.message);
-      result.seconds = stopwatch.Seconds();
-      return std::move(result);
-    };
+  LpOutcome Run(const LpProblem& problem, const LpOptions& options,
+                const Stopwatch& stopwatch, LpResult& result) const override {
     const bool barrier = options.method == LpMethod::kBarrier;
-    if (barrier && (!std::isinf(options.time_limit_seconds) ||
-                    options.iteration_limit != INT_MAX)) {
-      return finish(Error(
-          "glp_interior supports neither a time limit nor an iteration limit"));
-    }
-
     const TerminalOutput terminal(options.verbose);
     const GlpProb lp = Load(problem);
     const Budget budget(options, stopwatch);
     const int method =
         options.method == LpMethod::kPrimalSimplex ? GLP_PRIMAL : GLP_DUALP;
-    Outcome outcome = barrier
-                          ? RunInterior(lp.get(), options)
-                          : RunSimplex(lp.get(), options, budget, method, true);
+    LpOutcome outcome =
+        barrier ? RunInterior(lp.get(), options)
+                : RunSimplex(lp.get(), options, budget, method, true);
     const bool interior_optimum =
         barrier && outcome.status == LpStatus::kOptimal;
     if (barrier ? !interior_optimum
                 : outcome.status == LpStatus::kInfeasibleOrUnbounded) {
-      Outcome settled =
+      LpOutcome settled =
           RunSimplex(lp.get(), options, budget, GLP_PRIMAL, false);
       settled.message = outcome.message + "; then " + settled.message;
       outcome = std::move(settled);
@@ -340,7 +318,7 @@ class GlpkSolver final : public LpSolver {
         }
       }
     }
-    return finish(std::move(outcome));
+    return outcome;
   }
 };
 

@@ -1,5 +1,7 @@
 #include "backends/lp_solver.h"
 
+#include <cmath>
+#include <limits>
 #include <utility>
 
 #include "mdp/error.h"
@@ -95,6 +97,43 @@ void ValidateLpInput(const LpProblem& problem, const LpOptions& options) {
   problem.Validate();
   std::string error;
   if (!options.IsValid(&error)) throw InvalidInput(error);
+}
+
+LpOutcome LpOutcome::Ok(LpStatus status, std::string message) {
+  return {status, LpCallStatus::kOk, std::move(message)};
+}
+
+LpOutcome LpOutcome::Warning(LpStatus status, std::string message) {
+  return {status, LpCallStatus::kWarning, std::move(message)};
+}
+
+LpOutcome LpOutcome::Error(std::string message) {
+  return {LpStatus::kError, LpCallStatus::kError, std::move(message)};
+}
+
+LpResult LpSolver::Solve(const LpProblem& problem,
+                         const LpOptions& options) const {
+  const Stopwatch stopwatch;
+  ValidateLpInput(problem, options);
+  LpResult result;
+  LpOutcome outcome;
+  if (options.method == LpMethod::kBarrier &&
+      (!std::isinf(options.time_limit_seconds) ||
+       options.iteration_limit != std::numeric_limits<int>::max())) {
+    // glp_interior takes neither limit, and CLP's initialSolve hands them only
+    // to the crossover after the barrier: a limit would be silently exceeded.
+    outcome =
+        LpOutcome::Error(name() +
+                         ": the barrier method supports neither a time limit "
+                         "nor an iteration limit");
+  } else {
+    outcome = Run(problem, options, stopwatch, result);
+  }
+  result.status = outcome.status;
+  result.call_status = outcome.call_status;
+  result.message = std::move(outcome.message);
+  result.seconds = stopwatch.Seconds();
+  return result;
 }
 
 }  // namespace bellman

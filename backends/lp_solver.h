@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "backends/lp_problem.h"
+#include "mdp/stopwatch.h"
 
 namespace bellman {
 
@@ -115,6 +116,18 @@ struct LpResult {
   std::string BriefReport() const;
 };
 
+// What a backend concluded, before the solution is attached: the answer and
+// whether the call worked.
+struct LpOutcome {
+  LpStatus status = LpStatus::kNotSolved;
+  LpCallStatus call_status = LpCallStatus::kError;
+  std::string message;
+
+  static LpOutcome Ok(LpStatus status, std::string message);
+  static LpOutcome Warning(LpStatus status, std::string message);
+  static LpOutcome Error(std::string message);
+};
+
 // A linear-programming backend. Implementations are stateless: Solve may be
 // called any number of times, on any problems. Whether two calls may run at
 // once on different threads depends on the backend; assume not.
@@ -127,9 +140,16 @@ class LpSolver {
 
   // Solves problem with options. Throws InvalidInput if problem.Validate()
   // throws or options.IsValid() fails; every other outcome, failures of the
-  // backend included, is reported in the result.
-  virtual LpResult Solve(const LpProblem& problem,
-                         const LpOptions& options) const = 0;
+  // backend included, is reported in the result. The barrier method with a time
+  // or iteration limit is an error: no backend's barrier honours them.
+  LpResult Solve(const LpProblem& problem, const LpOptions& options) const;
+
+ protected:
+  // The backend itself, on valid input. `stopwatch` started before the problem
+  // was loaded, so time limits count loading. Fills result's iterations and,
+  // when optimal, its objective, primal, dual and reduced costs.
+  virtual LpOutcome Run(const LpProblem& problem, const LpOptions& options,
+                        const Stopwatch& stopwatch, LpResult& result) const = 0;
 };
 
 // Throws InvalidInput unless problem and options are valid. Every backend
