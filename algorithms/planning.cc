@@ -17,7 +17,8 @@ namespace {
 constexpr PlanningAlgorithm kAllAlgorithms[] = {
     PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
     PlanningAlgorithm::kPolicyIteration,
-    PlanningAlgorithm::kModifiedPolicyIteration};
+    PlanningAlgorithm::kModifiedPolicyIteration,
+    PlanningAlgorithm::kLinearProgram};
 
 // Fills the summary fields every planner shares, from the final values.
 void Finish(const Mdp& mdp, const PlanningOptions& options,
@@ -213,6 +214,8 @@ const char* PlanningAlgorithmName(PlanningAlgorithm algorithm) {
       return "policy-iteration";
     case PlanningAlgorithm::kModifiedPolicyIteration:
       return "modified-policy-iteration";
+    case PlanningAlgorithm::kLinearProgram:
+      return "lp";
   }
   return "unknown";
 }
@@ -264,6 +267,9 @@ PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options) {
       return PolicyIteration(mdp, options);
     case PlanningAlgorithm::kModifiedPolicyIteration:
       return ModifiedPolicyIteration(mdp, options);
+    case PlanningAlgorithm::kLinearProgram:
+      throw InvalidInput(
+          "the lp algorithm needs an LP backend: use PlanByLinearProgram");
   }
   throw InvalidInput("unknown planning algorithm");
 }

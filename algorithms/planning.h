@@ -37,10 +37,13 @@ enum class PlanningAlgorithm {
   // `evaluation_sweeps`
   // times (the first is T V itself). iterations = improvement steps.
   kModifiedPolicyIteration,
+  // The primal LP of V*, solved by an LP backend: PlanByLinearProgram in
+  // lp_planning.h, which takes the solver. Plan() has none and refuses it.
+  kLinearProgram,
 };
 
 // Command-line names: "value-iteration", "gauss-seidel", "policy-iteration",
-// "modified-policy-iteration".
+// "modified-policy-iteration", "lp".
 const char* PlanningAlgorithmName(PlanningAlgorithm algorithm);
 // Throws InvalidInput listing the valid names.
 PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name);

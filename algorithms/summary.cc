@@ -21,6 +21,8 @@ const char* TerminationName(Termination termination) {
       return "converged";
     case Termination::kIterationLimit:
       return "iteration-limit";
+    case Termination::kFailed:
+      return "failed";
   }
   return "unknown";
 }

@@ -12,6 +12,7 @@ enum class Termination {
   kNotRun,          // the Summary was never filled in
   kConverged,       // the stopping rule of the algorithm was met
   kIterationLimit,  // max_iterations ran out first: the answer is NOT converged
+  kFailed,  // a solver it relies on failed (an LP not optimal); no answer
 };
 
 const char* TerminationName(Termination termination);

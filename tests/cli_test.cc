@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -221,6 +222,63 @@ TEST_F(CliTest, BadMdpFiles) {
   ExpectFailure(
       "solve --mdp " + DataFile("chain2.json") + " --holes-terminal", 1,
       "--holes-terminal applies to lakes, not to --mdp or --gym files");
+}
+
+// Every compiled-in backend's LP answer is the optimum policy iteration finds,
+// within the bound the run itself reports (the backends stop at their 1e-7
+// tolerances).
+TEST_F(CliTest, LpPlanningOnEveryBackendMatchesPolicyIteration) {
+  const nlohmann::json backends =
+      nlohmann::json::parse(Run("backends --format json").out);
+  ASSERT_FALSE(backends["backends"].empty());
+  const nlohmann::json exact = nlohmann::json::parse(
+      Run("solve --algorithm policy-iteration --format json").out);
+  for (const auto& backend : backends["backends"]) {
+    SCOPED_TRACE(backend.get<std::string>());
+    const CommandResult result =
+        Run("solve --algorithm lp --format json --lp-backend " +
+            backend.get<std::string>());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json lp = nlohmann::json::parse(result.out);
+    EXPECT_EQ(lp["algorithm"], "lp");
+    EXPECT_EQ(lp["lp_backend"], backend);
+    EXPECT_EQ(lp["lp_status"], "optimal");
+    const double bound = lp["bound"].get<double>();
+    EXPECT_LT(bound, 1e-5);
+    for (size_t s = 0; s < exact["values"].size(); ++s) {
+      EXPECT_NEAR(lp["values"][s].get<double>(),
+                  exact["values"][s].get<double>(), bound + 1e-12);
+    }
+  }
+}
+
+TEST_F(CliTest, IrlMakesTheCourseExpertOptimal) {
+  const CommandResult result = Run("irl --format json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["expert_optimal"], true);
+  EXPECT_EQ(json["lp_status"], "optimal");
+  EXPECT_GE(json["min_advantage"].get<double>(), -1e-8);
+  ASSERT_EQ(json["reward"].size(), 64u);
+  for (const auto& r : json["reward"])
+    EXPECT_LE(std::abs(r.get<double>()), 1.0 + 1e-9);
+  EXPECT_EQ(json["agreement"]["course_rerun"]["within_ties"], 1.0);
+  const std::string text = Run("irl").out;
+  EXPECT_THAT(text, HasSubstr("Recovered reward R(s)"));
+  EXPECT_THAT(text, HasSubstr("Under R the expert is optimal"));
+}
+
+TEST_F(CliTest, BadIrlInput) {
+  ExpectFailure("irl --l1 -1", 1, "--l1 must be >= 0, got -1");
+  ExpectFailure("irl --rmax 0", 1, "rmax must be a positive number, got 0");
+  ExpectFailure("irl --policy " + Write("short.txt", "0 1 2\n").string(), 1,
+                "short.txt: 3 actions for a world of 64 states");
+  ExpectFailure("irl --policy " + (dir_ / "none.txt").string(), 1,
+                "none.txt: cannot open");
+  ExpectFailure("irl --lp-backend foo", 1,
+                "unknown LP backend 'foo'; available: ");
+  ExpectFailure("solve --algorithm lp --lp-backend foo", 1,
+                "unknown LP backend 'foo'");
 }
 
 TEST_F(CliTest, MapCommandWritesWhatMapReads) {

@@ -8,6 +8,7 @@
 #include "mdp/strings.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
+#include "tools/lp_commands.h"
 
 namespace {
 
@@ -20,6 +21,10 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"solve", "plan on an MDP: value iteration, policy iteration and variants",
      bellman::RunSolve},
+    {"irl",
+     "inverse RL: a reward under which a policy is optimal (Ng & Russell)",
+     bellman::RunIrl},
+    {"backends", "list the LP backends compiled in", bellman::RunBackends},
     {"worlds", "list the built-in worlds", bellman::RunWorlds},
     {"map", "write a lake map (built-in, random or from a file) as text",
      bellman::RunMap},

@@ -1,13 +1,16 @@
-#include <cmath>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "algorithms/lp_planning.h"
 #include "algorithms/planning.h"
 #include "mdp/error.h"
 #include "mdp/strings.h"
 #include "tools/atomic_file.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
+#include "tools/json_fields.h"
+#include "tools/lp_commands.h"
 #include "tools/model_source.h"
 #include "tools/render.h"
 
@@ -15,20 +18,12 @@ namespace bellman {
 namespace po = boost::program_options;
 namespace {
 
-// JSON has no NaN: a bound that does not exist (gamma = 1) is null.
-nlohmann::json NumberOrNull(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
-
 // The fields that describe the model and the run, without the solution arrays.
 nlohmann::json SolveJsonHeader(const LoadedModel& model,
                                const PlanningOptions& options,
                                const Summary& summary) {
-  const Mdp& mdp = model.mdp;
-  nlohmann::json json = {
-      {"world", model.name},
-      {"num_states", mdp.num_states()},
-      {"num_actions", mdp.num_actions()},
+  nlohmann::json json = ModelJson(model);
+  json.update({
       {"gamma", options.gamma},
       {"algorithm", summary.algorithm},
       {"tolerance", options.tolerance},
@@ -44,22 +39,9 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
       {"policy_loss_bound", NumberOrNull(summary.policy_loss_bound)},
       {"seconds", summary.seconds},
       {"build_seconds", model.build_seconds},
-  };
+  });
   if (options.algorithm == PlanningAlgorithm::kModifiedPolicyIteration) {
     json["evaluation_sweeps"] = options.evaluation_sweeps;
-  }
-  std::vector<std::string> action_names;
-  for (int a = 0; a < mdp.num_actions(); ++a)
-    action_names.push_back(mdp.action_name(a));
-  json["action_names"] = action_names;
-  if (mdp.grid()) {
-    const GridLayout& grid = *mdp.grid();
-    std::vector<std::string> rows;
-    for (int r = 0; r < grid.rows; ++r) {
-      rows.emplace_back(grid.cells.begin() + r * grid.cols,
-                        grid.cells.begin() + (r + 1) * grid.cols);
-    }
-    json["grid"] = {{"rows", grid.rows}, {"cols", grid.cols}, {"cells", rows}};
   }
   return json;
 }
@@ -68,8 +50,10 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
 // model, so the model is released before the text is made, and the peak memory
 // is the solve.
 std::string SolveJson(LoadedModel&& model, const PlanningOptions& options,
-                      const PlanningResult& result) {
+                      const PlanningResult& result,
+                      const nlohmann::json& lp_fields) {
   nlohmann::json json = SolveJsonHeader(model, options, result.summary);
+  json.update(lp_fields);
   { const Mdp released = std::move(model.mdp); }
   json["values"] = result.values;
   json["policy"] = result.policy;
@@ -106,6 +90,7 @@ int RunSolve(const std::vector<std::string>& args) {
   ModelSourceOptions source;
   PlanningOptions planning;
   OutputOptions output;
+  LpCommandOptions lp;
   std::string algorithm = PlanningAlgorithmName(planning.algorithm);
   bool ascii = false;
 
@@ -139,6 +124,7 @@ int RunSolve(const std::vector<std::string>& args) {
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(solver)
+      .add(LpDescription(lp))
       .add(OutputDescription(output))
       .add(drawing);
 
@@ -146,13 +132,14 @@ int RunSolve(const std::vector<std::string>& args) {
   if (!ParseSubcommand(args, options, "Usage: bellman solve [options]",
                        "Plans on a known MDP: value iteration (the course's: "
                        "V0 = 0, synchronous\n"
-                       "sweeps), Gauss-Seidel, policy iteration or modified "
-                       "policy iteration.\n"
-                       "Prints the values and the greedy policy, the "
-                       "iterations, and how far from\n"
-                       "optimal the answer is guaranteed to be. Exit code 3 if "
-                       "the iteration\n"
-                       "limit stopped it before convergence.",
+                       "sweeps), Gauss-Seidel, policy iteration, modified "
+                       "policy iteration, or the\n"
+                       "linear program of V* on an LP backend. Prints the "
+                       "values and the greedy\n"
+                       "policy, the iterations, and how far from optimal the "
+                       "answer is guaranteed\n"
+                       "to be. Exit code 3 if the iteration limit stopped it "
+                       "before convergence.",
                        variables)) {
     return kExitOk;
   }
@@ -161,12 +148,29 @@ int RunSolve(const std::vector<std::string>& args) {
   planning.algorithm = ParsePlanningAlgorithm(algorithm);
   std::string error;
   if (!planning.IsValid(&error)) throw InvalidInput(error);
+  const bool by_lp = planning.algorithm == PlanningAlgorithm::kLinearProgram;
+  const LpOptions lp_options = ToLpOptions(lp);
+  const std::unique_ptr<LpSolver> lp_solver =
+      by_lp ? CreateSolver(lp) : nullptr;
 
   LoadedModel model = LoadModel(source);
-  const PlanningResult result = Plan(model.mdp, planning);
-  WriteOutput(output.output, output.format == "json"
-                                 ? SolveJson(std::move(model), planning, result)
-                                 : SolveText(model, planning, result, ascii));
+  PlanningResult result;
+  nlohmann::json lp_fields = nlohmann::json::object();
+  if (by_lp) {
+    LpResult lp_result;
+    result = PlanByLinearProgram(model.mdp, planning, *lp_solver, lp_options,
+                                 &lp_result);
+    if (result.summary.termination == Termination::kFailed) {
+      throw InvalidInput(result.summary.message);
+    }
+    lp_fields = LpJson(lp_solver->name(), lp_result);
+  } else {
+    result = Plan(model.mdp, planning);
+  }
+  WriteOutput(output.output,
+              output.format == "json"
+                  ? SolveJson(std::move(model), planning, result, lp_fields)
+                  : SolveText(model, planning, result, ascii));
   if (!result.summary.converged()) {
     std::cerr << "bellman: warning: " << result.summary.algorithm << " "
               << result.summary.message << "\n";

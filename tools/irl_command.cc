@@ -1,0 +1,477 @@
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "algorithms/irl.h"
+#include "algorithms/planning.h"
+#include "mdp/error.h"
+#include "mdp/read_file.h"
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+#include "tools/command_line.h"
+#include "tools/json_fields.h"
+#include "tools/lp_commands.h"
+#include "tools/model_source.h"
+#include "tools/render.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace {
+
+// A range start:stop:step lists at most this many values.
+constexpr int kMaxL1Values = 10000;
+
+double ParseNumber(const std::string& word, const char* what) {
+  size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(word, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != word.size() || !std::isfinite(value)) {
+    throw InvalidInput(
+        StrFormat("--l1: %s '%s' is not a number", what, word.c_str()));
+  }
+  return value;
+}
+
+// "0.5", "0,0.5,1" or "0:2:0.25" (start:stop:step, stop included).
+std::vector<double> ParseL1Values(const std::string& text) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  const char separator = text.find(':') != std::string::npos ? ':' : ',';
+  while (std::getline(in, part, separator)) parts.push_back(part);
+  std::vector<double> values;
+  if (separator == ':') {
+    if (parts.size() != 3) {
+      throw InvalidInput("--l1: a range is start:stop:step, got '" + text +
+                         "'");
+    }
+    const double start = ParseNumber(parts[0], "start");
+    const double stop = ParseNumber(parts[1], "stop");
+    const double step = ParseNumber(parts[2], "step");
+    if (!(step > 0.0) || stop < start) {
+      throw InvalidInput("--l1: the range " + text +
+                         " needs step > 0 and stop >= start");
+    }
+    // Multiples of the step rather than repeated additions, so 0:2:0.1 ends
+    // at 2 and not at 1.9999999999999998; the stop is included up to
+    // rounding.
+    for (int k = 0; start + k * step <= stop + 1e-9 * step; ++k) {
+      if (k == kMaxL1Values) {
+        throw InvalidInput(
+            StrFormat("--l1: the range %s has more than %d values",
+                      text.c_str(), kMaxL1Values));
+      }
+      values.push_back(start + k * step);
+    }
+  } else {
+    for (const std::string& word : parts) {
+      values.push_back(ParseNumber(word, "value"));
+    }
+  }
+  if (values.empty()) throw InvalidInput("--l1 needs a value");
+  for (const double l1 : values) {
+    if (l1 < 0.0) {
+      throw InvalidInput("--l1 must be >= 0, got " + FormatNumber(l1));
+    }
+  }
+  return values;
+}
+
+// One action per state: a JSON array, a JSON object with a "policy" array
+// (what `bellman solve --format json` writes), or whitespace-separated
+// integers.
+DeterministicPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
+  const std::string text = ReadWholeFile(path, "policy");
+  DeterministicPolicy policy;
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos &&
+      (text[first] == '[' || text[first] == '{')) {
+    nlohmann::json json;
+    try {
+      json = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InvalidInput(path + ": not valid JSON: " + e.what());
+    }
+    if (json.is_object()) {
+      if (!json.contains("policy")) {
+        throw InvalidInput(path + ": a JSON object needs a \"policy\" array");
+      }
+      json = json["policy"];
+    }
+    if (!json.is_array()) {
+      throw InvalidInput(path + ": the policy must be an array of actions");
+    }
+    for (size_t k = 0; k < json.size(); ++k) {
+      if (!json[k].is_number_integer()) {
+        throw InvalidInput(
+            StrFormat("%s: entry %zu (%s) is not an action index", path.c_str(),
+                      k, json[k].dump().c_str()));
+      }
+      policy.push_back(json[k].get<int>());
+    }
+  } else {
+    std::istringstream in(text);
+    std::string word;
+    while (in >> word) {
+      size_t used = 0;
+      int action = -1;
+      try {
+        action = std::stoi(word, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != word.size()) {
+        throw InvalidInput(
+            StrFormat("%s: entry %zu ('%s') is not an action index",
+                      path.c_str(), policy.size(), word.c_str()));
+      }
+      policy.push_back(action);
+    }
+  }
+  if (static_cast<int>(policy.size()) != mdp.num_states()) {
+    throw InvalidInput(StrFormat(
+        "%s: %zu actions for a world of %d states (one per state, terminal "
+        "states included)",
+        path.c_str(), policy.size(), mdp.num_states()));
+  }
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (policy[s] < 0 || policy[s] >= mdp.num_actions()) {
+      throw InvalidInput(
+          StrFormat("%s: state %d has action %d; actions are 0 to %d",
+                    path.c_str(), s, policy[s], mdp.num_actions() - 1));
+    }
+  }
+  return policy;
+}
+
+// One l1 value's IRL solve and its re-planning.
+struct IrlRun {
+  double l1 = 0.0;
+  IrlResult result;
+  IrlReplanning replanning;
+};
+
+nlohmann::json AgreementJson(const IrlReplanning& replanning) {
+  const auto one = [](const PolicyAgreement& agreement) {
+    return nlohmann::json{{"exact", agreement.exact},
+                          {"within_ties", agreement.within_ties}};
+  };
+  return {{"course_rerun", one(replanning.course_rerun.agreement)},
+          {"lp_model", one(replanning.lp_model.agreement)}};
+}
+
+// The fields of one solve, shared by the single run and each point of a path.
+nlohmann::json RunJson(const IrlRun& run) {
+  const IrlResult& result = run.result;
+  nlohmann::json json = {
+      {"l1", run.l1},
+      {"objective", result.objective},
+      {"reward", result.reward},
+      {"reward_l1_norm", result.reward_l1_norm},
+      {"nonzeros", result.nonzeros},
+      {"min_advantage", NumberOrNull(result.min_advantage)},
+      {"expert_optimal", result.expert_optimal},
+      {"agreement", AgreementJson(run.replanning)},
+      {"seconds", result.seconds},
+  };
+  json.update(LpJson(result.lp_backend, result.lp));
+  return json;
+}
+
+struct Setting {
+  const LoadedModel& model;
+  const IrlOptions& options;
+  const DeterministicPolicy& expert;
+  std::string expert_source;
+};
+
+nlohmann::json HeaderJson(const Setting& setting, IrlFormulation formulation) {
+  nlohmann::json json = ModelJson(setting.model);
+  json.update({
+      {"gamma", setting.options.gamma},
+      {"rmax", setting.options.rmax},
+      {"formulation", IrlFormulationName(formulation)},
+      {"tolerance", setting.options.tolerance},
+      {"expert_source", setting.expert_source},
+      {"expert_policy", setting.expert},
+  });
+  return json;
+}
+
+std::string Percent(double fraction) {
+  return StrFormat("%.1f%%", 100.0 * fraction);
+}
+
+std::string HeaderText(const Setting& setting, IrlFormulation formulation) {
+  const Mdp& mdp = setting.model.mdp;
+  return StrFormat(
+      "%s: %d states, %d actions, gamma %s\n"
+      "Expert: %s\n"
+      "IRL (Ng & Russell 2000): rmax %s, %s formulation\n",
+      setting.model.name.c_str(), mdp.num_states(), mdp.num_actions(),
+      FormatNumber(setting.options.gamma).c_str(),
+      setting.expert_source.c_str(), FormatNumber(setting.options.rmax).c_str(),
+      IrlFormulationName(formulation));
+}
+
+// For models without a drawable grid: one line per state.
+std::string PolicyTable(const Mdp& mdp, const IrlRun& run,
+                        const DeterministicPolicy& expert) {
+  std::string text = StrFormat("%-12s %10s  %-10s %-12s %s\n", "state", "R(s)",
+                               "expert", "course", "LP model");
+  const auto action = [&](const DeterministicPolicy& policy, int s) {
+    return mdp.is_terminal(s) ? std::string("(terminal)")
+                              : mdp.action_name(policy[s]);
+  };
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    text +=
+        StrFormat("%-12s %10.4f  %-10s %-12s %s\n", mdp.state_name(s).c_str(),
+                  run.result.reward[s], action(expert, s).c_str(),
+                  action(run.replanning.course_rerun.plan.policy, s).c_str(),
+                  action(run.replanning.lp_model.plan.policy, s).c_str());
+  }
+  return text;
+}
+
+std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
+  const Mdp& mdp = setting.model.mdp;
+  const IrlResult& result = run.result;
+  const IrlReplanning& replanning = run.replanning;
+  std::string text = HeaderText(setting, result.formulation);
+  text += StrFormat("l1 %s: %s\n\n", FormatNumber(run.l1).c_str(),
+                    result.message.c_str());
+  const bool draw = mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns;
+  if (draw) {
+    // LP noise of 1e-13 would print as -0.000.
+    std::vector<double> shown = result.reward;
+    for (double& r : shown) {
+      if (std::abs(r) <= setting.options.tolerance * setting.options.rmax) {
+        r = 0.0;
+      }
+    }
+    text +=
+        "Recovered reward R(s)\n" + RenderValueGrid(*mdp.grid(), shown) + "\n";
+    text += "Expert policy (S start, H hole, G goal)\n" +
+            RenderPolicyGrid(mdp, setting.expert, ascii) + "\n";
+  } else if (mdp.grid()) {
+    text += StrFormat(
+        "(a %dx%d grid is too large to draw as text; --format json gives "
+        "the reward and the policies)\n\n",
+        mdp.grid()->rows, mdp.grid()->cols);
+  } else {
+    text += PolicyTable(mdp, run, setting.expert) + "\n";
+  }
+  text += StrFormat(
+      "Under R the expert is %s: its least advantage over another action is "
+      "%.3g (tolerance %s).\n||R||_1 = %.6g, %d states with R != 0.\n\n",
+      result.expert_optimal ? "optimal" : "NOT optimal", result.min_advantage,
+      FormatNumber(setting.options.tolerance).c_str(), result.reward_l1_norm,
+      result.nonzeros);
+  text += StrFormat(
+      "Re-planned on R by value iteration, agreement with the expert "
+      "(exact / within ties):\n"
+      "  course re-run (R(s') paid on arrival, a terminal's once): %s / %s\n"
+      "  the LP's own model (R(s) in every state, terminals' forever): %s / "
+      "%s\n\n",
+      Percent(replanning.course_rerun.agreement.exact).c_str(),
+      Percent(replanning.course_rerun.agreement.within_ties).c_str(),
+      Percent(replanning.lp_model.agreement.exact).c_str(),
+      Percent(replanning.lp_model.agreement.within_ties).c_str());
+  if (draw) {
+    text += "Re-planned policy, course re-run (ties to the lowest action)\n" +
+            RenderPolicyGrid(mdp, replanning.course_rerun.plan.policy, ascii) +
+            "\n";
+    text += "Re-planned policy, the LP's own model\n" +
+            RenderPolicyGrid(mdp, replanning.lp_model.plan.policy, ascii);
+  }
+  return text;
+}
+
+std::string RunJsonText(const Setting& setting, const IrlRun& run) {
+  nlohmann::json json = HeaderJson(setting, run.result.formulation);
+  json.update(RunJson(run));
+  json["replanned_policy"] = run.replanning.course_rerun.plan.policy;
+  json["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
+  json["build_seconds"] = setting.model.build_seconds;
+  return json.dump(2) + "\n";
+}
+
+std::string PathText(const Setting& setting, const std::vector<IrlRun>& runs,
+                     const IrlThreshold& threshold) {
+  std::string text = HeaderText(setting, runs.front().result.formulation);
+  text += StrFormat("LP %s\n\n", runs.front().result.lp_backend.c_str());
+  text +=
+      StrFormat("%8s %14s %10s %9s %19s %19s\n", "l1", "objective", "||R||_1",
+                "non-zero", "course exact/ties", "LP model exact/ties");
+  for (const IrlRun& run : runs) {
+    const PolicyAgreement& course = run.replanning.course_rerun.agreement;
+    const PolicyAgreement& lp = run.replanning.lp_model.agreement;
+    text +=
+        StrFormat("%8s %14.9g %10.4g %9d %9.3f / %5.3f %9.3f / %5.3f%s\n",
+                  FormatNumber(run.l1).c_str(), run.result.objective,
+                  run.result.reward_l1_norm, run.result.nonzeros, course.exact,
+                  course.within_ties, lp.exact, lp.within_ties,
+                  run.result.expert_optimal ? "" : "  expert NOT optimal");
+  }
+  text += StrFormat(
+      "\nR = 0 is the only optimum for every l1 above %s (the largest "
+      "sum_s min_a D_a(s) R with ||R||_1 <= 1; %s).\n",
+      FormatNumber(threshold.l1).c_str(), threshold.message.c_str());
+  return text;
+}
+
+std::string PathJsonText(const Setting& setting,
+                         const std::vector<IrlRun>& runs,
+                         const IrlThreshold& threshold) {
+  nlohmann::json json = HeaderJson(setting, runs.front().result.formulation);
+  json["lp_backend"] = runs.front().result.lp_backend;
+  nlohmann::json path = nlohmann::json::array();
+  for (const IrlRun& run : runs) {
+    nlohmann::json point = RunJson(run);
+    point["replanned_policy"] = run.replanning.course_rerun.plan.policy;
+    point["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
+    path.push_back(std::move(point));
+  }
+  json["path"] = std::move(path);
+  json["collapse_l1"] = threshold.l1;
+  json["collapse_lp"] = LpJson(runs.front().result.lp_backend, threshold.lp);
+  json["build_seconds"] = setting.model.build_seconds;
+  return json.dump(2) + "\n";
+}
+
+void WarnIfNeeded(const IrlRun& run) {
+  for (const Replanning* replanning :
+       {&run.replanning.course_rerun, &run.replanning.lp_model}) {
+    if (!replanning->plan.summary.converged()) {
+      std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
+                << ": re-planning " << replanning->plan.summary.message << "\n";
+    }
+  }
+  if (run.result.lp.call_status != LpCallStatus::kOk) {
+    std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1) << ": "
+              << run.result.message << "\n";
+  }
+  if (!run.result.expert_optimal) {
+    std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
+              << ": the expert is not optimal under the recovered reward "
+                 "(least advantage "
+              << FormatNumber(run.result.min_advantage)
+              << "): the LP's answer is less accurate than its tolerance\n";
+  }
+}
+
+}  // namespace
+
+int RunIrl(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  IrlOptions irl;
+  LpCommandOptions lp;
+  OutputOptions output;
+  std::string l1_text = FormatNumber(irl.l1);
+  std::string formulation = IrlFormulationName(irl.formulation);
+  std::string policy_file;
+  bool ascii = false;
+
+  po::options_description irl_group = OptionGroup("Inverse RL");
+  irl_group.add_options()(
+      "gamma",
+      po::value(&irl.gamma)->default_value(irl.gamma, FormatNumber(irl.gamma)),
+      "discount factor in [0, 1), of the IRL and of the default expert")(
+      "rmax",
+      po::value(&irl.rmax)->default_value(irl.rmax, FormatNumber(irl.rmax)),
+      "bound on |R(s)|, > 0")(
+      "l1", po::value(&l1_text)->default_value(l1_text),
+      "weight lambda of ||R||_1, >= 0; a list a,b,c or a range "
+      "start:stop:step tabulates the path and the lambda above which R = 0")(
+      "formulation", po::value(&formulation)->default_value(formulation),
+      StrFormat("one of: %s; auto is dense up to %d states, sparse above",
+                JoinNames(IrlFormulationNames()).c_str(), kIrlDenseStateLimit)
+          .c_str())(
+      "policy", po::value(&policy_file)->value_name("FILE"),
+      "the expert: one action per state, as a JSON array, `bellman solve "
+      "--format json` output, or whitespace-separated text (default: value "
+      "iteration at the course's defaults on the same world)");
+  po::options_description drawing = OptionGroup("Drawing");
+  drawing.add_options()("ascii", po::bool_switch(&ascii),
+                        "draw policies with < v > ^ instead of arrows");
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source))
+      .add(irl_group)
+      .add(LpDescription(lp))
+      .add(OutputDescription(output))
+      .add(drawing);
+
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman irl [options]",
+          "Recovers a reward R(s) under which the expert's policy is optimal, "
+          "by Ng &\nRussell's linear program (the course's section 3.3); "
+          "re-plans on it by value\niteration and compares the new policy "
+          "with the expert's. docs/irl.md explains\nthe model and the "
+          "output.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  CheckOutputFormat(output);
+  const std::vector<double> l1_values = ParseL1Values(l1_text);
+  irl.formulation = ParseIrlFormulation(formulation);
+  irl.l1 = l1_values.front();
+  std::string error;
+  if (!irl.IsValid(&error)) throw InvalidInput(error);
+  const LpOptions lp_options = ToLpOptions(lp);
+  const std::unique_ptr<LpSolver> solver = CreateSolver(lp);
+
+  const LoadedModel model = LoadModel(source);
+  const Mdp& mdp = model.mdp;
+  DeterministicPolicy expert;
+  std::string expert_source;
+  if (!policy_file.empty()) {
+    expert = ReadPolicyFile(policy_file, mdp);
+    expert_source = "policy file " + policy_file;
+  } else {
+    PlanningOptions course;
+    course.gamma = irl.gamma;
+    const PlanningResult planned = Plan(mdp, course);
+    expert = planned.policy;
+    expert_source =
+        "value iteration at the course's defaults, " + planned.summary.message;
+  }
+  const Setting setting{model, irl, expert, expert_source};
+
+  std::vector<IrlRun> runs;
+  for (const double l1 : l1_values) {
+    IrlOptions point = irl;
+    point.l1 = l1;
+    IrlRun run{l1, SolveIrl(mdp, expert, point, *solver, lp_options), {}};
+    if (!run.result.solved()) {
+      throw InvalidInput(StrFormat("l1 %s: %s", FormatNumber(l1).c_str(),
+                                   run.result.message.c_str()));
+    }
+    run.replanning = ReplanOnReward(mdp, expert, run.result.reward, point);
+    WarnIfNeeded(run);
+    runs.push_back(std::move(run));
+  }
+
+  const bool json = output.format == "json";
+  if (runs.size() == 1) {
+    WriteOutput(output.output, json ? RunJsonText(setting, runs.front())
+                                    : RunText(setting, runs.front(), ascii));
+    return kExitOk;
+  }
+  const IrlThreshold threshold =
+      IrlL1Threshold(mdp, expert, irl, *solver, lp_options);
+  if (!threshold.found()) {
+    throw InvalidInput("the l1 threshold's LP: " + threshold.message);
+  }
+  WriteOutput(output.output, json ? PathJsonText(setting, runs, threshold)
+                                  : PathText(setting, runs, threshold));
+  return kExitOk;
+}
+
+}  // namespace bellman
