@@ -69,6 +69,8 @@ PlanningResult PlanByLinearProgram(const Mdp& mdp,
   summary.algorithm = PlanningAlgorithmName(PlanningAlgorithm::kLinearProgram);
   summary.iterations = lp.iterations;
   const std::string backend = "LP " + solver.name();
+  // Set to kConverged below once the answer has passed every check.
+  summary.termination = Termination::kFailed;
   if (!lp.optimal()) {
     summary.message =
         backend + ": " + LpStatusName(lp.status) + ": " + lp.message;

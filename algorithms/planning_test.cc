@@ -666,7 +666,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, InvalidOptionsTest,
 
 TEST(PlanningAlgorithmNamesTest, EveryNameParsesBackToItsAlgorithm) {
   std::vector<std::string> names = PlanningAlgorithmNames();
-  ASSERT_EQ(names.size(), std::size(kAlgorithms));
+  // The iterative planners, and the LP, which needs a backend and so is tested in
+  // lp_planning_test.cc.
+  ASSERT_EQ(names.size(), std::size(kAlgorithms) + 1);
+  EXPECT_EQ(ParsePlanningAlgorithm("lp"), PlanningAlgorithm::kLinearProgram);
   for (PlanningAlgorithm algorithm : kAlgorithms) {
     EXPECT_EQ(ParsePlanningAlgorithm(PlanningAlgorithmName(algorithm)),
               algorithm);
@@ -686,6 +689,20 @@ TEST(PlanningAlgorithmNamesTest, UnknownNameListsTheValidOnes) {
       EXPECT_THAT(e.what(), HasSubstr(name));
     }
   }
+}
+
+}  // namespace
+}  // namespace bellman
+
+namespace bellman {
+namespace {
+
+TEST(PlanTest, LinearProgramNeedsABackend) {
+  PlanningOptions options;
+  options.algorithm = PlanningAlgorithm::kLinearProgram;
+  EXPECT_THAT([&] { Plan(testing::Corridor(3), options); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::HasSubstr("needs an LP backend")));
 }
 
 }  // namespace
