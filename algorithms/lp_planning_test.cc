@@ -186,34 +186,58 @@ TEST_P(LpPlanningBackendTest, SolverLimitIsAStatusNotAnException) {
   EXPECT_THAT(result.policy, IsEmpty());
 }
 
-// A backend that calls V = 0 optimal, as GLPK 5.0's dual simplex once did on a
-// random lake after "numerical instability" (before the LP had lower bounds).
+// A backend that calls a fixed V optimal: V = 0 on every state, as GLPK 5.0's
+// dual simplex once did on a random lake after "numerical instability" (before
+// the LP had lower bounds), or V = c on the non-terminal states.
 class WrongOptimumSolver final : public LpSolver {
  public:
+  WrongOptimumSolver(const Mdp& mdp, double value) : mdp_(mdp), value_(value) {}
   std::string name() const override { return "wrong"; }
 
  protected:
   LpOutcome Run(const LpProblem& problem, const LpOptions&, const Stopwatch&,
                 LpResult& result) const override {
-    result.objective = 0.0;
     result.primal.assign(problem.num_cols(), 0.0);
+    for (int s = 0; s < mdp_.num_states(); ++s) {
+      if (!mdp_.is_terminal(s)) result.primal[s] = value_;
+    }
+    result.objective = problem.ObjectiveValue(result.primal);
     result.dual.assign(problem.num_rows(), 0.0);
     result.reduced_costs.assign(problem.num_cols(), 0.0);
     result.iterations = 1;
     return LpOutcome::Ok(LpStatus::kOptimal, "trust me");
   }
+
+ private:
+  const Mdp& mdp_;
+  double value_;
 };
 
-TEST(LpPlanningVerificationTest, AWrongOptimumIsReportedNotReturned) {
+// V = 0 breaks the Bellman rows (a reward of 1 next to the goal), so the LP
+// layer itself refuses the claim.
+TEST(LpPlanningVerificationTest, AnInfeasibleOptimumIsReportedNotReturned) {
   const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
   LpResult lp;
   const PlanningResult result =
-      PlanByLinearProgram(mdp, {}, WrongOptimumSolver(), {}, &lp);
+      PlanByLinearProgram(mdp, {}, WrongOptimumSolver(mdp, 0.0), {}, &lp);
+  EXPECT_EQ(lp.status, LpStatus::kError);
+  EXPECT_EQ(result.summary.termination, Termination::kFailed);
+  EXPECT_THAT(result.summary.message, HasSubstr("violates a bound by"));
+  EXPECT_THAT(result.summary.message, HasSubstr("trust me"));
+  EXPECT_THAT(result.values, IsEmpty());
+}
+
+// V = 10 satisfies every row (10 - 0.9 * 10 >= 1 >= r) but is far from V*: only
+// the Bellman residual check of PlanByLinearProgram can tell.
+TEST(LpPlanningVerificationTest, AFeasibleWrongOptimumIsReportedNotReturned) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  LpResult lp;
+  const PlanningResult result =
+      PlanByLinearProgram(mdp, {}, WrongOptimumSolver(mdp, 10.0), {}, &lp);
   EXPECT_EQ(lp.status, LpStatus::kOptimal);
   EXPECT_EQ(result.summary.termination, Termination::kFailed);
   EXPECT_THAT(result.summary.message,
               HasSubstr("miss the Bellman equation by"));
-  EXPECT_THAT(result.summary.message, HasSubstr("trust me"));
   EXPECT_THAT(result.values, IsEmpty());
 }
 

@@ -82,7 +82,13 @@ LpOutcome MapStatus(const ClpSimplex& model, const LpProblem& problem,
                 SecondaryStatusName(secondary));
   switch (status) {
     case 0:
-      if (secondary >= 2 && secondary <= 4) {
+      // Dual infeasibilities left after unscaling mean the point is not optimal
+      // at all (an objective of -32 against 3.72 was seen); primal ones alone
+      // are small violations of feasibility, which the caller may accept.
+      if (secondary == 3 || secondary == 4) {
+        return LpOutcome::Error("CLP: not optimal once unscaled; " + words);
+      }
+      if (secondary == 2) {
         return {LpStatus::kOptimal, LpCallStatus::kWarning, words};
       }
       return {LpStatus::kOptimal, LpCallStatus::kOk, "CLP: optimal"};

@@ -283,8 +283,12 @@ class GlpkSolver final : public LpSolver {
                 : RunSimplex(lp.get(), options, budget, method, true);
     const bool interior_optimum =
         barrier && outcome.status == LpStatus::kOptimal;
+    // The dual simplex with presolve fails outright (GLP_EFAIL) on some large
+    // planning LPs that the primal simplex without presolve solves, so a
+    // failure gets the same second chance as an inconclusive answer.
     if (barrier ? !interior_optimum
-                : outcome.status == LpStatus::kInfeasibleOrUnbounded) {
+                : outcome.status == LpStatus::kInfeasibleOrUnbounded ||
+                      outcome.status == LpStatus::kError) {
       LpOutcome settled =
           RunSimplex(lp.get(), options, budget, GLP_PRIMAL, false);
       settled.message = outcome.message + "; then " + settled.message;

@@ -1,5 +1,6 @@
 #include "backends/lp_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -128,6 +129,25 @@ LpResult LpSolver::Solve(const LpProblem& problem,
                          "nor an iteration limit");
   } else {
     outcome = Run(problem, options, stopwatch, result);
+  }
+  if (outcome.status == LpStatus::kOptimal) {
+    // A backend's "optimal" is checked, not trusted: a point that breaks a
+    // bound by far more than the tolerance allows is a failure of the backend.
+    double scale = 1.0;
+    for (const double x : result.primal) scale = std::max(scale, std::abs(x));
+    const double violation = problem.MaxBoundViolation(result.primal);
+    const double allowed =
+        kOptimumViolationFactor * options.primal_feasibility_tolerance * scale;
+    if (!(violation <= allowed)) {
+      outcome = LpOutcome::Error(StrFormat(
+          "%s reported an optimum that violates a bound by %s (allowed %s): %s",
+          name().c_str(), FormatNumber(violation).c_str(),
+          FormatNumber(allowed).c_str(), outcome.message.c_str()));
+      result.primal.clear();
+      result.dual.clear();
+      result.reduced_costs.clear();
+      result.objective = std::numeric_limits<double>::quiet_NaN();
+    }
   }
   result.status = outcome.status;
   result.call_status = outcome.call_status;

@@ -128,6 +128,11 @@ struct LpOutcome {
   static LpOutcome Error(std::string message);
 };
 
+// Solve() rejects an "optimal" point that violates a row or column bound by
+// more than this many primal tolerances (scaled by the largest |x|): backends
+// stop within a few tolerances, so such a point is a failure, not rounding.
+inline constexpr double kOptimumViolationFactor = 1000.0;
+
 // A linear-programming backend. Implementations are stateless: Solve may be
 // called any number of times, on any problems. Whether two calls may run at
 // once on different threads depends on the backend; assume not.
@@ -141,7 +146,8 @@ class LpSolver {
   // Solves problem with options. Throws InvalidInput if problem.Validate()
   // throws or options.IsValid() fails; every other outcome, failures of the
   // backend included, is reported in the result. The barrier method with a time
-  // or iteration limit is an error: no backend's barrier honours them.
+  // or iteration limit is an error: no backend's barrier honours them. An
+  // optimum that breaks a bound (see kOptimumViolationFactor) is an error too.
   LpResult Solve(const LpProblem& problem, const LpOptions& options) const;
 
  protected:
