@@ -115,14 +115,6 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
                                       std::span<const double> initial_guess) {
   ValidatePolicy(mdp, policy);
   CheckDiscount(mdp, gamma);
-  const Stopwatch stopwatch;
-  const EvaluationSystem system =
-      BuildSystem(mdp, gamma, [&](int s, auto&& f) { f(policy[s], 1.0); });
-  Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
-  solver.setTolerance(kKrylovRelativeTolerance);
-  solver.setMaxIterations(kKrylovMaxIterations);
-  solver.compute(system.matrix);
-  Eigen::VectorXd v;
   if (!initial_guess.empty() &&
       static_cast<int>(initial_guess.size()) != mdp.num_states()) {
     throw InvalidInput(
@@ -130,6 +122,20 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
                   "%d states",
                   initial_guess.size(), mdp.num_states()));
   }
+  const Stopwatch stopwatch;
+  const EvaluationSystem system =
+      BuildSystem(mdp, gamma, [&](int s, auto&& f) { f(policy[s], 1.0); });
+  // BiCGSTAB's time is its matrix-vector products, which are row-wise dot
+  // products on a row-major copy and scatters on the column-major matrix that
+  // LU needs: the copy halves policy iteration's time on a 256x256 lake.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = system.matrix;
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor, int>,
+                  Eigen::DiagonalPreconditioner<double>>
+      solver;
+  solver.setTolerance(kKrylovRelativeTolerance);
+  solver.setMaxIterations(kKrylovMaxIterations);
+  solver.compute(rows);
+  Eigen::VectorXd v;
   if (!initial_guess.empty()) {
     v = solver.solveWithGuess(system.rewards,
                               Eigen::Map<const Eigen::VectorXd>(

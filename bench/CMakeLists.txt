@@ -1,0 +1,11 @@
+# Benchmarks are not part of any bellman:: library; they link the libraries the way a
+# user would, so what they time is what a user gets.
+add_executable(bellman_bench planning_benchmark.cc)
+target_link_libraries(bellman_bench PRIVATE bellman::algorithms bellman::worlds
+                                            bellman::mdp benchmark::benchmark)
+
+# A whole solve in one process, for /usr/bin/time -v: the peak resident set of building
+# and solving a large lake, which Google Benchmark cannot report.
+add_executable(bellman_solve_rss solve_peak_memory.cc)
+target_link_libraries(bellman_solve_rss PRIVATE bellman::algorithms bellman::worlds
+                                                bellman::mdp)
