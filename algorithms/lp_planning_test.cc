@@ -31,11 +31,14 @@
 #include "mdp/stopwatch.h"
 #include "mdp/strings.h"
 #include "tests/random_mdp.h"
+#include "tests/test_models.h"
 #include "worlds/frozen_lake.h"
 #include "worlds/world_registry.h"
 
 namespace bellman {
 namespace {
+
+using testing::NamedModel;
 
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
@@ -43,23 +46,8 @@ using ::testing::IsEmpty;
 constexpr double kOracleError = 1e-12;
 constexpr double kLargestBound = 1e-5;
 
-struct NamedModel {
-  std::string name;
-  std::function<Mdp()> build;
-};
-
 std::vector<NamedModel> Models() {
-  std::vector<NamedModel> models;
-  for (const World& world : BuiltinWorlds()) {
-    models.push_back(
-        {world.name, [&world] { return world.build(WorldSettings{}); }});
-  }
-  models.push_back({"frozenlake8x8_gymnasium_holes_terminal", [] {
-                      FrozenLakeDynamics gym;
-                      gym.success_probability = 1.0 / 3.0;
-                      gym.holes_terminal = true;
-                      return BuildFrozenLake(FrozenLake8x8Map(), gym);
-                    }});
+  std::vector<NamedModel> models = testing::WorldModels();
   for (const auto& [rows, cols, seed] : std::vector<std::tuple<int, int, int>>{
            {8, 8, 1}, {16, 16, 2}, {12, 20, 3}}) {
     models.push_back({StrFormat("random_lake_%dx%d_seed%d", rows, cols, seed),

@@ -19,11 +19,14 @@
 #include "mdp/random.h"
 #include "mdp/strings.h"
 #include "tests/random_mdp.h"
+#include "tests/test_models.h"
 #include "worlds/frozen_lake.h"
 #include "worlds/world_registry.h"
 
 namespace bellman {
 namespace {
+
+using testing::NamedModel;
 
 using ::testing::HasSubstr;
 
@@ -142,27 +145,8 @@ DenseViResult DenseValueIteration(const Mdp& mdp, double gamma,
 // ---------------------------------------------------------------------------------
 // Models every planner is run on.
 
-struct NamedModel {
-  std::string name;
-  std::function<Mdp()> build;
-};
-
-std::ostream& operator<<(std::ostream& os, const NamedModel& m) {
-  return os << m.name;
-}
-
 std::vector<NamedModel> PlanningModels() {
-  std::vector<NamedModel> models;
-  for (const World& world : BuiltinWorlds()) {
-    models.push_back(
-        {world.name, [&world] { return world.build(WorldSettings{}); }});
-  }
-  models.push_back({"frozenlake8x8_gymnasium_holes_terminal", [] {
-                      FrozenLakeDynamics gym;
-                      gym.success_probability = 1.0 / 3.0;
-                      gym.holes_terminal = true;
-                      return BuildFrozenLake(FrozenLake8x8Map(), gym);
-                    }});
+  std::vector<NamedModel> models = testing::WorldModels();
   for (uint64_t seed : {1, 2, 3}) {
     models.push_back({"random40_seed" + std::to_string(seed), [seed] {
                         return testing::RandomMdp(40, 4, 5, 3, seed);
@@ -666,8 +650,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, InvalidOptionsTest,
 
 TEST(PlanningAlgorithmNamesTest, EveryNameParsesBackToItsAlgorithm) {
   std::vector<std::string> names = PlanningAlgorithmNames();
-  // The iterative planners, and the LP, which needs a backend and so is tested in
-  // lp_planning_test.cc.
+  // The iterative planners, and the LP, which needs a backend and so is tested
+  // in lp_planning_test.cc.
   ASSERT_EQ(names.size(), std::size(kAlgorithms) + 1);
   EXPECT_EQ(ParsePlanningAlgorithm("lp"), PlanningAlgorithm::kLinearProgram);
   for (PlanningAlgorithm algorithm : kAlgorithms) {

@@ -15,11 +15,14 @@
 #include "mdp/policy.h"
 #include "mdp/random.h"
 #include "tests/random_mdp.h"
+#include "tests/test_models.h"
 #include "worlds/frozen_lake.h"
 #include "worlds/world_registry.h"
 
 namespace bellman {
 namespace {
+
+using testing::NamedModel;
 
 using ::testing::HasSubstr;
 
@@ -153,26 +156,8 @@ StochasticPolicy RandomStochasticPolicy(const Mdp& mdp, uint64_t seed) {
   return policy;
 }
 
-struct NamedModel {
-  std::string name;
-  std::function<Mdp()> build;
-};
-
-std::ostream& operator<<(std::ostream& os, const NamedModel& m) {
-  return os << m.name;
-}
-
 std::vector<NamedModel> EvaluationModels() {
-  std::vector<NamedModel> models;
-  for (const World& world : BuiltinWorlds()) {
-    models.push_back(
-        {world.name, [&world] { return world.build(WorldSettings{}); }});
-  }
-  models.push_back({"frozenlake4x4_holes_terminal", [] {
-                      FrozenLakeDynamics dynamics;
-                      dynamics.holes_terminal = true;
-                      return BuildFrozenLake(FrozenLake4x4Map(), dynamics);
-                    }});
+  std::vector<NamedModel> models = testing::WorldModels();
   for (uint64_t seed : {4, 5}) {
     models.push_back({"random50_seed" + std::to_string(seed), [seed] {
                         return testing::RandomMdp(50, 4, 6, 4, seed);

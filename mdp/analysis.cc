@@ -9,9 +9,10 @@
 namespace bellman {
 namespace {
 
-// The set X of EveryPolicyTerminates, as flags, in O(entries): a state leaves X once
-// every one of its actions has an outcome outside X, and a state's leaving can only
-// spoil the actions that lead to it, found through the transposed transitions.
+// The set X of EveryPolicyTerminates, as flags, in O(entries): a state leaves X
+// once every one of its actions has an outcome outside X, and a state's leaving
+// can only spoil the actions that lead to it, found through the transposed
+// transitions.
 std::vector<uint8_t> StatesThatCanAvoidTermination(const Mdp& mdp) {
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
@@ -25,7 +26,8 @@ std::vector<uint8_t> StatesThatCanAvoidTermination(const Mdp& mdp) {
   for (int s = 0; s < S; ++s) incoming_offsets[s + 1] += incoming_offsets[s];
   std::vector<int32_t> incoming_rows(next.size());
   {
-    std::vector<int32_t> fill(incoming_offsets.begin(), incoming_offsets.end() - 1);
+    std::vector<int32_t> fill(incoming_offsets.begin(),
+                              incoming_offsets.end() - 1);
     for (int64_t row = 0; row < num_rows; ++row) {
       for (int32_t k = offsets[row]; k < offsets[row + 1]; ++k) {
         incoming_rows[fill[next[k]]++] = static_cast<int32_t>(row);
@@ -44,7 +46,8 @@ std::vector<uint8_t> StatesThatCanAvoidTermination(const Mdp& mdp) {
   while (!left.empty()) {
     const int target = left.back();
     left.pop_back();
-    for (int32_t k = incoming_offsets[target]; k < incoming_offsets[target + 1]; ++k) {
+    for (int32_t k = incoming_offsets[target]; k < incoming_offsets[target + 1];
+         ++k) {
       const int32_t row = incoming_rows[k];
       if (row_leaves[row]) continue;
       row_leaves[row] = 1;
@@ -81,10 +84,11 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
     ++count;
   }
   if (count > 0) {
-    throw InvalidInput(StrFormat(
-        "gamma = 1 needs every policy to reach a terminal state, but from %d states "
-        "(first: %s) some policy never does; use gamma < 1",
-        count, mdp.state_name(first).c_str()));
+    throw InvalidInput(
+        StrFormat("gamma = 1 needs every policy to reach a terminal state, but "
+                  "from %d states "
+                  "(first: %s) some policy never does; use gamma < 1",
+                  count, mdp.state_name(first).c_str()));
   }
 }
 

@@ -1,0 +1,28 @@
+#include "tests/test_models.h"
+
+#include "worlds/frozen_lake.h"
+#include "worlds/world_registry.h"
+
+namespace bellman::testing {
+
+std::vector<NamedModel> WorldModels() {
+  std::vector<NamedModel> models;
+  for (const World& world : BuiltinWorlds()) {
+    models.push_back(
+        {world.name, [&world] { return world.build(WorldSettings{}); }});
+  }
+  models.push_back({"frozenlake8x8_gymnasium_holes_terminal", [] {
+                      FrozenLakeDynamics gym;
+                      gym.success_probability = 1.0 / 3.0;
+                      gym.holes_terminal = true;
+                      return BuildFrozenLake(FrozenLake8x8Map(), gym);
+                    }});
+  models.push_back({"frozenlake4x4_holes_terminal", [] {
+                      FrozenLakeDynamics dynamics;
+                      dynamics.holes_terminal = true;
+                      return BuildFrozenLake(FrozenLake4x4Map(), dynamics);
+                    }});
+  return models;
+}
+
+}  // namespace bellman::testing
