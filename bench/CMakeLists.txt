@@ -9,3 +9,8 @@ target_link_libraries(bellman_bench PRIVATE bellman::algorithms bellman::worlds
 add_executable(bellman_solve_rss solve_peak_memory.cc)
 target_link_libraries(bellman_solve_rss PRIVATE bellman::algorithms bellman::worlds
                                                 bellman::mdp)
+
+# Inverse RL and LP planning per backend and formulation.
+add_executable(bellman_irl_bench irl_benchmark.cc)
+target_link_libraries(bellman_irl_bench PRIVATE bellman::algorithms bellman::backends
+                                                bellman::worlds benchmark::benchmark)
