@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -266,6 +267,29 @@ TEST_F(CliTest, IrlMakesTheCourseExpertOptimal) {
   const std::string text = Run("irl").out;
   EXPECT_THAT(text, HasSubstr("Recovered reward R(s)"));
   EXPECT_THAT(text, HasSubstr("Under R the expert is optimal"));
+}
+
+// Along the l1 path the optimum cannot grow (a larger penalty on the same
+// feasible set), and past the collapse point R = 0 is the answer, with
+// objective 0.
+TEST_F(CliTest, IrlPathIsMonotoneAndCollapses) {
+  const CommandResult result = Run("irl --l1 0,0.5,1.5 --format json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  const double collapse = json["collapse_l1"].get<double>();
+  ASSERT_EQ(json["path"].size(), 3u);
+  double previous = std::numeric_limits<double>::infinity();
+  for (const auto& point : json["path"]) {
+    const double objective = point["objective"].get<double>();
+    // The backends' 1e-7 tolerances, scaled by the objective's size (up to
+    // ~20).
+    EXPECT_LE(objective, previous + 1e-6);
+    previous = objective;
+    if (point["l1"].get<double>() > collapse) {
+      EXPECT_NEAR(objective, 0.0, 1e-6);
+      EXPECT_EQ(point["nonzeros"], 0);
+    }
+  }
 }
 
 TEST_F(CliTest, BadIrlInput) {
