@@ -26,6 +26,7 @@
 namespace bellman {
 namespace {
 
+using testing::MaxAbsDifference;
 using testing::NamedModel;
 
 using ::testing::HasSubstr;
@@ -48,16 +49,6 @@ std::string CamelName(PlanningAlgorithm algorithm) {
     }
   }
   return name;
-}
-
-double MaxAbsDifference(const std::vector<double>& a,
-                        const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double d = 0.0;
-  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
-    d = std::max(d, std::abs(a[i] - b[i]));
-  }
-  return d;
 }
 
 PlanningOptions Options(PlanningAlgorithm algorithm, double gamma,

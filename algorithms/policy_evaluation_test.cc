@@ -22,21 +22,12 @@
 namespace bellman {
 namespace {
 
+using testing::MaxAbsDifference;
 using testing::NamedModel;
 
 using ::testing::HasSubstr;
 
 constexpr double kGamma = 0.9;
-
-double MaxAbsDifference(const std::vector<double>& a,
-                        const std::vector<double>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double d = 0.0;
-  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
-    d = std::max(d, std::abs(a[i] - b[i]));
-  }
-  return d;
-}
 
 // Solves A x = b by Gaussian elimination with partial pivoting: the oracle,
 // written without the library's (or Eigen's) sparse machinery.

@@ -193,9 +193,10 @@ void BM_ValueIterationSweep(benchmark::State& state) {
   SetSweepCounters(state, mdp, 1.0);
 }
 
-// The same sweep written by hand over copies of the arrays in plain vectors.
-void BM_ReferenceCsrSweep(benchmark::State& state) {
-  const PlainCsr& csr = CachedPlainCsr(static_cast<int>(state.range(0)));
+// The same sweep written by hand over copies of the arrays in plain vectors;
+// `row` maps (s, a) to the copy's row, so one loop serves both layouts.
+template <typename RowOf>
+void PlainCsrSweep(benchmark::State& state, const PlainCsr& csr, RowOf row_of) {
   const int S = csr.num_states;
   const int32_t* offsets = csr.row_offsets.data();
   const int32_t* columns = csr.next_states.data();
@@ -208,7 +209,7 @@ void BM_ReferenceCsrSweep(benchmark::State& state) {
     for (int s = 0; s < S; ++s) {
       double best = -std::numeric_limits<double>::infinity();
       for (int a = 0; a < kNumLakeActions; ++a) {
-        const int64_t row = static_cast<int64_t>(a) * S + s;
+        const int64_t row = row_of(s, a);
         double expected_next = 0.0;
         for (int32_t k = offsets[row]; k < offsets[row + 1]; ++k) {
           expected_next += p[k] * v[columns[k]];
@@ -225,36 +226,19 @@ void BM_ReferenceCsrSweep(benchmark::State& state) {
   SetSweepCounters(state, CachedLake(static_cast<int>(state.range(0))), 1.0);
 }
 
+// The reference: the model's own action-major order (row a*S + s).
+void BM_ReferenceCsrSweep(benchmark::State& state) {
+  const PlainCsr& csr = CachedPlainCsr(static_cast<int>(state.range(0)));
+  const int64_t S = csr.num_states;
+  PlainCsrSweep(state, csr, [S](int s, int a) { return a * S + s; });
+}
+
 // The reference loop over the state-major copy (row s*A + a).
 void BM_StateMajorCsrSweep(benchmark::State& state) {
   const PlainCsr& csr = CachedStateMajorCsr(static_cast<int>(state.range(0)));
-  const int S = csr.num_states;
-  const int32_t* offsets = csr.row_offsets.data();
-  const int32_t* columns = csr.next_states.data();
-  const double* p = csr.probabilities.data();
-  const double* r = csr.r_s_a.data();
-  const double gamma = 0.9;
-  std::vector<double> v(S, 0.0), next(S, 0.0);
-  for (auto _ : state) {
-    double change = 0.0;
-    for (int s = 0; s < S; ++s) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (int a = 0; a < kNumLakeActions; ++a) {
-        const int64_t row = static_cast<int64_t>(s) * kNumLakeActions + a;
-        double expected_next = 0.0;
-        for (int32_t k = offsets[row]; k < offsets[row + 1]; ++k) {
-          expected_next += p[k] * v[columns[k]];
-        }
-        best = std::max(best, r[row] + gamma * expected_next);
-      }
-      next[s] = best;
-      change = std::max(change, std::abs(best - v[s]));
-    }
-    v.swap(next);
-    benchmark::DoNotOptimize(change);
-    benchmark::ClobberMemory();
-  }
-  SetSweepCounters(state, CachedLake(static_cast<int>(state.range(0))), 1.0);
+  PlainCsrSweep(state, csr, [](int s, int a) {
+    return static_cast<int64_t>(s) * kNumLakeActions + a;
+  });
 }
 
 // The library's own arrays and CsrView, but looped action by action: each

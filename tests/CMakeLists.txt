@@ -1,7 +1,7 @@
 add_library(bellman_testing random_mdp.cc test_models.cc)
 add_library(bellman::testing ALIAS bellman_testing)
 target_include_directories(bellman_testing PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bellman_testing PUBLIC bellman::mdp bellman::worlds)
+target_link_libraries(bellman_testing PUBLIC bellman::mdp bellman::worlds GTest::gtest)
 
 # End-to-end tests of the bellman command.
 bellman_test(cli_tests SOURCES cli_test.cc

@@ -1,9 +1,24 @@
 #include "tests/test_models.h"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
 #include "worlds/frozen_lake.h"
 #include "worlds/world_registry.h"
 
 namespace bellman::testing {
+
+double MaxAbsDifference(const std::vector<double>& a,
+                        const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double largest = 0.0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    largest = std::max(largest, std::abs(a[i] - b[i]));
+  }
+  return largest;
+}
 
 std::vector<NamedModel> WorldModels() {
   std::vector<NamedModel> models;
