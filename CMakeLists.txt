@@ -15,11 +15,23 @@ option(BELLMAN_WITH_CLP "Build the COIN-OR CLP LP backend" ON)
 option(BELLMAN_BUILD_TESTS "Build the test suite" ON)
 option(BELLMAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
+option(BELLMAN_SANITIZE
+       "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests in CI)" OFF)
+option(BELLMAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(BELLMAN_SANITIZE)
+  # -O1 keeps the suite fast enough for CI while leaving stack traces readable;
+  # no recovery, so the first report fails the test that triggered it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Ceres 2 REQUIRED)
 
 if(BELLMAN_BUILD_TESTS)
   enable_testing()
@@ -36,6 +48,9 @@ add_subdirectory(algorithms)
 add_subdirectory(tools)
 if(BELLMAN_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(BELLMAN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(BELLMAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -3,8 +3,10 @@ add_library(bellman::testing ALIAS bellman_testing)
 target_include_directories(bellman_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bellman_testing PUBLIC bellman::mdp bellman::worlds GTest::gtest)
 
-# End-to-end tests of the bellman command.
-bellman_test(cli_tests SOURCES cli_test.cc
+# End-to-end tests of the bellman command, one file per subcommand or theme
+# (cli*_test.cc), sharing the fixture in cli_fixture.h.
+file(GLOB cli_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli*_test.cc)
+bellman_test(cli_tests SOURCES ${cli_test_sources}
              LIBS bellman::algorithms bellman::worlds nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE BELLMAN_BINARY="$<TARGET_FILE:bellman>")
 add_dependencies(cli_tests bellman)

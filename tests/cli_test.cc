@@ -14,6 +14,7 @@
 #include <string>
 
 #include "algorithms/planning.h"
+#include "tests/cli_fixture.h"
 #include "worlds/frozen_lake.h"
 
 namespace bellman {
@@ -21,67 +22,6 @@ namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  return contents.str();
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("bellman_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Runs `bellman ARGS` through the shell (ARGS are shell words).
-  CommandResult Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout";
-    const fs::path err = dir_ / "stderr";
-    const std::string command = std::string(BELLMAN_BINARY) + " " + args +
-                                " >" + out.string() + " 2>" + err.string() +
-                                " </dev/null";
-    const int status = std::system(command.c_str());
-    CommandResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(out);
-    result.err = ReadFile(err);
-    return result;
-  }
-
-  fs::path Write(const std::string& name, const std::string& contents) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary) << contents;
-    return path;
-  }
-
-  // A failed run: the exit code, one line on stderr containing `message`,
-  // nothing on stdout.
-  void ExpectFailure(const std::string& args, int exit_code,
-                     const std::string& message) {
-    SCOPED_TRACE(args);
-    const CommandResult result = Run(args);
-    EXPECT_EQ(result.exit_code, exit_code);
-    EXPECT_THAT(result.err, HasSubstr(message));
-    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1)
-        << result.err;
-    EXPECT_EQ(result.out, "");
-  }
-
-  fs::path dir_;
-};
 
 TEST_F(CliTest, DefaultSolveDrawsTheCourseGrids) {
   const CommandResult result = Run("solve");

@@ -23,7 +23,10 @@ po::options_description OutputDescription(OutputOptions& options) {
       "text (grids for people) or json (stable fields for scripts, see "
       "README)")("output,o", po::value(&options.output)->value_name("FILE"),
                  "write the result to FILE (complete or not at all) instead of "
-                 "standard output");
+                 "standard output")(
+      "timings", po::bool_switch(&options.timings),
+      "add wall-clock times to JSON output (off by default, so the same "
+      "command and seed give byte-identical JSON)");
   return output;
 }
 

@@ -22,6 +22,9 @@ boost::program_options::options_description OptionGroup(
 struct OutputOptions {
   std::string format = "text";
   std::string output;  // empty: standard output
+  // Wall-clock fields in JSON (seconds, build_seconds, ...). Off by default so
+  // that the same command with the same seed writes the same bytes.
+  bool timings = false;
 };
 boost::program_options::options_description OutputDescription(
     OutputOptions& options);

@@ -6,13 +6,13 @@
 #include "algorithms/irl.h"
 #include "algorithms/planning.h"
 #include "mdp/error.h"
-#include "mdp/read_file.h"
 #include "mdp/strings.h"
 #include "tools/atomic_file.h"
 #include "tools/command_line.h"
 #include "tools/json_fields.h"
 #include "tools/lp_commands.h"
 #include "tools/model_source.h"
+#include "tools/policy_source.h"
 #include "tools/render.h"
 
 namespace bellman {
@@ -80,73 +80,6 @@ std::vector<double> ParseL1Values(const std::string& text) {
     }
   }
   return values;
-}
-
-// One action per state: a JSON array, a JSON object with a "policy" array
-// (what `bellman solve --format json` writes), or whitespace-separated
-// integers.
-DeterministicPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
-  const std::string text = ReadWholeFile(path, "policy");
-  DeterministicPolicy policy;
-  const size_t first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos &&
-      (text[first] == '[' || text[first] == '{')) {
-    nlohmann::json json;
-    try {
-      json = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InvalidInput(path + ": not valid JSON: " + e.what());
-    }
-    if (json.is_object()) {
-      if (!json.contains("policy")) {
-        throw InvalidInput(path + ": a JSON object needs a \"policy\" array");
-      }
-      json = json["policy"];
-    }
-    if (!json.is_array()) {
-      throw InvalidInput(path + ": the policy must be an array of actions");
-    }
-    for (size_t k = 0; k < json.size(); ++k) {
-      if (!json[k].is_number_integer()) {
-        throw InvalidInput(
-            StrFormat("%s: entry %zu (%s) is not an action index", path.c_str(),
-                      k, json[k].dump().c_str()));
-      }
-      policy.push_back(json[k].get<int>());
-    }
-  } else {
-    std::istringstream in(text);
-    std::string word;
-    while (in >> word) {
-      size_t used = 0;
-      int action = -1;
-      try {
-        action = std::stoi(word, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != word.size()) {
-        throw InvalidInput(
-            StrFormat("%s: entry %zu ('%s') is not an action index",
-                      path.c_str(), policy.size(), word.c_str()));
-      }
-      policy.push_back(action);
-    }
-  }
-  if (static_cast<int>(policy.size()) != mdp.num_states()) {
-    throw InvalidInput(StrFormat(
-        "%s: %zu actions for a world of %d states (one per state, terminal "
-        "states included)",
-        path.c_str(), policy.size(), mdp.num_states()));
-  }
-  for (int s = 0; s < mdp.num_states(); ++s) {
-    if (policy[s] < 0 || policy[s] >= mdp.num_actions()) {
-      throw InvalidInput(
-          StrFormat("%s: state %d has action %d; actions are 0 to %d",
-                    path.c_str(), s, policy[s], mdp.num_actions() - 1));
-    }
-  }
-  return policy;
 }
 
 // One l1 value's IRL solve and its re-planning.
@@ -429,19 +362,9 @@ int RunIrl(const std::vector<std::string>& args) {
 
   const LoadedModel model = LoadModel(source);
   const Mdp& mdp = model.mdp;
-  DeterministicPolicy expert;
-  std::string expert_source;
-  if (!policy_file.empty()) {
-    expert = ReadPolicyFile(policy_file, mdp);
-    expert_source = "policy file " + policy_file;
-  } else {
-    PlanningOptions course;
-    course.gamma = irl.gamma;
-    const PlanningResult planned = Plan(mdp, course);
-    expert = planned.policy;
-    expert_source =
-        "value iteration at the course's defaults, " + planned.summary.message;
-  }
+  const ChosenPolicy chosen = ChoosePolicy(policy_file, mdp, irl.gamma);
+  const DeterministicPolicy& expert = chosen.policy;
+  const std::string& expert_source = chosen.source;
   const Setting setting{model, irl, expert, expert_source};
 
   std::vector<IrlRun> runs;

@@ -1,0 +1,84 @@
+#ifndef BELLMAN_TESTS_CLI_FIXTURE_H_
+#define BELLMAN_TESTS_CLI_FIXTURE_H_
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+// The fixture of the end-to-end tests: runs the `bellman` binary
+// (BELLMAN_BINARY, set by CMake) in a fresh folder per test.
+namespace bellman {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  return contents.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("bellman_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // Runs `bellman ARGS` through the shell (ARGS are shell words).
+  CommandResult Run(const std::string& args) {
+    const std::filesystem::path out = dir_ / "stdout";
+    const std::filesystem::path err = dir_ / "stderr";
+    const std::string command = std::string(BELLMAN_BINARY) + " " + args +
+                                " >" + out.string() + " 2>" + err.string() +
+                                " </dev/null";
+    const int status = std::system(command.c_str());
+    CommandResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadFile(out);
+    result.err = ReadFile(err);
+    return result;
+  }
+
+  std::filesystem::path Write(const std::string& name,
+                              const std::string& contents) {
+    const std::filesystem::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << contents;
+    return path;
+  }
+
+  // A failed run: the exit code, one line on stderr containing `message`,
+  // nothing on stdout.
+  void ExpectFailure(const std::string& args, int exit_code,
+                     const std::string& message) {
+    SCOPED_TRACE(args);
+    const CommandResult result = Run(args);
+    EXPECT_EQ(result.exit_code, exit_code);
+    EXPECT_THAT(result.err, ::testing::HasSubstr(message));
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1)
+        << result.err;
+    EXPECT_EQ(result.out, "");
+  }
+
+  std::filesystem::path dir_;
+};
+
+}  // namespace bellman
+
+#endif  // BELLMAN_TESTS_CLI_FIXTURE_H_

@@ -1,0 +1,107 @@
+#include "tools/policy_source.h"
+
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "algorithms/planning.h"
+#include "mdp/error.h"
+#include "mdp/read_file.h"
+#include "mdp/strings.h"
+
+namespace bellman {
+
+DeterministicPolicy ParsePolicy(const std::string& text,
+                                const std::string& path, int num_states,
+                                int num_actions) {
+  DeterministicPolicy policy;
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos &&
+      (text[first] == '[' || text[first] == '{')) {
+    nlohmann::json json;
+    try {
+      json = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InvalidInput(path + ": not valid JSON: " + e.what());
+    }
+    if (json.is_object()) {
+      if (!json.contains("policy")) {
+        throw InvalidInput(path + ": a JSON object needs a \"policy\" array");
+      }
+      json = json["policy"];
+    }
+    if (!json.is_array()) {
+      throw InvalidInput(path + ": the policy must be an array of actions");
+    }
+    for (size_t k = 0; k < json.size(); ++k) {
+      // An integer beyond int's range is not an action either, and must not
+      // wrap into one.
+      const nlohmann::json& entry = json[k];
+      const bool fits_int =
+          entry.is_number_unsigned()
+              ? entry.get<uint64_t>() <= std::numeric_limits<int>::max()
+              : entry.is_number_integer() &&
+                    entry.get<int64_t>() >= std::numeric_limits<int>::min() &&
+                    entry.get<int64_t>() <= std::numeric_limits<int>::max();
+      if (!fits_int) {
+        throw InvalidInput(
+            StrFormat("%s: entry %zu (%s) is not an action index", path.c_str(),
+                      k, entry.dump().c_str()));
+      }
+      policy.push_back(entry.get<int>());
+    }
+  } else {
+    std::istringstream in(text);
+    std::string word;
+    while (in >> word) {
+      size_t used = 0;
+      int action = -1;
+      try {
+        action = std::stoi(word, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != word.size()) {
+        throw InvalidInput(
+            StrFormat("%s: entry %zu ('%s') is not an action index",
+                      path.c_str(), policy.size(), word.c_str()));
+      }
+      policy.push_back(action);
+    }
+  }
+  if (static_cast<int>(policy.size()) != num_states) {
+    throw InvalidInput(StrFormat(
+        "%s: %zu actions for a world of %d states (one per state, terminal "
+        "states included)",
+        path.c_str(), policy.size(), num_states));
+  }
+  for (int s = 0; s < num_states; ++s) {
+    if (policy[s] < 0 || policy[s] >= num_actions) {
+      throw InvalidInput(
+          StrFormat("%s: state %d has action %d; actions are 0 to %d",
+                    path.c_str(), s, policy[s], num_actions - 1));
+    }
+  }
+  return policy;
+}
+
+DeterministicPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
+  return ParsePolicy(ReadWholeFile(path, "policy"), path, mdp.num_states(),
+                     mdp.num_actions());
+}
+
+ChosenPolicy ChoosePolicy(const std::string& policy_file, const Mdp& mdp,
+                          double gamma) {
+  if (!policy_file.empty()) {
+    return {ReadPolicyFile(policy_file, mdp), "policy file " + policy_file};
+  }
+  PlanningOptions course;
+  course.gamma = gamma;
+  PlanningResult planned = Plan(mdp, course);
+  return {
+      std::move(planned.policy),
+      "value iteration at the course's defaults, " + planned.summary.message};
+}
+
+}  // namespace bellman

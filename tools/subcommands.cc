@@ -1,0 +1,87 @@
+#include "tools/subcommands.h"
+
+#include <boost/program_options/errors.hpp>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "mdp/error.h"
+#include "mdp/strings.h"
+#include "tools/command_line.h"
+#include "tools/commands.h"
+#include "tools/lp_commands.h"
+
+namespace bellman {
+namespace {
+
+const Subcommand kSubcommands[] = {
+    {"solve", "plan on an MDP: value iteration, policy iteration and variants",
+     RunSolve},
+    {"irl",
+     "inverse RL: a reward under which a policy is optimal (Ng & Russell)",
+     RunIrl},
+    {"backends", "list the LP backends compiled in", RunBackends},
+    {"worlds", "list the built-in worlds", RunWorlds},
+    {"map", "write a lake map (built-in, random or from a file) as text",
+     RunMap},
+};
+
+void PrintUsage(std::ostream& out) {
+  out << "Usage: bellman COMMAND [options]\n\n"
+         "Bellman solves, learns and inverts finite Markov decision "
+         "processes.\n\n"
+         "Commands:\n";
+  for (const Subcommand& command : kSubcommands) {
+    out << "  " << command.name
+        << std::string(10 - std::string(command.name).size(), ' ')
+        << command.summary << "\n";
+  }
+  out << "\n`bellman COMMAND --help` lists a command's options and their "
+         "defaults.\n"
+         "Exit codes: 0 success, 1 bad input or failure, 2 bad command line,\n"
+         "3 the iteration limit stopped an algorithm before convergence.\n";
+}
+
+}  // namespace
+
+std::span<const Subcommand> Subcommands() { return kSubcommands; }
+
+int RunBellman(const std::vector<std::string>& args) {
+  if (args.empty()) {
+    PrintUsage(std::cerr);
+    return kExitUsage;
+  }
+  const std::string name = args.front();
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(std::cout);
+    return kExitOk;
+  }
+  const std::vector<std::string> command_args(args.begin() + 1, args.end());
+  for (const Subcommand& command : kSubcommands) {
+    if (name != command.name) continue;
+    try {
+      return command.run(command_args);
+    } catch (const boost::program_options::error& e) {
+      std::cerr << "bellman " << name << ": error: " << e.what()
+                << " (see `bellman " << name << " --help`)\n";
+      return kExitUsage;
+    } catch (const InvalidInput& e) {
+      std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
+      return kExitError;
+    } catch (const std::bad_alloc&) {
+      std::cerr << "bellman " << name << ": error: out of memory\n";
+      return kExitError;
+    } catch (const std::exception& e) {
+      std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
+      return kExitError;
+    }
+  }
+  std::vector<std::string> names;
+  for (const Subcommand& command : kSubcommands) names.push_back(command.name);
+  std::cerr << "bellman: error: unknown command '" << name
+            << "'; available: " << JoinNames(names) << "\n";
+  return kExitUsage;
+}
+
+}  // namespace bellman
