@@ -1,0 +1,598 @@
+#include "tools/picture.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <array>
+#include <boost/archive/iterators/base64_from_binary.hpp>
+#include <boost/archive/iterators/transform_width.hpp>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "mdp/error.h"
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+
+namespace bellman {
+namespace {
+
+struct Point {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+enum class TextAnchor { kStart, kMiddle, kEnd };
+
+// What the drawing routine needs of a surface. Calls are per cell at most, and
+// large grids go through Raster, so a virtual call here costs nothing that
+// matters.
+class Canvas {
+ public:
+  virtual ~Canvas() = default;
+  virtual void Rect(double x, double y, double width, double height,
+                    Rgb fill) = 0;
+  // A grid cell: a rectangle that the SVG marks with its state.
+  virtual void Cell(int state, double x, double y, double size, Rgb fill) = 0;
+  // `role` names the shape for scripts reading the SVG ("arrow", "hole"), or
+  // is empty.
+  virtual void Polygon(std::span<const Point> points, Rgb fill,
+                       std::string_view role = {}) = 0;
+  virtual void Disc(Point centre, double radius, Rgb fill,
+                    std::string_view role = {}) = 0;
+  virtual void Text(Point at, const std::string& text, double size, Rgb color,
+                    TextAnchor anchor, bool bold) = 0;
+  // `colors` holds rows * cols cells, row-major, each drawn as a square of
+  // `cell` pixels from (x, y).
+  virtual void Raster(double x, double y, int cols, int rows, double cell,
+                      std::span<const Rgb> colors) = 0;
+};
+
+uint32_t OpaquePixel(Rgb color) {
+  const auto channel = [](double v) {
+    return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+  };
+  return 0xFF000000u | channel(color.r) << 16 | channel(color.g) << 8 |
+         channel(color.b);
+}
+
+using SurfacePtr =
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+
+// A cairo image of the cells, one pixel each, for scaling up with nearest
+// neighbours.
+SurfacePtr CellImage(int cols, int rows, std::span<const Rgb> colors) {
+  SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, cols, rows),
+                   &cairo_surface_destroy);
+  cairo_surface_flush(image.get());
+  unsigned char* data = cairo_image_surface_get_data(image.get());
+  const int stride = cairo_image_surface_get_stride(image.get());
+  for (int row = 0; row < rows; ++row) {
+    auto* pixels = reinterpret_cast<uint32_t*>(data + row * stride);
+    for (int col = 0; col < cols; ++col) {
+      pixels[col] = OpaquePixel(colors[static_cast<size_t>(row) * cols + col]);
+    }
+  }
+  cairo_surface_mark_dirty(image.get());
+  return image;
+}
+
+cairo_status_t AppendToString(void* closure, const unsigned char* data,
+                              unsigned int length) {
+  static_cast<std::string*>(closure)->append(
+      reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+std::string PngBytes(cairo_surface_t* surface) {
+  std::string bytes;
+  if (cairo_surface_write_to_png_stream(surface, &AppendToString, &bytes) !=
+      CAIRO_STATUS_SUCCESS) {
+    throw InvalidInput("cairo could not encode the PNG image");
+  }
+  return bytes;
+}
+
+class CairoCanvas final : public Canvas {
+ public:
+  CairoCanvas(int width, int height)
+      : surface_(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height),
+                 &cairo_surface_destroy),
+        cairo_(cairo_create(surface_.get())) {
+    if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS) {
+      throw InvalidInput(
+          StrFormat("cairo could not make a %dx%d image", width, height));
+    }
+  }
+  ~CairoCanvas() override { cairo_destroy(cairo_); }
+
+  void Rect(double x, double y, double width, double height,
+            Rgb fill) override {
+    SetColor(fill);
+    cairo_rectangle(cairo_, x, y, width, height);
+    cairo_fill(cairo_);
+  }
+  void Cell(int, double x, double y, double size, Rgb fill) override {
+    Rect(x, y, size, size, fill);
+  }
+  void Polygon(std::span<const Point> points, Rgb fill,
+               std::string_view) override {
+    SetColor(fill);
+    cairo_move_to(cairo_, points[0].x, points[0].y);
+    for (const Point& point : points.subspan(1)) {
+      cairo_line_to(cairo_, point.x, point.y);
+    }
+    cairo_close_path(cairo_);
+    cairo_fill(cairo_);
+  }
+  void Disc(Point centre, double radius, Rgb fill, std::string_view) override {
+    SetColor(fill);
+    cairo_new_sub_path(cairo_);
+    cairo_arc(cairo_, centre.x, centre.y, radius, 0.0, 2.0 * M_PI);
+    cairo_fill(cairo_);
+  }
+  void Text(Point at, const std::string& text, double size, Rgb color,
+            TextAnchor anchor, bool bold) override {
+    cairo_select_font_face(
+        cairo_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+        bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cairo_, size);
+    cairo_text_extents_t extents;
+    cairo_text_extents(cairo_, text.c_str(), &extents);
+    double x = at.x;
+    if (anchor == TextAnchor::kMiddle) x -= extents.x_advance / 2.0;
+    if (anchor == TextAnchor::kEnd) x -= extents.x_advance;
+    SetColor(color);
+    cairo_move_to(cairo_, x, at.y);
+    cairo_show_text(cairo_, text.c_str());
+  }
+  void Raster(double x, double y, int cols, int rows, double cell,
+              std::span<const Rgb> colors) override {
+    const SurfacePtr image = CellImage(cols, rows, colors);
+    cairo_save(cairo_);
+    cairo_translate(cairo_, x, y);
+    cairo_scale(cairo_, cell, cell);
+    cairo_set_source_surface(cairo_, image.get(), 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cairo_), CAIRO_FILTER_NEAREST);
+    cairo_rectangle(cairo_, 0.0, 0.0, cols, rows);
+    cairo_fill(cairo_);
+    cairo_restore(cairo_);
+  }
+
+  std::string Png() {
+    cairo_surface_flush(surface_.get());
+    return PngBytes(surface_.get());
+  }
+
+ private:
+  void SetColor(Rgb color) {
+    cairo_set_source_rgb(cairo_, color.r, color.g, color.b);
+  }
+
+  SurfacePtr surface_;
+  cairo_t* cairo_;
+};
+
+std::string SvgColor(Rgb color) {
+  return StrFormat("#%06x", OpaquePixel(color) & 0xFFFFFFu);
+}
+
+std::string XmlEscaped(const std::string& text) {
+  std::string escaped;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        escaped += "&amp;";
+        break;
+      case '<':
+        escaped += "&lt;";
+        break;
+      case '>':
+        escaped += "&gt;";
+        break;
+      case '"':
+        escaped += "&quot;";
+        break;
+      default:
+        escaped += c;
+    }
+  }
+  return escaped;
+}
+
+std::string Base64(const std::string& bytes) {
+  using namespace boost::archive::iterators;
+  using Encoder =
+      base64_from_binary<transform_width<std::string::const_iterator, 6, 8>>;
+  std::string encoded(Encoder(bytes.begin()), Encoder(bytes.end()));
+  encoded.append((3 - bytes.size() % 3) % 3, '=');
+  return encoded;
+}
+
+std::string RoleAttribute(std::string_view role) {
+  return role.empty() ? "" : " class=\"" + std::string(role) + "\"";
+}
+
+class SvgCanvas final : public Canvas {
+ public:
+  SvgCanvas(int width, int height) {
+    svg_ = StrFormat(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+        "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, sans-serif\">\n",
+        width, height, width, height);
+  }
+
+  void Rect(double x, double y, double width, double height,
+            Rgb fill) override {
+    svg_ += StrFormat(
+        "<rect x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" height=\"%.6g\" "
+        "fill=\"%s\"/>\n",
+        x, y, width, height, SvgColor(fill).c_str());
+  }
+  void Cell(int state, double x, double y, double size, Rgb fill) override {
+    svg_ += StrFormat(
+        "<rect class=\"cell\" data-state=\"%d\" x=\"%.6g\" y=\"%.6g\" "
+        "width=\"%.6g\" height=\"%.6g\" fill=\"%s\"/>\n",
+        state, x, y, size, size, SvgColor(fill).c_str());
+  }
+  void Polygon(std::span<const Point> points, Rgb fill,
+               std::string_view role) override {
+    svg_ += "<polygon" + RoleAttribute(role) + " points=\"";
+    for (const Point& point : points) {
+      svg_ += StrFormat("%.6g,%.6g ", point.x, point.y);
+    }
+    svg_ += StrFormat("\" fill=\"%s\"/>\n", SvgColor(fill).c_str());
+  }
+  void Disc(Point centre, double radius, Rgb fill,
+            std::string_view role) override {
+    svg_ += "<circle" + RoleAttribute(role);
+    svg_ += StrFormat(" cx=\"%.6g\" cy=\"%.6g\" r=\"%.6g\" fill=\"%s\"/>\n",
+                      centre.x, centre.y, radius, SvgColor(fill).c_str());
+  }
+  void Text(Point at, const std::string& text, double size, Rgb color,
+            TextAnchor anchor, bool bold) override {
+    static const char* const kAnchors[] = {"start", "middle", "end"};
+    svg_ += StrFormat(
+        "<text x=\"%.6g\" y=\"%.6g\" font-size=\"%.6g\" fill=\"%s\" "
+        "text-anchor=\"%s\"%s>%s</text>\n",
+        at.x, at.y, size, SvgColor(color).c_str(),
+        kAnchors[static_cast<int>(anchor)], bold ? " font-weight=\"bold\"" : "",
+        XmlEscaped(text).c_str());
+  }
+  void Raster(double x, double y, int cols, int rows, double cell,
+              std::span<const Rgb> colors) override {
+    const SurfacePtr image = CellImage(cols, rows, colors);
+    svg_ += StrFormat(
+        "<image class=\"cells\" x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" "
+        "height=\"%.6g\" style=\"image-rendering:pixelated\" "
+        "preserveAspectRatio=\"none\" href=\"data:image/png;base64,",
+        x, y, cols * cell, rows * cell);
+    svg_ += Base64(PngBytes(image.get()));
+    svg_ += "\"/>\n";
+  }
+
+  std::string Svg() const { return svg_ + "</svg>\n"; }
+
+ private:
+  std::string svg_;
+};
+
+constexpr Rgb kBlack{0.0, 0.0, 0.0};
+constexpr Rgb kWhite{1.0, 1.0, 1.0};
+constexpr Rgb kPaper{1.0, 1.0, 1.0};
+constexpr Rgb kInk{0.13, 0.13, 0.13};
+
+// Black on light cells, white on dark ones (relative luminance of sRGB
+// components, threshold near the middle of viridis).
+Rgb ContrastColor(Rgb fill) {
+  const double luminance = 0.2126 * fill.r + 0.7152 * fill.g + 0.0722 * fill.b;
+  return luminance > 0.45 ? kBlack : kWhite;
+}
+
+// Cell colours of the map alone, without values.
+Rgb KindColor(char kind) {
+  switch (kind) {
+    case 'H':
+      return {0.16, 0.23, 0.36};
+    case 'G':
+      return {0.99, 0.80, 0.22};
+    default:
+      return {0.86, 0.92, 0.97};
+  }
+}
+
+// Sizes in pixels. Cells are as large as fits a grid of about kGridPixels,
+// within [1, kMaxCellPixels]; a grid of more than kGridPixels cells a side gets
+// one pixel per cell.
+constexpr double kGridPixels = 576.0;
+constexpr double kMaxCellPixels = 72.0;
+constexpr double kMargin = 16.0;
+constexpr double kTitleHeight = 28.0;
+constexpr double kLegendWidth = 96.0;
+constexpr double kLegendBarWidth = 16.0;
+constexpr double kMinLegendHeight = 160.0;
+constexpr double kKeyHeight = 32.0;
+// Below these cell sizes the element does not fit and is left out.
+constexpr double kMinArrowCellPixels = 10.0;
+constexpr double kMinLetterCellPixels = 24.0;
+constexpr double kMinNumberCellPixels = 44.0;
+
+struct Layout {
+  double cell = 0.0;
+  double grid_x = 0.0;
+  double grid_y = 0.0;
+  int width = 0;
+  int height = 0;
+};
+
+Layout LayOut(const GridLayout& grid, const GridPicture& picture) {
+  Layout layout;
+  layout.cell =
+      std::clamp(std::floor(kGridPixels / std::max(grid.rows, grid.cols)), 1.0,
+                 kMaxCellPixels);
+  layout.grid_x = kMargin;
+  layout.grid_y = kMargin + (picture.title.empty() ? 0.0 : kTitleHeight);
+  const double grid_height = grid.rows * layout.cell;
+  const double legend = picture.values.empty() ? 0.0 : kLegendWidth;
+  const double body = picture.values.empty()
+                          ? grid_height
+                          : std::max(grid_height, kMinLegendHeight);
+  layout.width = static_cast<int>(
+      std::ceil(2 * kMargin + grid.cols * layout.cell + legend));
+  const double key = layout.cell >= kMinVectorCellPixels ? kKeyHeight : 0.0;
+  layout.height = static_cast<int>(
+      std::ceil(layout.grid_y + std::max(body, grid_height + key) + kMargin));
+  return layout;
+}
+
+// An arrow for lake action `action` (0 left, 1 down, 2 right, 3 up) through
+// `centre`, `length` long.
+std::array<Point, 7> ArrowShape(int action, Point centre, double length) {
+  const double half = length / 2.0;
+  const double shaft = length * 0.14;
+  const double head = length * 0.42;
+  const double head_half_width = length * 0.3;
+  // The arrow pointing right, then rotated.
+  const std::array<Point, 7> right = {{{-half, -shaft / 2},
+                                       {half - head, -shaft / 2},
+                                       {half - head, -head_half_width},
+                                       {half, 0.0},
+                                       {half - head, head_half_width},
+                                       {half - head, shaft / 2},
+                                       {-half, shaft / 2}}};
+  static constexpr Point kDirections[] = {{-1, 0}, {0, 1}, {1, 0}, {0, -1}};
+  const Point d = kDirections[action];
+  std::array<Point, 7> shape;
+  for (size_t i = 0; i < right.size(); ++i) {
+    shape[i] = {centre.x + right[i].x * d.x - right[i].y * d.y,
+                centre.y + right[i].x * d.y + right[i].y * d.x};
+  }
+  return shape;
+}
+
+void DrawLegend(const Layout& layout, const GridLayout& grid,
+                const GridPicture& picture, double low, double high,
+                Canvas& canvas) {
+  const double x = layout.grid_x + grid.cols * layout.cell + 20.0;
+  const double top = layout.grid_y + 14.0;
+  const double height =
+      std::max(grid.rows * layout.cell, kMinLegendHeight) - 14.0;
+  canvas.Text({x, top - 4.0}, picture.value_label, 12.0, kInk,
+              TextAnchor::kStart, true);
+  constexpr int kStrips = 64;
+  for (int k = 0; k < kStrips; ++k) {
+    const double t = 1.0 - (k + 0.5) / kStrips;
+    canvas.Rect(x, top + height * k / kStrips, kLegendBarWidth,
+                height / kStrips + 0.5, ViridisColor(t));
+  }
+  constexpr int kTicks = 5;
+  for (int k = 0; k < kTicks; ++k) {
+    const double t = static_cast<double>(k) / (kTicks - 1);
+    const double y = top + height * (1.0 - t);
+    canvas.Rect(x + kLegendBarWidth, y - 0.5, 4.0, 1.0, kInk);
+    canvas.Text({x + kLegendBarWidth + 6.0, y + 4.0},
+                StrFormat("%.3g", low + t * (high - low)), 11.0, kInk,
+                TextAnchor::kStart, false);
+  }
+}
+
+// Marks sit in the cell's top-left corner, which arrows and numbers leave
+// free: a dot for a hole, a flag for the start; a goal gets a square border,
+// and terminal cells (no arrow) their letter in the middle where it fits.
+void DrawMark(char kind, bool terminal, double x, double y, double cell,
+              Rgb mark, Canvas& canvas) {
+  if (kind == 'H') {
+    canvas.Disc({x + 0.16 * cell, y + 0.16 * cell}, 0.1 * cell, mark, "hole");
+  }
+  if (kind == 'S') {
+    const std::array<Point, 3> flag = {
+        {{x, y}, {x + 0.3 * cell, y}, {x, y + 0.3 * cell}}};
+    canvas.Polygon(flag, mark);
+  }
+  if (kind == 'G') {
+    const double inset = 0.1 * cell;
+    const double line = std::max(1.0, 0.06 * cell);
+    const double span = cell - 2 * inset;
+    canvas.Rect(x + inset, y + inset, span, line, mark);
+    canvas.Rect(x + inset, y + cell - inset - line, span, line, mark);
+    canvas.Rect(x + inset, y + inset, line, span, mark);
+    canvas.Rect(x + cell - inset - line, y + inset, line, span, mark);
+  }
+  if (terminal && cell >= kMinLetterCellPixels) {
+    canvas.Text({x + cell / 2, y + 0.6 * cell}, std::string(1, kind),
+                0.3 * cell, mark, TextAnchor::kMiddle, true);
+  }
+}
+
+// The key under the grid: each mark with its meaning, drawn as in the cells.
+void DrawKey(const Layout& layout, double grid_bottom, Canvas& canvas) {
+  constexpr Rgb kKeyCell{0.86, 0.92, 0.97};
+  constexpr double kSize = 20.0;
+  double x = layout.grid_x;
+  const double y = grid_bottom + 6.0;
+  for (const auto& [kind, meaning] :
+       {std::pair{'S', "start"}, std::pair{'H', "hole"},
+        std::pair{'G', "goal (terminal)"}}) {
+    canvas.Rect(x, y, kSize, kSize, kKeyCell);
+    DrawMark(kind, false, x, y, kSize, kBlack, canvas);
+    canvas.Text({x + kSize + 4.0, y + 14.0}, meaning, 11.0, kInk,
+                TextAnchor::kStart, false);
+    x += kSize + 12.0 + 7.0 * std::char_traits<char>::length(meaning);
+  }
+}
+
+void Draw(const Mdp& mdp, const GridPicture& picture, const Layout& layout,
+          Canvas& canvas) {
+  const GridLayout& grid = *mdp.grid();
+  canvas.Rect(0, 0, layout.width, layout.height, kPaper);
+  if (!picture.title.empty()) {
+    canvas.Text({kMargin, kMargin + 14.0}, picture.title, 15.0, kInk,
+                TextAnchor::kStart, true);
+  }
+  double low = 0.0;
+  double high = 1.0;
+  if (!picture.values.empty()) {
+    const auto [min, max] =
+        std::minmax_element(picture.values.begin(), picture.values.end());
+    low = *min;
+    high = *max;
+  }
+  const auto fill_of = [&](int s) {
+    if (picture.values.empty()) return KindColor(grid.cell_of_state(s));
+    return ViridisColor(high > low ? (picture.values[s] - low) / (high - low)
+                                   : 0.5);
+  };
+  const int num_cells = grid.rows * grid.cols;
+  const double cell = layout.cell;
+  if (cell < kMinVectorCellPixels) {
+    std::vector<Rgb> colors(num_cells);
+    for (int s = 0; s < num_cells; ++s) colors[s] = fill_of(s);
+    canvas.Raster(layout.grid_x, layout.grid_y, grid.cols, grid.rows, cell,
+                  colors);
+  } else {
+    for (int s = 0; s < num_cells; ++s) {
+      const double x = layout.grid_x + (s % grid.cols) * cell;
+      const double y = layout.grid_y + (s / grid.cols) * cell;
+      const Rgb fill = fill_of(s);
+      const Rgb mark = ContrastColor(fill);
+      canvas.Cell(s, x, y, cell, fill);
+      DrawMark(grid.cell_of_state(s), mdp.is_terminal(s), x, y, cell, mark,
+               canvas);
+      // A terminal cell's value is 0 by definition; its letter says so.
+      const bool number = picture.numbers && !picture.values.empty() &&
+                          !mdp.is_terminal(s) && cell >= kMinNumberCellPixels;
+      if (picture.policy != nullptr && !mdp.is_terminal(s) &&
+          cell >= kMinArrowCellPixels) {
+        const Point centre{x + cell / 2, y + cell * (number ? 0.42 : 0.5)};
+        canvas.Polygon(ArrowShape((*picture.policy)[s], centre, 0.56 * cell),
+                       mark, "arrow");
+      }
+      if (number) {
+        canvas.Text({x + cell / 2, y + 0.9 * cell},
+                    StrFormat("%.3f", picture.values[s]), 0.17 * cell, mark,
+                    TextAnchor::kMiddle, false);
+      }
+    }
+    if (cell >= 12.0) {
+      for (int row = 1; row < grid.rows; ++row) {
+        canvas.Rect(layout.grid_x, layout.grid_y + row * cell - 0.5,
+                    grid.cols * cell, 1.0, kPaper);
+      }
+      for (int col = 1; col < grid.cols; ++col) {
+        canvas.Rect(layout.grid_x + col * cell - 0.5, layout.grid_y, 1.0,
+                    grid.rows * cell, kPaper);
+      }
+    }
+  }
+  if (cell >= kMinVectorCellPixels) {
+    DrawKey(layout, layout.grid_y + grid.rows * cell, canvas);
+  }
+  if (!picture.values.empty()) {
+    DrawLegend(layout, grid, picture, low, high, canvas);
+  }
+}
+
+void CheckPicture(const Mdp& mdp, const GridPicture& picture) {
+  if (!mdp.grid()) {
+    throw InvalidInput(
+        "this model has no grid to draw (only grid worlds have pictures; "
+        "--format text or json lists every state)");
+  }
+  const size_t num_states = mdp.num_states();
+  if (!picture.values.empty() && picture.values.size() != num_states) {
+    throw InvalidInput(StrFormat("%zu values for a grid of %zu states",
+                                 picture.values.size(), num_states));
+  }
+  if (picture.policy != nullptr) {
+    if (picture.policy->size() != num_states) {
+      throw InvalidInput(StrFormat("a policy of %zu actions for %zu states",
+                                   picture.policy->size(), num_states));
+    }
+    for (const int action : *picture.policy) {
+      if (action < 0 || action > 3) {
+        throw InvalidInput(StrFormat(
+            "action %d has no arrow: grid pictures draw the lake actions 0 to "
+            "3",
+            action));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+PictureFormat PictureFormatOfPath(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (extension == "png") return PictureFormat::kPng;
+  if (extension == "svg") return PictureFormat::kSvg;
+  throw InvalidInput(
+      StrFormat("%s: a picture file must end in .png or .svg", path.c_str()));
+}
+
+Rgb ViridisColor(double t) {
+  // Viridis at t = 0, 1/9, ..., 1 (the colours of R's viridis(10), from
+  // matplotlib's map), interpolated linearly in sRGB: between these anchors
+  // the map is close to straight.
+  static constexpr std::array<uint32_t, 10> kAnchors = {
+      0x440154, 0x482878, 0x3E4A89, 0x31688E, 0x26828E,
+      0x1F9E89, 0x35B779, 0x6DCD59, 0xB4DE2C, 0xFDE725};
+  const auto rgb = [](uint32_t hex) {
+    return Rgb{(hex >> 16 & 0xFF) / 255.0, (hex >> 8 & 0xFF) / 255.0,
+               (hex & 0xFF) / 255.0};
+  };
+  const double position =
+      std::clamp(std::isnan(t) ? 0.0 : t, 0.0, 1.0) * (kAnchors.size() - 1);
+  const size_t k = std::min(static_cast<size_t>(position), kAnchors.size() - 2);
+  const double w = position - k;
+  const Rgb a = rgb(kAnchors[k]);
+  const Rgb b = rgb(kAnchors[k + 1]);
+  return {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b)};
+}
+
+std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
+                            PictureFormat format) {
+  CheckPicture(mdp, picture);
+  const Layout layout = LayOut(*mdp.grid(), picture);
+  if (format == PictureFormat::kPng) {
+    CairoCanvas canvas(layout.width, layout.height);
+    Draw(mdp, picture, layout, canvas);
+    return canvas.Png();
+  }
+  SvgCanvas canvas(layout.width, layout.height);
+  Draw(mdp, picture, layout, canvas);
+  return canvas.Svg();
+}
+
+void WriteGridPicture(const std::string& path, const Mdp& mdp,
+                      const GridPicture& picture) {
+  WriteFileAtomically(path,
+                      DrawGridPicture(mdp, picture, PictureFormatOfPath(path)));
+}
+
+}  // namespace bellman

@@ -1,0 +1,214 @@
+#include "tools/picture.h"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <pugixml.hpp>
+#include <string>
+#include <vector>
+
+#include "algorithms/planning.h"
+#include "mdp/error.h"
+#include "tests/random_mdp.h"
+#include "worlds/frozen_lake.h"
+
+namespace bellman {
+namespace {
+
+struct ReadState {
+  const std::string* bytes;
+  size_t offset = 0;
+};
+
+cairo_status_t ReadFromString(void* closure, unsigned char* data,
+                              unsigned int length) {
+  auto* state = static_cast<ReadState*>(closure);
+  if (state->offset + length > state->bytes->size()) {
+    return CAIRO_STATUS_READ_ERROR;
+  }
+  std::copy_n(state->bytes->data() + state->offset, length, data);
+  state->offset += length;
+  return CAIRO_STATUS_SUCCESS;
+}
+
+// A decoded PNG, read back with cairo's own decoder.
+class DecodedPng {
+ public:
+  explicit DecodedPng(const std::string& bytes) {
+    ReadState state{&bytes};
+    surface_ =
+        cairo_image_surface_create_from_png_stream(&ReadFromString, &state);
+  }
+  ~DecodedPng() { cairo_surface_destroy(surface_); }
+  bool ok() const {
+    return cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS;
+  }
+  int width() const { return cairo_image_surface_get_width(surface_); }
+  int height() const { return cairo_image_surface_get_height(surface_); }
+  Rgb Pixel(double x, double y) const {
+    const unsigned char* data = cairo_image_surface_get_data(surface_);
+    const int stride = cairo_image_surface_get_stride(surface_);
+    const uint32_t pixel = *reinterpret_cast<const uint32_t*>(
+        data + static_cast<int>(y) * stride + static_cast<int>(x) * 4);
+    return {(pixel >> 16 & 0xFF) / 255.0, (pixel >> 8 & 0xFF) / 255.0,
+            (pixel & 0xFF) / 255.0};
+  }
+
+ private:
+  cairo_surface_t* surface_;
+};
+
+double Luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+
+// The layout the drawing uses for an 8x8 lake with a title: 16 px margin, a
+// 28 px title band, 72 px cells (576 / 8 is capped at 72), a 32 px key under
+// the grid and a 96 px legend beside it.
+constexpr double kMargin = 16.0;
+constexpr double kTitle = 28.0;
+constexpr double kCell = 72.0;
+constexpr double kKey = 32.0;
+constexpr double kLegend = 96.0;
+
+struct Course {
+  Mdp mdp = BuildFrozenLake(FrozenLake8x8Map());
+  PlanningResult planned = Plan(mdp, PlanningOptions{});
+};
+
+TEST(ViridisColor, LightnessRisesWithTheValue) {
+  double previous = -1.0;
+  for (int k = 0; k <= 100; ++k) {
+    const double luminance = Luminance(ViridisColor(k / 100.0));
+    EXPECT_GT(luminance, previous) << k;
+    previous = luminance;
+  }
+  EXPECT_EQ(Luminance(ViridisColor(-3.0)), Luminance(ViridisColor(0.0)));
+  EXPECT_EQ(Luminance(ViridisColor(7.0)), Luminance(ViridisColor(1.0)));
+}
+
+// The cells' colours follow the order of the values: a brighter cell centre
+// has a larger value. Sampled at (0.75, 0.25) of each cell, where no mark,
+// arrow, letter or number is drawn.
+TEST(GridPicture, PngCellColoursFollowTheValues) {
+  const Course course;
+  GridPicture picture;
+  picture.title = "Values";
+  picture.values = course.planned.values;
+  picture.policy = &course.planned.policy;
+  const DecodedPng png(
+      DrawGridPicture(course.mdp, picture, PictureFormat::kPng));
+  ASSERT_TRUE(png.ok());
+  EXPECT_EQ(png.width(), static_cast<int>(2 * kMargin + 8 * kCell + kLegend));
+  EXPECT_EQ(png.height(),
+            static_cast<int>(kMargin + kTitle + 8 * kCell + kKey + kMargin));
+  std::vector<double> luminance(64);
+  for (int s = 0; s < 64; ++s) {
+    luminance[s] =
+        Luminance(png.Pixel(kMargin + (s % 8 + 0.75) * kCell,
+                            kMargin + kTitle + (s / 8 + 0.25) * kCell));
+  }
+  const std::vector<double>& v = course.planned.values;
+  for (int s = 0; s < 64; ++s) {
+    for (int t = 0; t < 64; ++t) {
+      // Values closer than one 8-bit colour step may round to one colour.
+      if (v[s] > v[t] + 0.01) EXPECT_GT(luminance[s], luminance[t]) << s << t;
+    }
+  }
+}
+
+// Holes carry a dot centred at (0.16, 0.16) of the cell, drawn in the contrast
+// colour (black or white, whichever differs from the cell); free cells have
+// nothing there. The goal carries a square border at 0.1 of a cell inside its
+// edge.
+TEST(GridPicture, HolesAndTheGoalCarryTheirMarks) {
+  const Course course;
+  GridPicture picture;
+  picture.values = course.planned.values;
+  const DecodedPng png(
+      DrawGridPicture(course.mdp, picture, PictureFormat::kPng));
+  ASSERT_TRUE(png.ok());
+  const GridLayout& grid = *course.mdp.grid();
+  const auto is_black_or_white = [](Rgb c) {
+    return (c.r < 0.02 && c.g < 0.02 && c.b < 0.02) ||
+           (c.r > 0.98 && c.g > 0.98 && c.b > 0.98);
+  };
+  int holes = 0;
+  for (int s = 0; s < 64; ++s) {
+    const double x = kMargin + (s % 8) * kCell;
+    const double y = kMargin + (s / 8) * kCell;
+    const Rgb dot = png.Pixel(x + 0.16 * kCell, y + 0.16 * kCell);
+    if (grid.cell_of_state(s) == 'H') {
+      ++holes;
+      EXPECT_TRUE(is_black_or_white(dot)) << s;
+    } else if (grid.cell_of_state(s) == 'F') {
+      EXPECT_FALSE(is_black_or_white(dot)) << s;
+    }
+    if (grid.cell_of_state(s) == 'G') {
+      EXPECT_TRUE(
+          is_black_or_white(png.Pixel(x + 0.5 * kCell, y + 0.12 * kCell)));
+    }
+  }
+  EXPECT_EQ(holes, 10);
+}
+
+TEST(GridPicture, SvgHasOneCellElementPerState) {
+  const Course course;
+  GridPicture picture;
+  picture.values = course.planned.values;
+  picture.policy = &course.planned.policy;
+  const std::string svg =
+      DrawGridPicture(course.mdp, picture, PictureFormat::kSvg);
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(svg.c_str())) << svg.substr(0, 200);
+  const pugi::xpath_node_set cells =
+      document.select_nodes("/svg/rect[@class='cell']");
+  ASSERT_EQ(cells.size(), 64u);
+  std::vector<bool> seen(64, false);
+  for (const pugi::xpath_node& cell : cells) {
+    seen[cell.node().attribute("data-state").as_int()] = true;
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), true), 64);
+  // One arrow per non-terminal state (the goal has none); a dot per hole, and
+  // one more in the key under the grid.
+  EXPECT_EQ(document.select_nodes("/svg/polygon[@class='arrow']").size(), 63u);
+  EXPECT_EQ(document.select_nodes("/svg/circle[@class='hole']").size(), 11u);
+}
+
+// Cells of one pixel: the grid becomes one image, the same size in both
+// formats, with the values' colours pixel for pixel.
+TEST(GridPicture, LargeGridsBecomeAHeatMap) {
+  const Mdp mdp = BuildFrozenLake(RandomLakeMap(600, 600, 0.2, 1));
+  GridPicture picture;
+  std::vector<double> values(mdp.num_states());
+  for (int s = 0; s < mdp.num_states(); ++s) values[s] = s % 600;
+  picture.values = values;
+  const DecodedPng png(DrawGridPicture(mdp, picture, PictureFormat::kPng));
+  ASSERT_TRUE(png.ok());
+  EXPECT_EQ(png.width(), static_cast<int>(2 * kMargin + 600 + kLegend));
+  EXPECT_GT(Luminance(png.Pixel(kMargin + 599.5, kMargin + 10.5)),
+            Luminance(png.Pixel(kMargin + 0.5, kMargin + 10.5)));
+  const std::string svg = DrawGridPicture(mdp, picture, PictureFormat::kSvg);
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(svg.c_str()));
+  EXPECT_EQ(document.select_nodes("/svg/image[@class='cells']").size(), 1u);
+  EXPECT_EQ(document.select_nodes("/svg/rect[@class='cell']").size(), 0u);
+}
+
+TEST(GridPicture, BadRequestsAreRefused) {
+  const Course course;
+  EXPECT_THROW(PictureFormatOfPath("values.jpg"), InvalidInput);
+  EXPECT_THROW(PictureFormatOfPath("values"), InvalidInput);
+  EXPECT_EQ(PictureFormatOfPath("a/b.SVG"), PictureFormat::kSvg);
+  GridPicture picture;
+  const std::vector<double> short_values(3, 0.0);
+  picture.values = short_values;
+  EXPECT_THROW(DrawGridPicture(course.mdp, picture, PictureFormat::kPng),
+               InvalidInput);
+  const Mdp no_grid = testing::Corridor(4);
+  EXPECT_THROW(DrawGridPicture(no_grid, GridPicture{}, PictureFormat::kSvg),
+               InvalidInput);
+}
+
+}  // namespace
+}  // namespace bellman
