@@ -8,6 +8,8 @@
 #include <boost/archive/iterators/transform_width.hpp>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -42,6 +44,12 @@ class Canvas {
                        std::string_view role = {}) = 0;
   virtual void Disc(Point centre, double radius, Rgb fill,
                     std::string_view role = {}) = 0;
+  // An open line through `points`.
+  virtual void Polyline(std::span<const Point> points, Rgb color, double width,
+                        std::string_view role = {}) = 0;
+  // The outline of a rectangle, `width` wide, inside its bounds.
+  virtual void Frame(double x, double y, double width, double height,
+                     double line, Rgb color, std::string_view role = {}) = 0;
   virtual void Text(Point at, const std::string& text, double size, Rgb color,
                     TextAnchor anchor, bool bold) = 0;
   // `colors` holds rows * cols cells, row-major, each drawn as a square of
@@ -132,6 +140,26 @@ class CairoCanvas final : public Canvas {
     cairo_new_sub_path(cairo_);
     cairo_arc(cairo_, centre.x, centre.y, radius, 0.0, 2.0 * M_PI);
     cairo_fill(cairo_);
+  }
+  void Polyline(std::span<const Point> points, Rgb color, double width,
+                std::string_view) override {
+    if (points.empty()) return;
+    SetColor(color);
+    cairo_set_line_width(cairo_, width);
+    cairo_set_line_join(cairo_, CAIRO_LINE_JOIN_ROUND);
+    cairo_move_to(cairo_, points[0].x, points[0].y);
+    for (const Point& point : points.subspan(1)) {
+      cairo_line_to(cairo_, point.x, point.y);
+    }
+    cairo_stroke(cairo_);
+  }
+  void Frame(double x, double y, double width, double height, double line,
+             Rgb color, std::string_view) override {
+    SetColor(color);
+    cairo_set_line_width(cairo_, line);
+    cairo_rectangle(cairo_, x + line / 2, y + line / 2, width - line,
+                    height - line);
+    cairo_stroke(cairo_);
   }
   void Text(Point at, const std::string& text, double size, Rgb color,
             TextAnchor anchor, bool bold) override {
@@ -252,6 +280,26 @@ class SvgCanvas final : public Canvas {
     svg_ += StrFormat(" cx=\"%.6g\" cy=\"%.6g\" r=\"%.6g\" fill=\"%s\"/>\n",
                       centre.x, centre.y, radius, SvgColor(fill).c_str());
   }
+  void Polyline(std::span<const Point> points, Rgb color, double width,
+                std::string_view role) override {
+    svg_ += "<polyline" + RoleAttribute(role) + " points=\"";
+    for (const Point& point : points) {
+      svg_ += StrFormat("%.6g,%.6g ", point.x, point.y);
+    }
+    svg_ += StrFormat(
+        "\" fill=\"none\" stroke=\"%s\" stroke-width=\"%.6g\" "
+        "stroke-linejoin=\"round\"/>\n",
+        SvgColor(color).c_str(), width);
+  }
+  void Frame(double x, double y, double width, double height, double line,
+             Rgb color, std::string_view role) override {
+    svg_ += "<rect" + RoleAttribute(role);
+    svg_ += StrFormat(
+        " x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" height=\"%.6g\" "
+        "fill=\"none\" stroke=\"%s\" stroke-width=\"%.6g\"/>\n",
+        x + line / 2, y + line / 2, width - line, height - line,
+        SvgColor(color).c_str(), line);
+  }
   void Text(Point at, const std::string& text, double size, Rgb color,
             TextAnchor anchor, bool bold) override {
     static const char* const kAnchors[] = {"start", "middle", "end"};
@@ -314,11 +362,58 @@ constexpr double kTitleHeight = 28.0;
 constexpr double kLegendWidth = 96.0;
 constexpr double kLegendBarWidth = 16.0;
 constexpr double kMinLegendHeight = 160.0;
-constexpr double kKeyHeight = 32.0;
+constexpr double kKeyRowHeight = 32.0;
+constexpr double kKeyIcon = 20.0;
 // Below these cell sizes the element does not fit and is left out.
 constexpr double kMinArrowCellPixels = 10.0;
 constexpr double kMinLetterCellPixels = 24.0;
 constexpr double kMinNumberCellPixels = 44.0;
+
+// Okabe and Ito's colour-blind-safe pair, for what differs.
+constexpr Rgb kVermillion{0.835, 0.369, 0.0};
+constexpr Rgb kBlue{0.0, 0.447, 0.698};
+
+// One entry of the key under a grid: an icon drawn in a kKeyIcon square, and
+// its meaning.
+struct KeyEntry {
+  std::function<void(double x, double y, Canvas&)> icon;
+  std::string text;
+};
+
+// Width of a key entry: the icon, a gap, and the text at about 6.5 px a
+// character of 11 px DejaVu Sans.
+double KeyEntryWidth(const KeyEntry& entry) {
+  return kKeyIcon + 4.0 + 6.5 * entry.text.size() + 14.0;
+}
+
+int KeyRows(std::span<const KeyEntry> entries, double width) {
+  int rows = entries.empty() ? 0 : 1;
+  double x = 0.0;
+  for (const KeyEntry& entry : entries) {
+    if (x > 0.0 && x + KeyEntryWidth(entry) > width) {
+      ++rows;
+      x = 0.0;
+    }
+    x += KeyEntryWidth(entry);
+  }
+  return rows;
+}
+
+void DrawKey(std::span<const KeyEntry> entries, double left, double top,
+             double width, Canvas& canvas) {
+  double x = 0.0;
+  double y = top + 6.0;
+  for (const KeyEntry& entry : entries) {
+    if (x > 0.0 && x + KeyEntryWidth(entry) > width) {
+      x = 0.0;
+      y += kKeyRowHeight;
+    }
+    entry.icon(left + x, y, canvas);
+    canvas.Text({left + x + kKeyIcon + 4.0, y + 14.0}, entry.text, 11.0, kInk,
+                TextAnchor::kStart, false);
+    x += KeyEntryWidth(entry);
+  }
+}
 
 struct Layout {
   double cell = 0.0;
@@ -328,23 +423,25 @@ struct Layout {
   int height = 0;
 };
 
-Layout LayOut(const GridLayout& grid, const GridPicture& picture) {
+Layout LayOut(const GridLayout& grid, bool has_title, bool has_legend,
+              std::span<const KeyEntry> key) {
   Layout layout;
   layout.cell =
       std::clamp(std::floor(kGridPixels / std::max(grid.rows, grid.cols)), 1.0,
                  kMaxCellPixels);
   layout.grid_x = kMargin;
-  layout.grid_y = kMargin + (picture.title.empty() ? 0.0 : kTitleHeight);
+  layout.grid_y = kMargin + (has_title ? kTitleHeight : 0.0);
+  const double grid_width = grid.cols * layout.cell;
   const double grid_height = grid.rows * layout.cell;
-  const double legend = picture.values.empty() ? 0.0 : kLegendWidth;
-  const double body = picture.values.empty()
-                          ? grid_height
-                          : std::max(grid_height, kMinLegendHeight);
-  layout.width = static_cast<int>(
-      std::ceil(2 * kMargin + grid.cols * layout.cell + legend));
-  const double key = layout.cell >= kMinVectorCellPixels ? kKeyHeight : 0.0;
-  layout.height = static_cast<int>(
-      std::ceil(layout.grid_y + std::max(body, grid_height + key) + kMargin));
+  const double legend = has_legend ? kLegendWidth : 0.0;
+  const double key_height =
+      layout.cell >= kMinVectorCellPixels
+          ? kKeyRowHeight * KeyRows(key, grid_width + legend)
+          : 0.0;
+  const double body =
+      std::max(grid_height + key_height, has_legend ? kMinLegendHeight : 0.0);
+  layout.width = static_cast<int>(std::ceil(2 * kMargin + grid_width + legend));
+  layout.height = static_cast<int>(std::ceil(layout.grid_y + body + kMargin));
   return layout;
 }
 
@@ -374,14 +471,13 @@ std::array<Point, 7> ArrowShape(int action, Point centre, double length) {
 }
 
 void DrawLegend(const Layout& layout, const GridLayout& grid,
-                const GridPicture& picture, double low, double high,
+                const std::string& label, double low, double high,
                 Canvas& canvas) {
   const double x = layout.grid_x + grid.cols * layout.cell + 20.0;
   const double top = layout.grid_y + 14.0;
   const double height =
       std::max(grid.rows * layout.cell, kMinLegendHeight) - 14.0;
-  canvas.Text({x, top - 4.0}, picture.value_label, 12.0, kInk,
-              TextAnchor::kStart, true);
+  canvas.Text({x, top - 4.0}, label, 12.0, kInk, TextAnchor::kStart, true);
   constexpr int kStrips = 64;
   for (int k = 0; k < kStrips; ++k) {
     const double t = 1.0 - (k + 0.5) / kStrips;
@@ -414,12 +510,8 @@ void DrawMark(char kind, bool terminal, double x, double y, double cell,
   }
   if (kind == 'G') {
     const double inset = 0.1 * cell;
-    const double line = std::max(1.0, 0.06 * cell);
-    const double span = cell - 2 * inset;
-    canvas.Rect(x + inset, y + inset, span, line, mark);
-    canvas.Rect(x + inset, y + cell - inset - line, span, line, mark);
-    canvas.Rect(x + inset, y + inset, line, span, mark);
-    canvas.Rect(x + cell - inset - line, y + inset, line, span, mark);
+    canvas.Frame(x + inset, y + inset, cell - 2 * inset, cell - 2 * inset,
+                 std::max(1.0, 0.06 * cell), mark, "goal");
   }
   if (terminal && cell >= kMinLetterCellPixels) {
     canvas.Text({x + cell / 2, y + 0.6 * cell}, std::string(1, kind),
@@ -427,44 +519,39 @@ void DrawMark(char kind, bool terminal, double x, double y, double cell,
   }
 }
 
-// The key under the grid: each mark with its meaning, drawn as in the cells.
-void DrawKey(const Layout& layout, double grid_bottom, Canvas& canvas) {
-  constexpr Rgb kKeyCell{0.86, 0.92, 0.97};
-  constexpr double kSize = 20.0;
-  double x = layout.grid_x;
-  const double y = grid_bottom + 6.0;
+// The key entries of the cell marks, drawn on a frozen cell.
+std::vector<KeyEntry> MarkKey() {
+  std::vector<KeyEntry> key;
   for (const auto& [kind, meaning] :
        {std::pair{'S', "start"}, std::pair{'H', "hole"},
         std::pair{'G', "goal (terminal)"}}) {
-    canvas.Rect(x, y, kSize, kSize, kKeyCell);
-    DrawMark(kind, false, x, y, kSize, kBlack, canvas);
-    canvas.Text({x + kSize + 4.0, y + 14.0}, meaning, 11.0, kInk,
-                TextAnchor::kStart, false);
-    x += kSize + 12.0 + 7.0 * std::char_traits<char>::length(meaning);
+    key.push_back({[kind](double x, double y, Canvas& canvas) {
+                     canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
+                     DrawMark(kind, false, x, y, kKeyIcon, kBlack, canvas);
+                   },
+                   meaning});
   }
+  return key;
 }
 
-void Draw(const Mdp& mdp, const GridPicture& picture, const Layout& layout,
-          Canvas& canvas) {
+// What a cell shows beyond its fill and marks, given its position and the
+// colour that contrasts with its fill.
+using CellContent = std::function<void(int s, double x, double y, double cell,
+                                       Rgb mark, Canvas& canvas)>;
+
+// The picture every grid shares: title, cells filled by `fill_of`, marks,
+// `content` per cell, grid lines, and the key; cells too small for vector
+// shapes become one raster image without marks or content.
+void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
+              const std::function<Rgb(int)>& fill_of,
+              const CellContent& content, std::span<const KeyEntry> key,
+              Canvas& canvas) {
   const GridLayout& grid = *mdp.grid();
   canvas.Rect(0, 0, layout.width, layout.height, kPaper);
-  if (!picture.title.empty()) {
-    canvas.Text({kMargin, kMargin + 14.0}, picture.title, 15.0, kInk,
+  if (!title.empty()) {
+    canvas.Text({kMargin, kMargin + 14.0}, title, 15.0, kInk,
                 TextAnchor::kStart, true);
   }
-  double low = 0.0;
-  double high = 1.0;
-  if (!picture.values.empty()) {
-    const auto [min, max] =
-        std::minmax_element(picture.values.begin(), picture.values.end());
-    low = *min;
-    high = *max;
-  }
-  const auto fill_of = [&](int s) {
-    if (picture.values.empty()) return KindColor(grid.cell_of_state(s));
-    return ViridisColor(high > low ? (picture.values[s] - low) / (high - low)
-                                   : 0.5);
-  };
   const int num_cells = grid.rows * grid.cols;
   const double cell = layout.cell;
   if (cell < kMinVectorCellPixels) {
@@ -472,74 +559,156 @@ void Draw(const Mdp& mdp, const GridPicture& picture, const Layout& layout,
     for (int s = 0; s < num_cells; ++s) colors[s] = fill_of(s);
     canvas.Raster(layout.grid_x, layout.grid_y, grid.cols, grid.rows, cell,
                   colors);
-  } else {
-    for (int s = 0; s < num_cells; ++s) {
-      const double x = layout.grid_x + (s % grid.cols) * cell;
-      const double y = layout.grid_y + (s / grid.cols) * cell;
-      const Rgb fill = fill_of(s);
-      const Rgb mark = ContrastColor(fill);
-      canvas.Cell(s, x, y, cell, fill);
-      DrawMark(grid.cell_of_state(s), mdp.is_terminal(s), x, y, cell, mark,
-               canvas);
-      // A terminal cell's value is 0 by definition; its letter says so.
-      const bool number = picture.numbers && !picture.values.empty() &&
-                          !mdp.is_terminal(s) && cell >= kMinNumberCellPixels;
-      if (picture.policy != nullptr && !mdp.is_terminal(s) &&
-          cell >= kMinArrowCellPixels) {
-        const Point centre{x + cell / 2, y + cell * (number ? 0.42 : 0.5)};
-        canvas.Polygon(ArrowShape((*picture.policy)[s], centre, 0.56 * cell),
-                       mark, "arrow");
-      }
-      if (number) {
-        canvas.Text({x + cell / 2, y + 0.9 * cell},
-                    StrFormat("%.3f", picture.values[s]), 0.17 * cell, mark,
-                    TextAnchor::kMiddle, false);
-      }
+    return;
+  }
+  for (int s = 0; s < num_cells; ++s) {
+    const double x = layout.grid_x + (s % grid.cols) * cell;
+    const double y = layout.grid_y + (s / grid.cols) * cell;
+    const Rgb fill = fill_of(s);
+    const Rgb mark = ContrastColor(fill);
+    canvas.Cell(s, x, y, cell, fill);
+    DrawMark(grid.cell_of_state(s), mdp.is_terminal(s), x, y, cell, mark,
+             canvas);
+    content(s, x, y, cell, mark, canvas);
+  }
+  if (cell >= 12.0) {
+    for (int row = 1; row < grid.rows; ++row) {
+      canvas.Rect(layout.grid_x, layout.grid_y + row * cell - 0.5,
+                  grid.cols * cell, 1.0, kPaper);
     }
-    if (cell >= 12.0) {
-      for (int row = 1; row < grid.rows; ++row) {
-        canvas.Rect(layout.grid_x, layout.grid_y + row * cell - 0.5,
-                    grid.cols * cell, 1.0, kPaper);
-      }
-      for (int col = 1; col < grid.cols; ++col) {
-        canvas.Rect(layout.grid_x + col * cell - 0.5, layout.grid_y, 1.0,
-                    grid.rows * cell, kPaper);
-      }
+    for (int col = 1; col < grid.cols; ++col) {
+      canvas.Rect(layout.grid_x + col * cell - 0.5, layout.grid_y, 1.0,
+                  grid.rows * cell, kPaper);
     }
   }
-  if (cell >= kMinVectorCellPixels) {
-    DrawKey(layout, layout.grid_y + grid.rows * cell, canvas);
-  }
-  if (!picture.values.empty()) {
-    DrawLegend(layout, grid, picture, low, high, canvas);
-  }
+  DrawKey(key, layout.grid_x, layout.grid_y + grid.rows * cell,
+          layout.width - 2 * kMargin, canvas);
 }
 
-void CheckPicture(const Mdp& mdp, const GridPicture& picture) {
+void CheckGrid(const Mdp& mdp) {
   if (!mdp.grid()) {
     throw InvalidInput(
         "this model has no grid to draw (only grid worlds have pictures; "
         "--format text or json lists every state)");
   }
-  const size_t num_states = mdp.num_states();
-  if (!picture.values.empty() && picture.values.size() != num_states) {
-    throw InvalidInput(StrFormat("%zu values for a grid of %zu states",
-                                 picture.values.size(), num_states));
+}
+
+void CheckArrows(const Mdp& mdp, const DeterministicPolicy& policy) {
+  if (policy.size() != static_cast<size_t>(mdp.num_states())) {
+    throw InvalidInput(StrFormat("a policy of %zu actions for %d states",
+                                 policy.size(), mdp.num_states()));
   }
-  if (picture.policy != nullptr) {
-    if (picture.policy->size() != num_states) {
-      throw InvalidInput(StrFormat("a policy of %zu actions for %zu states",
-                                   picture.policy->size(), num_states));
-    }
-    for (const int action : *picture.policy) {
-      if (action < 0 || action > 3) {
-        throw InvalidInput(StrFormat(
-            "action %d has no arrow: grid pictures draw the lake actions 0 to "
-            "3",
-            action));
-      }
+  for (const int action : policy) {
+    if (action < 0 || action > 3) {
+      throw InvalidInput(StrFormat(
+          "action %d has no arrow: grid pictures draw the lake actions 0 to 3",
+          action));
     }
   }
+}
+
+// Curves: the plot area, its axes and a legend of the curves' names.
+constexpr double kPlotWidth = 560.0;
+constexpr double kPlotHeight = 340.0;
+constexpr double kAxisLeft = 64.0;    // room for the y tick labels
+constexpr double kAxisBottom = 44.0;  // room for the x tick labels and label
+
+// Okabe and Ito's colour-blind-safe palette, most distinct first.
+constexpr std::array<Rgb, 7> kCurveColors = {{{0.0, 0.447, 0.698},
+                                              {0.835, 0.369, 0.0},
+                                              {0.0, 0.620, 0.451},
+                                              {0.800, 0.475, 0.655},
+                                              {0.902, 0.624, 0.0},
+                                              {0.337, 0.706, 0.914},
+                                              {0.0, 0.0, 0.0}}};
+
+// Tick values for [low, high]: 1, 2 or 5 times a power of ten apart, about
+// five of them.
+std::vector<double> LinearTicks(double low, double high) {
+  const double raw_step = (high - low) / 5.0;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw_step)));
+  double step = magnitude;
+  for (const double factor : {2.0, 5.0, 10.0}) {
+    if (step >= raw_step) break;
+    step = factor * magnitude;
+  }
+  std::vector<double> ticks;
+  for (double tick = std::ceil(low / step) * step; tick <= high + 1e-9 * step;
+       tick += step) {
+    ticks.push_back(std::abs(tick) < 1e-12 * step ? 0.0 : tick);
+  }
+  return ticks;
+}
+
+// A value axis: linear, or log10 with ticks at the decades.
+struct Axis {
+  double low = 0.0;
+  double high = 1.0;
+  bool log = false;
+
+  double Position(double value) const {
+    const double v = log ? std::log10(value) : value;
+    return (v - low) / (high - low);
+  }
+  bool Shows(double value) const {
+    return std::isfinite(value) && (!log || value > 0.0);
+  }
+  std::vector<double> Ticks() const {
+    if (!log) return LinearTicks(low, high);
+    std::vector<double> ticks;
+    const int first = static_cast<int>(std::ceil(low - 1e-9));
+    const int last = static_cast<int>(std::floor(high + 1e-9));
+    const int every = std::max(1, (last - first + 1) / 8);
+    for (int k = first; k <= last; k += every)
+      ticks.push_back(std::pow(10.0, k));
+    return ticks;
+  }
+};
+
+Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
+  Axis axis{std::numeric_limits<double>::infinity(),
+            -std::numeric_limits<double>::infinity(), log};
+  for (const std::vector<double>* values : series) {
+    for (const double value : *values) {
+      if (!axis.Shows(value)) continue;
+      const double v = log ? std::log10(value) : value;
+      axis.low = std::min(axis.low, v);
+      axis.high = std::max(axis.high, v);
+    }
+  }
+  if (axis.low > axis.high) {  // nothing to show
+    axis.low = 0.0;
+    axis.high = 1.0;
+  }
+  if (log) {
+    axis.low = std::floor(axis.low);
+    axis.high = std::max(std::ceil(axis.high), axis.low + 1.0);
+  } else if (axis.high - axis.low <
+             1e-12 * std::max(1.0, std::abs(axis.high))) {
+    axis.low -= 0.5;
+    axis.high += 0.5;
+  }
+  return axis;
+}
+
+std::string TickLabel(double value, bool log) {
+  if (log)
+    return StrFormat("1e%d", static_cast<int>(std::lround(std::log10(value))));
+  return StrFormat("%g", value);
+}
+
+// Draws with a canvas of `format` and returns the file's bytes.
+template <typename DrawOn>
+std::string Render(const Layout& layout, PictureFormat format,
+                   DrawOn&& draw_on) {
+  if (format == PictureFormat::kPng) {
+    CairoCanvas canvas(layout.width, layout.height);
+    draw_on(canvas);
+    return canvas.Png();
+  }
+  SvgCanvas canvas(layout.width, layout.height);
+  draw_on(canvas);
+  return canvas.Svg();
 }
 
 }  // namespace
@@ -577,22 +746,192 @@ Rgb ViridisColor(double t) {
 
 std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                             PictureFormat format) {
-  CheckPicture(mdp, picture);
-  const Layout layout = LayOut(*mdp.grid(), picture);
-  if (format == PictureFormat::kPng) {
-    CairoCanvas canvas(layout.width, layout.height);
-    Draw(mdp, picture, layout, canvas);
-    return canvas.Png();
+  CheckGrid(mdp);
+  if (!picture.values.empty() &&
+      picture.values.size() != static_cast<size_t>(mdp.num_states())) {
+    throw InvalidInput(StrFormat("%zu values for a grid of %d states",
+                                 picture.values.size(), mdp.num_states()));
   }
-  SvgCanvas canvas(layout.width, layout.height);
-  Draw(mdp, picture, layout, canvas);
-  return canvas.Svg();
+  if (picture.policy != nullptr) CheckArrows(mdp, *picture.policy);
+  const bool has_values = !picture.values.empty();
+  double low = 0.0;
+  double high = 1.0;
+  if (has_values) {
+    const auto [min, max] =
+        std::minmax_element(picture.values.begin(), picture.values.end());
+    low = *min;
+    high = *max;
+  }
+  const GridLayout& grid = *mdp.grid();
+  const auto fill_of = [&](int s) {
+    if (!has_values) return KindColor(grid.cell_of_state(s));
+    return ViridisColor(high > low ? (picture.values[s] - low) / (high - low)
+                                   : 0.5);
+  };
+  const auto content = [&](int s, double x, double y, double cell, Rgb mark,
+                           Canvas& canvas) {
+    // A terminal cell's value is 0 by definition; its letter says so.
+    const bool number = picture.numbers && has_values && !mdp.is_terminal(s) &&
+                        cell >= kMinNumberCellPixels;
+    if (picture.policy != nullptr && !mdp.is_terminal(s) &&
+        cell >= kMinArrowCellPixels) {
+      const Point centre{x + cell / 2, y + cell * (number ? 0.42 : 0.5)};
+      canvas.Polygon(ArrowShape((*picture.policy)[s], centre, 0.56 * cell),
+                     mark, "arrow");
+    }
+    if (number) {
+      canvas.Text({x + cell / 2, y + 0.9 * cell},
+                  StrFormat("%.3f", picture.values[s]), 0.17 * cell, mark,
+                  TextAnchor::kMiddle, false);
+    }
+  };
+  const std::vector<KeyEntry> key = MarkKey();
+  const Layout layout = LayOut(grid, !picture.title.empty(), has_values, key);
+  return Render(layout, format, [&](Canvas& canvas) {
+    DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
+    if (has_values) {
+      DrawLegend(layout, grid, picture.value_label, low, high, canvas);
+    }
+  });
 }
 
-void WriteGridPicture(const std::string& path, const Mdp& mdp,
-                      const GridPicture& picture) {
-  WriteFileAtomically(path,
-                      DrawGridPicture(mdp, picture, PictureFormatOfPath(path)));
+std::string DrawPolicyComparison(const Mdp& mdp,
+                                 const PolicyComparisonPicture& picture,
+                                 PictureFormat format) {
+  CheckGrid(mdp);
+  if (picture.first == nullptr || picture.second == nullptr) {
+    throw InvalidInput("a policy comparison needs two policies");
+  }
+  CheckArrows(mdp, *picture.first);
+  CheckArrows(mdp, *picture.second);
+  const DeterministicPolicy& first = *picture.first;
+  const DeterministicPolicy& second = *picture.second;
+  std::vector<uint8_t> differs_for_real(mdp.num_states(), 0);
+  for (const int s : picture.disagreeing_states) {
+    if (s < 0 || s >= mdp.num_states()) {
+      throw InvalidInput(StrFormat("disagreeing state %d is not in 0..%d", s,
+                                   mdp.num_states() - 1));
+    }
+    differs_for_real[s] = 1;
+  }
+  const GridLayout& grid = *mdp.grid();
+  const auto fill_of = [&](int s) { return KindColor(grid.cell_of_state(s)); };
+  const auto content = [&](int s, double x, double y, double cell, Rgb mark,
+                           Canvas& canvas) {
+    if (mdp.is_terminal(s) || cell < kMinArrowCellPixels) return;
+    const Point centre{x + cell / 2, y + cell / 2};
+    canvas.Polygon(ArrowShape(first[s], centre, 0.56 * cell), mark, "arrow");
+    if (first[s] == second[s]) return;
+    canvas.Polygon(ArrowShape(second[s], centre, 0.4 * cell), kVermillion,
+                   "second-arrow");
+    const double line = std::max(1.0, 0.07 * cell);
+    if (differs_for_real[s]) {
+      canvas.Frame(x, y, cell, cell, line, kVermillion, "differs");
+    } else {
+      canvas.Frame(x, y, cell, cell, line, kBlue, "tie");
+    }
+  };
+  std::vector<KeyEntry> key = MarkKey();
+  const auto arrow_icon = [](Rgb color, double length) {
+    return [color, length](double x, double y, Canvas& canvas) {
+      canvas.Polygon(ArrowShape(2, {x + kKeyIcon / 2, y + kKeyIcon / 2},
+                                length * kKeyIcon),
+                     color);
+    };
+  };
+  const auto frame_icon = [](Rgb color) {
+    return [color](double x, double y, Canvas& canvas) {
+      canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
+      canvas.Frame(x, y, kKeyIcon, kKeyIcon, 2.0, color);
+    };
+  };
+  key.push_back({arrow_icon(kBlack, 0.8), picture.first_label});
+  key.push_back({arrow_icon(kVermillion, 0.6),
+                 picture.second_label + " where it differs"});
+  key.push_back({frame_icon(kBlue), "a tie: both actions are best"});
+  key.push_back({frame_icon(kVermillion), "a real disagreement"});
+  const Layout layout = LayOut(grid, !picture.title.empty(), false, key);
+  return Render(layout, format, [&](Canvas& canvas) {
+    DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
+  });
+}
+
+std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
+  if (picture.curves.empty()) throw InvalidInput("a plot needs a curve");
+  std::vector<const std::vector<double>*> xs;
+  std::vector<const std::vector<double>*> ys;
+  for (const Curve& curve : picture.curves) {
+    if (curve.x.size() != curve.y.size()) {
+      throw InvalidInput(StrFormat("curve '%s' has %zu x and %zu y values",
+                                   curve.name.c_str(), curve.x.size(),
+                                   curve.y.size()));
+    }
+    xs.push_back(&curve.x);
+    ys.push_back(&curve.y);
+  }
+  const Axis x_axis = FitAxis(xs, picture.log_x);
+  const Axis y_axis = FitAxis(ys, picture.log_y);
+  const double left = kMargin + kAxisLeft;
+  const double top = kMargin + (picture.title.empty() ? 0.0 : kTitleHeight);
+  Layout layout;
+  layout.width = static_cast<int>(left + kPlotWidth + kMargin);
+  layout.height = static_cast<int>(top + kPlotHeight + kAxisBottom + kMargin);
+  const auto to_pixel = [&](double x, double y) {
+    return Point{left + x_axis.Position(x) * kPlotWidth,
+                 top + (1.0 - y_axis.Position(y)) * kPlotHeight};
+  };
+  return Render(layout, format, [&](Canvas& canvas) {
+    canvas.Rect(0, 0, layout.width, layout.height, kPaper);
+    if (!picture.title.empty()) {
+      canvas.Text({kMargin, kMargin + 14.0}, picture.title, 15.0, kInk,
+                  TextAnchor::kStart, true);
+    }
+    constexpr Rgb kGridLine{0.88, 0.88, 0.88};
+    for (const double tick : y_axis.Ticks()) {
+      const double y =
+          to_pixel(x_axis.log ? std::pow(10.0, x_axis.low) : x_axis.low, tick)
+              .y;
+      canvas.Rect(left, y - 0.5, kPlotWidth, 1.0, kGridLine);
+      canvas.Text({left - 6.0, y + 4.0}, TickLabel(tick, y_axis.log), 11.0,
+                  kInk, TextAnchor::kEnd, false);
+    }
+    for (const double tick : x_axis.Ticks()) {
+      const double x = left + x_axis.Position(tick) * kPlotWidth;
+      canvas.Rect(x - 0.5, top, 1.0, kPlotHeight, kGridLine);
+      canvas.Text({x, top + kPlotHeight + 16.0}, TickLabel(tick, x_axis.log),
+                  11.0, kInk, TextAnchor::kMiddle, false);
+    }
+    canvas.Frame(left, top, kPlotWidth, kPlotHeight, 1.0, kInk);
+    canvas.Text({left + kPlotWidth / 2, top + kPlotHeight + 36.0},
+                picture.x_label, 12.0, kInk, TextAnchor::kMiddle, false);
+    canvas.Text({kMargin, top - 6.0}, picture.y_label, 12.0, kInk,
+                TextAnchor::kStart, false);
+    std::vector<Point> points;
+    for (size_t k = 0; k < picture.curves.size(); ++k) {
+      const Curve& curve = picture.curves[k];
+      const Rgb color = kCurveColors[k % kCurveColors.size()];
+      points.clear();
+      for (size_t i = 0; i < curve.x.size(); ++i) {
+        if (x_axis.Shows(curve.x[i]) && y_axis.Shows(curve.y[i])) {
+          points.push_back(to_pixel(curve.x[i], curve.y[i]));
+        }
+      }
+      canvas.Polyline(points, color, 2.0, "curve");
+      if (points.size() == 1) canvas.Disc(points[0], 3.0, color);
+      const double key_y = top + 12.0 + 18.0 * k;
+      const double key_x = left + kPlotWidth - 200.0;
+      const std::array<Point, 2> sample = {
+          {{key_x, key_y - 4.0}, {key_x + 24.0, key_y - 4.0}}};
+      canvas.Polyline(sample, color, 2.0);
+      canvas.Text({key_x + 30.0, key_y}, curve.name, 11.0, kInk,
+                  TextAnchor::kStart, false);
+    }
+  });
+}
+
+void WritePicture(const std::string& path,
+                  const std::function<std::string(PictureFormat)>& draw) {
+  WriteFileAtomically(path, draw(PictureFormatOfPath(path)));
 }
 
 }  // namespace bellman

@@ -1,8 +1,10 @@
 #ifndef BELLMAN_TOOLS_PICTURE_H_
 #define BELLMAN_TOOLS_PICTURE_H_
 
+#include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "mdp/mdp.h"
 #include "mdp/policy.h"
@@ -56,9 +58,50 @@ inline constexpr int kMinVectorCellPixels = 4;
 std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                             PictureFormat format);
 
-// DrawGridPicture in the format of `path`'s extension, written atomically.
-void WriteGridPicture(const std::string& path, const Mdp& mdp,
-                      const GridPicture& picture);
+// Two policies on one grid: the first's arrows in the contrast colour, the
+// second's in vermillion where it differs. A differing cell is framed in
+// vermillion when the difference is real (listed in `disagreeing_states`, as
+// PolicyAgreement gives them) and in blue when it is a tie (both actions are
+// best within the tie tolerance).
+struct PolicyComparisonPicture {
+  std::string title;
+  std::string first_label = "first policy";
+  std::string second_label = "second policy";
+  const DeterministicPolicy* first = nullptr;
+  const DeterministicPolicy* second = nullptr;
+  std::span<const int> disagreeing_states;
+};
+std::string DrawPolicyComparison(const Mdp& mdp,
+                                 const PolicyComparisonPicture& picture,
+                                 PictureFormat format);
+
+// Curves on shared axes, e.g. the sup-norm change per iteration of several
+// planners on a log scale. Points that the axes cannot show (non-finite, or
+// <= 0 on a log axis) are left out. Each curve gets a colour of Okabe and
+// Ito's colour-blind-safe palette and a line in the legend; in SVG each curve
+// is one <polyline class="curve">.
+struct Curve {
+  std::string name;
+  std::vector<double> x;
+  std::vector<double> y;
+};
+struct CurvePicture {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  bool log_x = false;
+  bool log_y = false;
+  std::vector<Curve> curves;
+};
+// Throws InvalidInput for no curves or a curve whose x and y differ in length.
+std::string DrawCurves(const CurvePicture& picture, PictureFormat format);
+
+// Writes the bytes `draw` makes in the format of `path`'s extension,
+// atomically; e.g. WritePicture(path, [&](PictureFormat f) { return
+// DrawGridPicture(mdp, picture, f); }). Throws InvalidInput for an unknown
+// extension before drawing anything.
+void WritePicture(const std::string& path,
+                  const std::function<std::string(PictureFormat)>& draw);
 
 }  // namespace bellman
 

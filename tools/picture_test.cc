@@ -6,9 +6,11 @@
 #include <cmath>
 #include <memory>
 #include <pugixml.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "algorithms/greedy.h"
 #include "algorithms/planning.h"
 #include "mdp/error.h"
 #include "tests/random_mdp.h"
@@ -193,6 +195,105 @@ TEST(GridPicture, LargeGridsBecomeAHeatMap) {
   ASSERT_TRUE(document.load_string(svg.c_str()));
   EXPECT_EQ(document.select_nodes("/svg/image[@class='cells']").size(), 1u);
   EXPECT_EQ(document.select_nodes("/svg/rect[@class='cell']").size(), 0u);
+}
+
+// On a lake symmetric about its diagonal, states off the diagonal's mirror
+// have exact ties (right and down are equally good from the start). The second
+// policy takes the highest-index greedy action (so it differs from the first,
+// which takes the lowest, exactly at the ties) and a non-greedy action in two
+// states. The picture frames the ties in blue and the two real disagreements in
+// vermillion, and draws the second's arrow in every cell that differs.
+TEST(PolicyComparison, FramesTiesAndRealDisagreementsApart) {
+  const Mdp mdp =
+      BuildFrozenLake(LakeMap::FromRows({"SFFF", "FHFF", "FFHF", "FFFG"}));
+  PlanningOptions exact;
+  exact.algorithm = PlanningAlgorithm::kPolicyIteration;
+  const PlanningResult planned = Plan(mdp, exact);
+  const double gamma = exact.gamma;
+  const std::vector<double>& v = planned.values;
+  DeterministicPolicy first = planned.policy;
+  DeterministicPolicy second = first;
+  int ties = 0;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (mdp.is_terminal(s)) continue;
+    const std::vector<int> best = GreedyActions(mdp, v, gamma, s);
+    first[s] = best.front();
+    second[s] = best.back();
+    if (second[s] != first[s]) ++ties;
+  }
+  ASSERT_GT(ties, 0);
+  int flipped = 0;
+  for (int s = 0; s < mdp.num_states() && flipped < 2; ++s) {
+    const std::vector<int> best = GreedyActions(mdp, v, gamma, s);
+    if (mdp.is_terminal(s) || best.size() > 1) continue;
+    second[s] = (best.front() + 2) % 4;
+    ++flipped;
+  }
+  const PolicyAgreement agreement =
+      ComparePolicies(mdp, second, first, v, gamma, kDefaultTieTolerance);
+  ASSERT_EQ(agreement.disagreeing_states.size(), 2u);
+  PolicyComparisonPicture picture;
+  picture.first = &first;
+  picture.second = &second;
+  picture.disagreeing_states = agreement.disagreeing_states;
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(
+      DrawPolicyComparison(mdp, picture, PictureFormat::kSvg).c_str()));
+  EXPECT_EQ(document.select_nodes("/svg/rect[@class='differs']").size(), 2u);
+  // The flipped states had a single best action, so they were not among the
+  // ties: `ties` cells differ by a tie, and 2 more for real.
+  EXPECT_EQ(document.select_nodes("/svg/rect[@class='tie']").size(),
+            static_cast<size_t>(ties));
+  EXPECT_EQ(document.select_nodes("/svg/polygon[@class='second-arrow']").size(),
+            static_cast<size_t>(ties + 2));
+}
+
+// The points of an SVG polyline, as (x, y) pairs.
+std::vector<std::pair<double, double>> PolylinePoints(
+    const pugi::xml_node& node) {
+  std::vector<std::pair<double, double>> points;
+  std::istringstream in(node.attribute("points").as_string());
+  double x = 0.0;
+  double y = 0.0;
+  char comma = 0;
+  while (in >> x >> comma >> y) points.emplace_back(x, y);
+  return points;
+}
+
+// On a log axis each decade takes the same height and larger is higher;
+// points a log axis cannot show (0, negative, NaN) are left out.
+TEST(Curves, LogAxisSpacesDecadesEvenly) {
+  CurvePicture picture;
+  picture.log_y = true;
+  picture.curves.push_back({"halving", {1, 2, 3, 4}, {1.0, 0.1, 0.01, 0.001}});
+  picture.curves.push_back(
+      {"with gaps", {1, 2, 3, 4}, {0.5, 0.0, -1.0, std::nan("")}});
+  pugi::xml_document document;
+  ASSERT_TRUE(
+      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+  const pugi::xpath_node_set curves =
+      document.select_nodes("/svg/polyline[@class='curve']");
+  ASSERT_EQ(curves.size(), 2u);
+  const auto decades = PolylinePoints(curves[0].node());
+  ASSERT_EQ(decades.size(), 4u);
+  for (size_t i = 1; i < decades.size(); ++i) {
+    EXPECT_GT(decades[i].first, decades[i - 1].first);
+    EXPECT_GT(decades[i].second, decades[i - 1].second);  // lower on screen
+    // The SVG writes 6 significant digits: 1e-3 of a pixel at this size,
+    // so differences of two coordinates agree within 2e-3.
+    EXPECT_NEAR(decades[i].second - decades[i - 1].second,
+                decades[1].second - decades[0].second, 2e-3);
+  }
+  EXPECT_EQ(PolylinePoints(curves[1].node()).size(), 1u);
+  const DecodedPng png(DrawCurves(picture, PictureFormat::kPng));
+  EXPECT_TRUE(png.ok());
+}
+
+TEST(Curves, MismatchedLengthsAreRefused) {
+  CurvePicture picture;
+  EXPECT_THROW(DrawCurves(picture, PictureFormat::kPng), InvalidInput);
+  picture.curves.push_back({"short", {1, 2, 3}, {1, 2}});
+  EXPECT_THROW(DrawCurves(picture, PictureFormat::kPng), InvalidInput);
 }
 
 TEST(GridPicture, BadRequestsAreRefused) {
