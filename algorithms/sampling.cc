@@ -12,19 +12,6 @@ void CheckHorizon(int horizon) {
   }
 }
 
-// Shapes only: a full validation of the policy is O(S*A), too much per episode
-// in a training loop; the callers validate once.
-void CheckShape(const Mdp& mdp, const StochasticPolicy& policy) {
-  if (policy.num_states() != mdp.num_states() ||
-      policy.num_actions() != mdp.num_actions()) {
-    throw InvalidInput(StrFormat(
-        "a policy over %d states and %d actions does not fit a model of %d "
-        "states and %d actions",
-        policy.num_states(), policy.num_actions(), mdp.num_states(),
-        mdp.num_actions()));
-  }
-}
-
 template <typename ChooseAction>
 Episode SampleFrom(const Mdp& mdp, ChooseAction&& choose_action, int state,
                    int horizon, Rng& rng) {
@@ -52,7 +39,7 @@ Episode SampleFrom(const Mdp& mdp, ChooseAction&& choose_action, int state,
 
 Episode SampleEpisode(const Mdp& mdp, const StochasticPolicy& policy,
                       int horizon, Rng& rng) {
-  CheckShape(mdp, policy);
+  CheckPolicyFits(mdp, policy);
   CheckHorizon(horizon);
   const int start = mdp.SampleStartState(rng);
   return SampleFrom(
@@ -74,7 +61,7 @@ Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,
 
 Episode SampleEpisodeFrom(const Mdp& mdp, const StochasticPolicy& policy,
                           int start_state, int horizon, Rng& rng) {
-  CheckShape(mdp, policy);
+  CheckPolicyFits(mdp, policy);
   CheckHorizon(horizon);
   if (start_state < 0 || start_state >= mdp.num_states()) {
     throw InvalidInput(StrFormat("start state %d is not in 0..%d", start_state,
@@ -130,7 +117,7 @@ void ReplayBuffer::Add(const Transition& transition) {
 void CollectTransitions(const Mdp& mdp, const StochasticPolicy& policy,
                         int64_t count, int horizon, Rng& rng,
                         ReplayBuffer* buffer) {
-  CheckShape(mdp, policy);
+  CheckPolicyFits(mdp, policy);
   CheckHorizon(horizon);
   if (count <= 0) {
     throw InvalidInput(

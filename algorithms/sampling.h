@@ -28,7 +28,9 @@ struct Episode {
 
 // Samples s_1 ~ rho, then a_t ~ pi(.|s_t) and s_{t+1} ~ P(.|s_t, a_t), for at
 // most `horizon` (> 0) steps. A start state that is terminal gives an empty,
-// terminated episode.
+// terminated episode. Only the policy's shape is checked (CheckPolicyFits):
+// validating its rows is O(S*A), which a training loop sampling thousands of
+// episodes does once, not per episode.
 Episode SampleEpisode(const Mdp& mdp, const StochasticPolicy& policy,
                       int horizon, Rng& rng);
 Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,

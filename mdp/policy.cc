@@ -51,12 +51,18 @@ int StochasticPolicy::Sample(int s, Rng& rng) const {
   return SampleIndex(row(s).data(), num_actions_, rng);
 }
 
-void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {
-  if (num_states_ != mdp.num_states() || num_actions_ != mdp.num_actions()) {
-    throw InvalidInput(StrFormat(
-        "policy is %d states x %d actions, the MDP %d x %d", num_states_,
-        num_actions_, mdp.num_states(), mdp.num_actions()));
+void CheckPolicyFits(const Mdp& mdp, const StochasticPolicy& policy) {
+  if (policy.num_states() != mdp.num_states() ||
+      policy.num_actions() != mdp.num_actions()) {
+    throw InvalidInput(
+        StrFormat("policy is %d states x %d actions, the MDP %d x %d",
+                  policy.num_states(), policy.num_actions(), mdp.num_states(),
+                  mdp.num_actions()));
   }
+}
+
+void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {
+  CheckPolicyFits(mdp, *this);
   for (int s = 0; s < num_states_; ++s) {
     double sum = 0.0;
     for (int a = 0; a < num_actions_; ++a) {

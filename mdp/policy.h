@@ -52,6 +52,10 @@ class StochasticPolicy {
   std::vector<double> pi_s_a_;
 };
 
+// Throws InvalidInput unless `policy` has the model's numbers of states and
+// actions: O(1), for loops that cannot afford Validate's O(S*A) each time.
+void CheckPolicyFits(const Mdp& mdp, const StochasticPolicy& policy);
+
 }  // namespace bellman
 
 #endif  // BELLMAN_MDP_POLICY_H_
