@@ -872,7 +872,9 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
   const Axis x_axis = FitAxis(xs, picture.log_x);
   const Axis y_axis = FitAxis(ys, picture.log_y);
   const double left = kMargin + kAxisLeft;
-  const double top = kMargin + (picture.title.empty() ? 0.0 : kTitleHeight);
+  // The y label sits above the plot, under the title.
+  const double top =
+      kMargin + (picture.title.empty() ? 0.0 : kTitleHeight) + 18.0;
   Layout layout;
   layout.width = static_cast<int>(left + kPlotWidth + kMargin);
   layout.height = static_cast<int>(top + kPlotHeight + kAxisBottom + kMargin);

@@ -21,6 +21,8 @@ const Subcommand kSubcommands[] = {
     {"irl",
      "inverse RL: a reward under which a policy is optimal (Ng & Russell)",
      RunIrl},
+    {"report", "the course study of a world: a folder with report.html",
+     RunReport},
     {"backends", "list the LP backends compiled in", RunBackends},
     {"worlds", "list the built-in worlds", RunWorlds},
     {"map", "write a lake map (built-in, random or from a file) as text",

@@ -1,0 +1,96 @@
+// `bellman report`: the folder it leaves, and what it refuses.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "mdp/strings.h"
+#include "tests/cli_fixture.h"
+
+namespace bellman {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// Every number of results.json, printed as report.md prints numbers (4
+// significant digits, README), is somewhere in report.md.
+void CollectNumbers(const nlohmann::json& json, std::vector<double>* numbers) {
+  if (json.is_number()) numbers->push_back(json.get<double>());
+  if (json.is_structured()) {
+    for (const auto& item : json) CollectNumbers(item, numbers);
+  }
+}
+
+bool NoPartialFolderIn(const fs::path& folder) {
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().filename().string().find(".partial-") !=
+        std::string::npos) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
+  const fs::path out = dir_ / "report";
+  const CommandResult result = Run("report --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string markdown = ReadFile(out / "report.md");
+  const nlohmann::json results =
+      nlohmann::json::parse(ReadFile(out / "results.json"));
+  std::vector<double> numbers;
+  CollectNumbers(results, &numbers);
+  ASSERT_GT(numbers.size(), 100u);
+  for (const double number : numbers) {
+    EXPECT_NE(markdown.find(StrFormat("%.4g", number)), std::string::npos)
+        << number << " of results.json is not in report.md";
+  }
+  // Every picture the text links is in the folder and is a PNG.
+  const std::regex link(R"(!\[[^\]]*\]\(([^)]+)\))");
+  int pictures = 0;
+  for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), link);
+       it != std::sregex_iterator(); ++it, ++pictures) {
+    const std::string png = ReadFile(out / (*it)[1].str());
+    EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n") << (*it)[1];
+  }
+  EXPECT_GE(pictures, 5);
+  const std::string html = ReadFile(out / "report.html");
+  EXPECT_THAT(html, HasSubstr("<table>"));
+  EXPECT_THAT(html, HasSubstr("<img src=\"vi_values.png\""));
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  const std::string first = ReadFile(out / "results.json");
+  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / "results.json"), first);
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+TEST_F(CliTest, ReportRefusesOutputsItCannotOwn) {
+  const fs::path file = Write("a_file", "keep me\n");
+  ExpectFailure("report --out " + file.string(), 1, "is not a folder");
+  EXPECT_EQ(ReadFile(file), "keep me\n");
+  const fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  Write("other/notes.txt", "mine\n");
+  ExpectFailure("report --out " + other.string(), 1,
+                "holds something other than a Bellman report");
+  EXPECT_EQ(ReadFile(other / "notes.txt"), "mine\n");
+  ExpectFailure("report --out " + (dir_ / "no" / "such" / "r").string(), 1,
+                "no such folder");
+  ExpectFailure("report --gamma 1 --out " + (dir_ / "r").string(), 1,
+                "--gamma must be in [0, 1)");
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+}  // namespace
+}  // namespace bellman
