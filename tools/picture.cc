@@ -683,11 +683,17 @@ Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
   if (log) {
     axis.low = std::floor(axis.low);
     axis.high = std::max(std::ceil(axis.high), axis.low + 1.0);
-  } else if (axis.high - axis.low <
-             1e-12 * std::max(1.0, std::abs(axis.high))) {
+    return axis;
+  }
+  if (axis.high - axis.low < 1e-12 * std::max(1.0, std::abs(axis.high))) {
     axis.low -= 0.5;
     axis.high += 0.5;
   }
+  // Out to the ticks around the data, so that both ends are labelled.
+  const std::vector<double> ticks = LinearTicks(axis.low, axis.high);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  axis.low = std::floor(axis.low / step + 1e-9) * step;
+  axis.high = std::ceil(axis.high / step - 1e-9) * step;
   return axis;
 }
 
