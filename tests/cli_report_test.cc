@@ -65,6 +65,62 @@ TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
 
+// The width and height of a PNG, from its IHDR chunk (bytes 16 to 23, big
+// endian).
+std::pair<int, int> PngSize(const std::string& png) {
+  const auto word = [&](size_t at) {
+    return static_cast<int>(static_cast<unsigned char>(png[at]) << 24 |
+                            static_cast<unsigned char>(png[at + 1]) << 16 |
+                            static_cast<unsigned char>(png[at + 2]) << 8 |
+                            static_cast<unsigned char>(png[at + 3]));
+  };
+  return png.size() < 24 ? std::pair{0, 0} : std::pair{word(16), word(20)};
+}
+
+// The page opens in a real browser: headless Chromium (Debian's, installed by
+// scripts/setup.sh) loads report.html, its DOM has every table and picture,
+// and it takes a screenshot of it, kept beside the report.
+TEST_F(CliTest, ReportOpensInHeadlessChromium) {
+  const char* kChromium = "/usr/bin/chromium";
+  if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  // The flags a sandboxed machine without a network and a display needs
+  // (no D-Bus, no GPU, no background requests), and a fresh profile.
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update "
+      "--disable-sync --user-data-dir=" +
+      (dir_ / "profile").string() + " ";
+  const fs::path page = out / "report.html";
+  const fs::path dom = dir_ / "dom.html";
+  ASSERT_EQ(std::system((kChromium + flags + "--dump-dom file://" +
+                         page.string() + " >" + dom.string() + " 2>/dev/null")
+                            .c_str()),
+            0);
+  const std::string loaded = ReadFile(dom);
+  const std::string markdown = ReadFile(out / "report.md");
+  const auto count = [](const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos;
+         at = text.find(what, at + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  EXPECT_EQ(count(loaded, "<img "), count(markdown, "!["));
+  EXPECT_EQ(count(loaded, "<table>"), count(markdown, "\n|---"));
+  const fs::path screenshot = out / "screenshot.png";
+  ASSERT_EQ(std::system((kChromium + flags +
+                         "--window-size=1000,3000 "
+                         "--screenshot=" +
+                         screenshot.string() + " file://" + page.string() +
+                         " >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_EQ(PngSize(ReadFile(screenshot)), (std::pair{1000, 3000}));
+}
+
 TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
