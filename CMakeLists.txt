@@ -27,6 +27,13 @@ if(BELLMAN_SANITIZE)
                       -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(BELLMAN_FUZZ)
+  # Every library is instrumented for libFuzzer's coverage and checked by ASan
+  # and UBSan; only the fuzz targets link libFuzzer's main (fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -29,8 +29,11 @@ const char* TerminationName(Termination termination) {
 
 std::string Summary::BriefReport() const {
   std::string report = algorithm + ": " + message;
-  report +=
-      StrFormat("; Bellman residual %s", Number(bellman_residual).c_str());
+  // Policy gradient and TD have no Bellman residual of their own.
+  if (!std::isnan(bellman_residual)) {
+    report +=
+        StrFormat("; Bellman residual %s", Number(bellman_residual).c_str());
+  }
   if (!std::isnan(value_error_bound)) {
     report += StrFormat("; |V - V*| <= %s, policy loss <= %s",
                         Number(value_error_bound).c_str(),

@@ -14,3 +14,13 @@ target_link_libraries(bellman_solve_rss PRIVATE bellman::algorithms bellman::wor
 add_executable(bellman_irl_bench irl_benchmark.cc)
 target_link_libraries(bellman_irl_bench PRIVATE bellman::algorithms bellman::backends
                                                 bellman::worlds benchmark::benchmark)
+
+# Policy gradient: episodes, estimators, the exact gradient, 8x8 training.
+add_executable(bellman_pg_bench pg_benchmark.cc)
+target_link_libraries(bellman_pg_bench PRIVATE bellman::algorithms bellman::worlds
+                                               benchmark::benchmark)
+
+# TD policy evaluation: online TD updates per second, fitted TD, LSTD, time to 1e-3 of LSTD.
+add_executable(bellman_td_bench td_benchmark.cc)
+target_link_libraries(bellman_td_bench PRIVATE bellman::algorithms bellman::worlds
+                                               benchmark::benchmark)

@@ -70,6 +70,36 @@ bool EveryPolicyTerminates(const Mdp& mdp) {
   return true;
 }
 
+std::vector<uint8_t> ReachableFromStart(const Mdp& mdp) {
+  const int S = mdp.num_states();
+  const auto offsets = mdp.row_offsets();
+  const auto next = mdp.next_states();
+  const auto start = mdp.start_distribution();
+  std::vector<uint8_t> reached(S, 0);
+  std::vector<int> frontier;
+  for (int s = 0; s < S; ++s) {
+    if (start[s] > 0.0) {
+      reached[s] = 1;
+      frontier.push_back(s);
+    }
+  }
+  while (!frontier.empty()) {
+    const int s = frontier.back();
+    frontier.pop_back();
+    for (int a = 0; a < mdp.num_actions(); ++a) {
+      const int64_t row = static_cast<int64_t>(a) * S + s;
+      // Entries with p = 0 are never stored, so each one is a possible move.
+      for (int32_t k = offsets[row]; k < offsets[row + 1]; ++k) {
+        if (!reached[next[k]]) {
+          reached[next[k]] = 1;
+          frontier.push_back(next[k]);
+        }
+      }
+    }
+  }
+  return reached;
+}
+
 void CheckDiscount(const Mdp& mdp, double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
     throw InvalidInput("gamma must be in [0, 1), got " + FormatNumber(gamma));

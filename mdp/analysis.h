@@ -1,6 +1,9 @@
 #ifndef BELLMAN_MDP_ANALYSIS_H_
 #define BELLMAN_MDP_ANALYSIS_H_
 
+#include <cstdint>
+#include <vector>
+
 #include "mdp/mdp.h"
 
 namespace bellman {
@@ -12,6 +15,11 @@ namespace bellman {
 // a policy that picks such actions stays in X forever, and if X is empty no
 // policy can. O(iterations x entries), at most S iterations.
 bool EveryPolicyTerminates(const Mdp& mdp);
+
+// Flags of the states some policy reaches with positive probability from a
+// state the start distribution puts mass on (those states included).
+// O(states + entries).
+std::vector<uint8_t> ReachableFromStart(const Mdp& mdp);
 
 // Throws InvalidInput unless 0 <= gamma < 1, or gamma = 1 on an MDP where every
 // policy terminates (the message says which states can avoid termination).

@@ -221,5 +221,33 @@ TEST(CheckDiscountTest,
   }
 }
 
+// Reachability by hand: 0 -a0-> 1 -a0-> 2 (terminal); 0 -a1-> 0; 3 and 4 lead
+// only to each other, and 4 reaches 2 with probability 0.5 under a1, so from 3
+// everything but 0 and 1 is reachable, and from 0 only 0, 1 and 2.
+TEST(ReachableFromStartTest, FollowsEveryActionFromTheStartSupport) {
+  const auto build = [](std::vector<double> start) {
+    MdpBuilder builder(5, 2);
+    builder.AddTransition(0, 0, 1, 1.0, 0.0);
+    builder.AddTransition(0, 1, 0, 1.0, 0.0);
+    builder.AddTransition(1, 0, 2, 1.0, 0.0);
+    builder.AddTransition(1, 1, 1, 1.0, 0.0);
+    builder.AddTransition(3, 0, 4, 1.0, 0.0);
+    builder.AddTransition(3, 1, 3, 1.0, 0.0);
+    builder.AddTransition(4, 0, 3, 1.0, 0.0);
+    builder.AddTransition(4, 1, 2, 0.5, 0.0);
+    builder.AddTransition(4, 1, 4, 0.5, 0.0);
+    builder.SetTerminal(2);
+    builder.SetStartDistribution(std::move(start));
+    return std::move(builder).Build();
+  };
+  EXPECT_EQ(ReachableFromStart(build({1, 0, 0, 0, 0})),
+            (std::vector<uint8_t>{1, 1, 1, 0, 0}));
+  EXPECT_EQ(ReachableFromStart(build({0, 0, 0, 1, 0})),
+            (std::vector<uint8_t>{0, 0, 1, 1, 1}));
+  // A start state with no mass is not a starting point.
+  EXPECT_EQ(ReachableFromStart(build({0, 0, 0.5, 0, 0.5})),
+            (std::vector<uint8_t>{0, 0, 1, 1, 1}));
+}
+
 }  // namespace
 }  // namespace bellman

@@ -14,6 +14,11 @@ packages=(
   nlohmann-json3-dev            # JSON input and output
   libgtest-dev libgmock-dev     # tests
   libbenchmark-dev              # benchmarks
+  clang libclang-rt-14-dev      # fuzzing: libFuzzer and clang's sanitizer runtimes
+  libcairo2-dev                 # pictures (PNG; SVG is written directly)
+  libcmark-gfm-dev libcmark-gfm-extensions-dev  # report.md to report.html
+  libpugixml-dev                # tests: SVG pictures read back
+  chromium                      # tests: the report opened in a headless browser
 )
 
 missing=()

@@ -43,11 +43,15 @@ class CliTest : public ::testing::Test {
 
   // Runs `bellman ARGS` through the shell (ARGS are shell words).
   CommandResult Run(const std::string& args) {
+    return RunShell(std::string(BELLMAN_BINARY) + " " + args);
+  }
+
+  // Runs a shell command line, its output captured the same way.
+  CommandResult RunShell(const std::string& command_line) {
     const std::filesystem::path out = dir_ / "stdout";
     const std::filesystem::path err = dir_ / "stderr";
-    const std::string command = std::string(BELLMAN_BINARY) + " " + args +
-                                " >" + out.string() + " 2>" + err.string() +
-                                " </dev/null";
+    const std::string command = command_line + " >" + out.string() + " 2>" +
+                                err.string() + " </dev/null";
     const int status = std::system(command.c_str());
     CommandResult result;
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

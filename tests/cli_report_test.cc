@@ -17,8 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// Every number of results.json, printed as report.md prints numbers (4
-// significant digits, README), is somewhere in report.md.
+// Every number of results.json, printed as report.md prints numbers
+// (integers in full, others to 4 significant digits: README), is somewhere in
+// report.md.
 void CollectNumbers(const nlohmann::json& json, std::vector<double>* numbers) {
   if (json.is_number()) numbers->push_back(json.get<double>());
   if (json.is_structured()) {
@@ -38,7 +39,8 @@ bool NoPartialFolderIn(const fs::path& folder) {
 
 TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
   const fs::path out = dir_ / "report";
-  const CommandResult result = Run("report --out " + out.string());
+  const CommandResult result =
+      Run("report --world frozenlake4x4 --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string markdown = ReadFile(out / "report.md");
   const nlohmann::json results =
@@ -47,7 +49,11 @@ TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
   CollectNumbers(results, &numbers);
   ASSERT_GT(numbers.size(), 100u);
   for (const double number : numbers) {
-    EXPECT_NE(markdown.find(StrFormat("%.4g", number)), std::string::npos)
+    const std::string printed =
+        number == std::round(number) && std::abs(number) < 1e15
+            ? StrFormat("%.0f", number)
+            : StrFormat("%.4g", number);
+    EXPECT_NE(markdown.find(printed), std::string::npos)
         << number << " of results.json is not in report.md";
   }
   // Every picture the text links is in the folder and is a PNG.
@@ -84,7 +90,8 @@ TEST_F(CliTest, ReportOpensInHeadlessChromium) {
   const char* kChromium = "/usr/bin/chromium";
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
+            0);
   // The flags a sandboxed machine without a network and a display needs
   // (no D-Bus, no GPU, no background requests), and a fresh profile.
   const std::string flags =
@@ -123,9 +130,11 @@ TEST_F(CliTest, ReportOpensInHeadlessChromium) {
 
 TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
+            0);
   const std::string first = ReadFile(out / "results.json");
-  ASSERT_EQ(Run("report --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
+            0);
   EXPECT_EQ(ReadFile(out / "results.json"), first);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "algorithms/planning.h"
 #include "tests/cli_fixture.h"
@@ -60,10 +62,34 @@ TEST_F(CliTest, JsonMatchesTheLibrary) {
     // JSON numbers round-trip doubles exactly (nlohmann prints 17 digits).
     for (size_t s = 0; s < values.size(); ++s)
       EXPECT_EQ(values[s], expected.values[s]);
-    for (const char* field :
-         {"gamma", "residual", "bound", "policy_loss_bound", "seconds",
-          "build_seconds", "grid", "action_names"}) {
+    for (const char* field : {"gamma", "residual", "bound", "policy_loss_bound",
+                              "grid", "action_names"}) {
       EXPECT_TRUE(json.contains(field)) << field;
+    }
+    // Wall-clock fields only with --timings, so that this JSON is the same on
+    // every run.
+    EXPECT_FALSE(json.contains("seconds"));
+    EXPECT_FALSE(json.contains("build_seconds"));
+  }
+}
+
+// --timings adds every wall-clock field, each a duration (>= 0), to solve
+// (with the LP's own time under --algorithm lp) and to irl.
+TEST_F(CliTest, TimingsAddTheWallClockFields) {
+  const std::pair<std::string, std::vector<std::string>> runs[] = {
+      {"solve --world frozenlake4x4", {"seconds", "build_seconds"}},
+      {"solve --world frozenlake4x4 --algorithm lp",
+       {"seconds", "build_seconds", "lp_seconds"}},
+      {"irl --world frozenlake4x4", {"seconds", "build_seconds", "lp_seconds"}},
+  };
+  for (const auto& [command, fields] : runs) {
+    SCOPED_TRACE(command);
+    const CommandResult result = Run(command + " --format json --timings");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json json = nlohmann::json::parse(result.out);
+    for (const std::string& field : fields) {
+      ASSERT_TRUE(json.contains(field)) << field;
+      EXPECT_GE(json[field].get<double>(), 0.0) << field;
     }
   }
 }
@@ -247,9 +273,9 @@ TEST_F(CliTest, BadIrlInput) {
 
 TEST_F(CliTest, MapCommandWritesWhatMapReads) {
   const fs::path map = dir_ / "random.txt";
-  ASSERT_EQ(
-      Run("map --random-size 12 --seed 5 --output " + map.string()).exit_code,
-      0);
+  ASSERT_EQ(Run("map --random-size 12 --map-seed 5 --output " + map.string())
+                .exit_code,
+            0);
   const LakeMap parsed = LakeMap::FromFile(map.string());
   EXPECT_EQ(parsed.ToText(), RandomLakeMap(12, 12, 0.2, 5).ToText());
 }
@@ -283,7 +309,8 @@ TEST_F(CliTest, BadCommandLines) {
   ExpectFailure("solve --gamma abc", 2, "--gamma");
   ExpectFailure("solve --world frozenlake4x4 --random-size 8", 1,
                 "choose one model source, not --world and --random-size");
-  ExpectFailure("solve --seed 3", 1, "--seed applies only with --random-size");
+  ExpectFailure("solve --map-seed 3", 1,
+                "--map-seed applies only with --random-size");
   ExpectFailure("solve --random-size 1", 1, "--random-size must be at least 2");
   ExpectFailure("solve --random-size 50 --hole-probability 0.99", 1,
                 "lower the hole probability");

@@ -32,14 +32,18 @@ po::options_description LpDescription(LpCommandOptions& options) {
       "lp-backend", po::value(&options.backend)->default_value(options.backend),
       ("the LP solver, one of the backends compiled in: " +
        JoinNames(AvailableLpBackends()) + " (see `bellman backends`)")
-          .c_str())(
-      "lp-method", po::value(&options.method)->default_value(options.method),
-      ("one of: " + JoinNames(MethodNames()) +
-       "; automatic lets the backend choose")
-          .c_str())("lp-iteration-limit",
-                    po::value(&options.iteration_limit)->value_name("N"),
-                    "stop the LP after N simplex iterations (default: none)")(
-      "lp-time-limit", po::value(&options.time_limit)->value_name("SECONDS"),
+          .c_str())("lp-method",
+                    po::value(&options.method)->default_value(options.method),
+                    ("one of: " + JoinNames(MethodNames()) +
+                     "; automatic lets the backend choose")
+                        .c_str())(
+      "lp-iteration-limit",
+      po::value<int>()->value_name("N")->notifier(
+          [&options](int limit) { options.iteration_limit = limit; }),
+      "stop the LP after N simplex iterations (default: none)")(
+      "lp-time-limit",
+      po::value<double>()->value_name("SECONDS")->notifier(
+          [&options](double limit) { options.time_limit = limit; }),
       "stop the LP after this long (default: none)");
   return lp;
 }
@@ -61,30 +65,33 @@ LpOptions ToLpOptions(const LpCommandOptions& options) {
     throw InvalidInput("unknown LP method '" + options.method +
                        "'; available: " + JoinNames(MethodNames()));
   }
-  if (options.iteration_limit != -1) {
-    if (options.iteration_limit < 0) {
+  if (options.iteration_limit) {
+    if (*options.iteration_limit < 0) {
       throw InvalidInput(StrFormat("--lp-iteration-limit must be >= 0, got %d",
-                                   options.iteration_limit));
+                                   *options.iteration_limit));
     }
-    lp.iteration_limit = options.iteration_limit;
+    lp.iteration_limit = *options.iteration_limit;
   }
-  if (options.time_limit != -1.0) {
-    if (!(options.time_limit >= 0.0)) {
+  if (options.time_limit) {
+    if (!(*options.time_limit >= 0.0)) {
       throw InvalidInput("--lp-time-limit must be >= 0, got " +
-                         FormatNumber(options.time_limit));
+                         FormatNumber(*options.time_limit));
     }
-    lp.time_limit_seconds = options.time_limit;
+    lp.time_limit_seconds = *options.time_limit;
   }
   return lp;
 }
 
-nlohmann::json LpJson(const std::string& backend, const LpResult& result) {
-  return {{"lp_backend", backend},
-          {"lp_status", LpStatusName(result.status)},
-          {"lp_call_status", LpCallStatusName(result.call_status)},
-          {"lp_message", result.message},
-          {"lp_iterations", result.iterations},
-          {"lp_seconds", result.seconds}};
+nlohmann::json LpJson(const std::string& backend, const LpResult& result,
+                      bool timings) {
+  nlohmann::json json = {
+      {"lp_backend", backend},
+      {"lp_status", LpStatusName(result.status)},
+      {"lp_call_status", LpCallStatusName(result.call_status)},
+      {"lp_message", result.message},
+      {"lp_iterations", result.iterations}};
+  if (timings) json["lp_seconds"] = result.seconds;
+  return json;
 }
 
 int RunBackends(const std::vector<std::string>& args) {

@@ -1,6 +1,9 @@
 #include "tools/command_line.h"
 
+#include <charconv>
 #include <iostream>
+#include <map>
+#include <string>
 
 #include "mdp/error.h"
 
@@ -10,7 +13,65 @@ namespace {
 
 constexpr unsigned kHelpLineLength = 100;
 
+// Boost.Program_options fills a message template ("the argument ('%value%')
+// for option '%canonical_option%' is invalid") by replacing each placeholder
+// until none is left, so an argument that itself holds "%value%" makes what()
+// loop forever. This fills the template once, left to right, with the values
+// Boost would use; the members are protected, hence the pointers to members
+// taken through a derived class.
+class SafeMessage : public po::error_with_option_name {
+ public:
+  static std::string Of(const po::error_with_option_name& error) {
+    std::map<std::string, std::string> values =
+        error.*&SafeMessage::m_substitutions;
+    values["canonical_option"] = error.get_option_name();
+    values["prefix"] = (error.*&SafeMessage::get_canonical_option_prefix)();
+    // A missing value rewrites a phrase of the template ("option
+    // '%canonical_option%'" becomes "option"); both phrases are Boost's.
+    std::string text = error.*&SafeMessage::m_error_template;
+    for (const auto& [name, phrases] :
+         error.*&SafeMessage::m_substitution_defaults) {
+      if (!values[name].empty()) continue;
+      for (size_t at = text.find(phrases.first); at != std::string::npos;
+           at = text.find(phrases.first, at + phrases.second.size())) {
+        text.replace(at, phrases.first.size(), phrases.second);
+      }
+    }
+    std::string message;
+    for (size_t k = 0; k < text.size();) {
+      const size_t end = text[k] == '%' ? text.find('%', k + 1) : k;
+      const auto value = end != k && end != std::string::npos
+                             ? values.find(text.substr(k + 1, end - k - 1))
+                             : values.end();
+      if (value != values.end()) {
+        message += value->second;
+        k = end + 1;
+      } else {
+        message += text[k++];
+      }
+    }
+    return message;
+  }
+};
+
 }  // namespace
+
+po::typed_value<std::string>* SeedValue(uint64_t* seed,
+                                        const std::string& option) {
+  return po::value<std::string>()
+      ->default_value(std::to_string(*seed))
+      ->notifier([seed, option](const std::string& text) {
+        uint64_t value = 0;
+        const auto [end, error] =
+            std::from_chars(text.data(), text.data() + text.size(), value);
+        if (error != std::errc() || end != text.data() + text.size()) {
+          throw InvalidInput("--" + option +
+                             " must be an integer from 0 to 2^64 - 1, got '" +
+                             text + "'");
+        }
+        *seed = value;
+      });
+}
 
 po::options_description OptionGroup(const std::string& caption) {
   return po::options_description(caption, kHelpLineLength, kHelpLineLength / 2);
@@ -44,12 +105,16 @@ bool ParseSubcommand(const std::vector<std::string>& args,
   po::options_description all = OptionGroup("");
   all.add_options()("help,h", "show this help and exit");
   all.add(options);
-  po::store(po::command_line_parser(args).options(all).run(), variables);
-  if (variables.count("help")) {
-    std::cout << usage << "\n\n" << about << "\n" << all << "\n";
-    return false;
+  try {
+    po::store(po::command_line_parser(args).options(all).run(), variables);
+    if (variables.count("help")) {
+      std::cout << usage << "\n\n" << about << "\n" << all << "\n";
+      return false;
+    }
+    po::notify(variables);
+  } catch (const po::error_with_option_name& error) {
+    throw po::error(SafeMessage::Of(error));
   }
-  po::notify(variables);
   return true;
 }
 

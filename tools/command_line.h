@@ -2,6 +2,7 @@
 #define BELLMAN_TOOLS_COMMAND_LINE_H_
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,12 @@ inline constexpr int kExitNotConverged = 3;  // ran, but hit the iteration limit
 // default of 80 splits long allowed-value lists mid-word).
 boost::program_options::options_description OptionGroup(
     const std::string& caption);
+
+// The value of a seed option (`--seed`, `--map-seed`) written into *seed: an
+// integer from 0 to 2^64 - 1. Boost alone would read -1 as 2^64 - 1; this
+// throws InvalidInput naming `option` instead.
+boost::program_options::typed_value<std::string>* SeedValue(
+    uint64_t* seed, const std::string& option);
 
 // Where and how a command writes its result.
 struct OutputOptions {

@@ -13,6 +13,8 @@ namespace bellman {
 int RunSolve(const std::vector<std::string>& args);
 int RunWorlds(const std::vector<std::string>& args);
 int RunMap(const std::vector<std::string>& args);
+int RunPg(const std::vector<std::string>& args);
+int RunEvaluate(const std::vector<std::string>& args);
 int RunReport(const std::vector<std::string>& args);
 // In tools/lp_commands.h, with the LP options they share: RunIrl, RunBackends.
 

@@ -98,8 +98,9 @@ nlohmann::json AgreementJson(const IrlReplanning& replanning) {
           {"lp_model", one(replanning.lp_model.agreement)}};
 }
 
-// The fields of one solve, shared by the single run and each point of a path.
-nlohmann::json RunJson(const IrlRun& run) {
+// The fields of one solve, shared by the single run and each point of a path;
+// the wall-clock ones only when `timings`.
+nlohmann::json RunJson(const IrlRun& run, bool timings) {
   const IrlResult& result = run.result;
   nlohmann::json json = {
       {"l1", run.l1},
@@ -110,9 +111,9 @@ nlohmann::json RunJson(const IrlRun& run) {
       {"min_advantage", NumberOrNull(result.min_advantage)},
       {"expert_optimal", result.expert_optimal},
       {"agreement", AgreementJson(run.replanning)},
-      {"seconds", result.seconds},
   };
-  json.update(LpJson(result.lp_backend, result.lp));
+  if (timings) json["seconds"] = result.seconds;
+  json.update(LpJson(result.lp_backend, result.lp, timings));
   return json;
 }
 
@@ -121,6 +122,7 @@ struct Setting {
   const IrlOptions& options;
   const DeterministicPolicy& expert;
   std::string expert_source;
+  bool timings;  // --timings: wall-clock fields in the JSON
 };
 
 nlohmann::json HeaderJson(const Setting& setting, IrlFormulation formulation) {
@@ -227,10 +229,10 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
 
 std::string RunJsonText(const Setting& setting, const IrlRun& run) {
   nlohmann::json json = HeaderJson(setting, run.result.formulation);
-  json.update(RunJson(run));
+  json.update(RunJson(run, setting.timings));
   json["replanned_policy"] = run.replanning.course_rerun.plan.policy;
   json["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
-  json["build_seconds"] = setting.model.build_seconds;
+  if (setting.timings) json["build_seconds"] = setting.model.build_seconds;
   return json.dump(2) + "\n";
 }
 
@@ -265,15 +267,16 @@ std::string PathJsonText(const Setting& setting,
   json["lp_backend"] = runs.front().result.lp_backend;
   nlohmann::json path = nlohmann::json::array();
   for (const IrlRun& run : runs) {
-    nlohmann::json point = RunJson(run);
+    nlohmann::json point = RunJson(run, setting.timings);
     point["replanned_policy"] = run.replanning.course_rerun.plan.policy;
     point["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
     path.push_back(std::move(point));
   }
   json["path"] = std::move(path);
   json["collapse_l1"] = threshold.l1;
-  json["collapse_lp"] = LpJson(runs.front().result.lp_backend, threshold.lp);
-  json["build_seconds"] = setting.model.build_seconds;
+  json["collapse_lp"] =
+      LpJson(runs.front().result.lp_backend, threshold.lp, setting.timings);
+  if (setting.timings) json["build_seconds"] = setting.model.build_seconds;
   return json.dump(2) + "\n";
 }
 
@@ -365,7 +368,7 @@ int RunIrl(const std::vector<std::string>& args) {
   const ChosenPolicy chosen = ChoosePolicy(policy_file, mdp, irl.gamma);
   const DeterministicPolicy& expert = chosen.policy;
   const std::string& expert_source = chosen.source;
-  const Setting setting{model, irl, expert, expert_source};
+  const Setting setting{model, irl, expert, expert_source, output.timings};
 
   std::vector<IrlRun> runs;
   for (const double l1 : l1_values) {

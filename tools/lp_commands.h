@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,10 @@ int RunBackends(const std::vector<std::string>& args);
 struct LpCommandOptions {
   std::string backend;  // the first of AvailableLpBackends() unless given
   std::string method = "automatic";
-  int iteration_limit = -1;  // -1: none
-  double time_limit = -1.0;  // seconds; -1: none
+  // Unset: no limit. No value of the option itself means "none", so that
+  // --lp-time-limit -1 is an error rather than a silent "no limit".
+  std::optional<int> iteration_limit;
+  std::optional<double> time_limit;  // seconds
 };
 
 // The group of those options, its help listing the backends compiled in.
@@ -39,8 +42,11 @@ std::unique_ptr<LpSolver> CreateSolver(const LpCommandOptions& options);
 LpOptions ToLpOptions(const LpCommandOptions& options);
 
 // The fields that describe an LP run in a command's JSON: lp_backend,
-// lp_status, lp_call_status, lp_message, lp_iterations, lp_seconds.
-nlohmann::json LpJson(const std::string& backend, const LpResult& result);
+// lp_status, lp_call_status, lp_message, lp_iterations, and lp_seconds only
+// when `timings` (--timings: wall-clock fields would make the same run's JSON
+// differ).
+nlohmann::json LpJson(const std::string& backend, const LpResult& result,
+                      bool timings);
 
 }  // namespace bellman
 

@@ -1,7 +1,11 @@
 #include "tools/model_source.h"
 
+#include <unistd.h>
+
+#include <iostream>
 #include <vector>
 
+#include "mdp/analysis.h"
 #include "mdp/error.h"
 #include "mdp/stopwatch.h"
 #include "mdp/strings.h"
@@ -19,10 +23,71 @@ const char* const kSourceOptions[] = {"world", "map", "mdp", "gym",
 const char* const kLakeOptions[] = {"success-probability", "reward-start",
                                     "reward-frozen",       "reward-hole",
                                     "reward-goal",         "holes-terminal"};
-const char* const kRandomOptions[] = {"hole-probability", "seed"};
+const char* const kRandomOptions[] = {"hole-probability", "map-seed"};
 
 bool Given(const po::variables_map& variables, const char* name) {
   return variables.count(name) > 0 && !variables[name].defaulted();
+}
+
+std::string FormatBytes(double bytes) {
+  const char* const units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
+  int unit = 0;
+  while (bytes >= 1000.0 && unit + 1 < static_cast<int>(std::size(units))) {
+    bytes /= 1000.0;
+    ++unit;
+  }
+  return StrFormat("%.3g %s", bytes, units[unit]);
+}
+
+// Refuses a rows x cols lake whose model would not fit in physical memory,
+// before anything of that size is allocated. `what` names the source.
+void CheckLakeFitsInMemory(int64_t rows, int64_t cols,
+                           const std::string& what) {
+  const double needed =
+      static_cast<double>(rows) * static_cast<double>(cols) * kLakeBytesPerCell;
+  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                          static_cast<double>(sysconf(_SC_PAGESIZE));
+  if (physical > 0.0 && needed > physical) {
+    throw InvalidInput(StrFormat(
+        "%s: a %lld x %lld lake needs about %s of memory to build and solve, "
+        "more than this machine has (%s)",
+        what.c_str(), static_cast<long long>(rows),
+        static_cast<long long>(cols), FormatBytes(needed).c_str(),
+        FormatBytes(physical).c_str()));
+  }
+}
+
+// Boost reads "-1" into an unsigned integer as 2^64 - 1; a seed is parsed here
+// instead, so that a negative one is refused rather than wrapped.
+
+void CheckRandomSize(int random_size) {
+  if (random_size < 2) {
+    throw InvalidInput(
+        StrFormat("--random-size must be at least 2, got %d", random_size));
+  }
+}
+
+// The warning of LoadModel's contract, or nothing.
+void WarnIfNoGoalReachable(const LoadedModel& model) {
+  const Mdp& mdp = model.mdp;
+  const std::optional<GridLayout>& grid = mdp.grid();
+  const auto is_goal = [&](int s) {
+    return grid ? grid->cells[s] == 'G' : mdp.is_terminal(s);
+  };
+  bool has_goal = false;
+  for (int s = 0; s < mdp.num_states() && !has_goal; ++s) {
+    has_goal = is_goal(s);
+  }
+  if (!has_goal) return;
+  const std::vector<uint8_t> reached = ReachableFromStart(mdp);
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (reached[s] && is_goal(s)) return;
+  }
+  std::cerr << "bellman: warning: " << model.name
+            << (grid ? ": no goal G can be reached from the start S"
+                     : ": no terminal state can be reached from the start "
+                       "distribution")
+            << "; the values count only the rewards on the way\n";
 }
 
 }  // namespace
@@ -47,7 +112,7 @@ po::options_description ModelSourceDescription(ModelSourceOptions& options) {
           ->default_value(options.hole_probability,
                           FormatNumber(options.hole_probability)),
       "random lakes: probability that a cell is a hole")(
-      "seed", po::value(&options.seed)->default_value(options.seed),
+      "map-seed", SeedValue(&options.seed, "map-seed"),
       "random lakes: seed of the map")(
       "row-sum-tolerance",
       po::value(&options.row_sum_tolerance)
@@ -126,10 +191,7 @@ LakeMap LoadLakeMap(const ModelSourceOptions& options) {
   }
   if (!options.map_file.empty()) return LakeMap::FromFile(options.map_file);
   if (options.random_size != 0) {
-    if (options.random_size < 2) {
-      throw InvalidInput(StrFormat("--random-size must be at least 2, got %d",
-                                   options.random_size));
-    }
+    CheckRandomSize(options.random_size);
     return RandomLakeMap(options.random_size, options.random_size,
                          options.hole_probability, options.seed);
   }
@@ -144,7 +206,9 @@ LakeMap LoadLakeMap(const ModelSourceOptions& options) {
 LoadedModel LoadModel(const ModelSourceOptions& options) {
   const Stopwatch stopwatch;
   auto loaded = [&](Mdp mdp, std::string name) {
-    return LoadedModel{std::move(mdp), std::move(name), stopwatch.Seconds()};
+    LoadedModel model{std::move(mdp), std::move(name), stopwatch.Seconds()};
+    WarnIfNoGoalReachable(model);
+    return model;
   };
   if (!options.mdp_file.empty()) {
     return loaded(ReadMdpJson(options.mdp_file, options.row_sum_tolerance),
@@ -155,11 +219,14 @@ LoadedModel LoadModel(const ModelSourceOptions& options) {
                   options.gym_file);
   }
   if (!options.map_file.empty()) {
-    return loaded(
-        BuildFrozenLake(LakeMap::FromFile(options.map_file), options.lake),
-        options.map_file);
+    const LakeMap map = LakeMap::FromFile(options.map_file);
+    CheckLakeFitsInMemory(map.rows, map.cols, options.map_file);
+    return loaded(BuildFrozenLake(map, options.lake), options.map_file);
   }
   if (options.random_size != 0) {
+    CheckRandomSize(options.random_size);
+    CheckLakeFitsInMemory(options.random_size, options.random_size,
+                          StrFormat("--random-size %d", options.random_size));
     return loaded(BuildFrozenLake(LoadLakeMap(options), options.lake),
                   StrFormat("random-lake-%dx%d-p%s-seed%llu",
                             options.random_size, options.random_size,

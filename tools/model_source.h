@@ -39,7 +39,12 @@ struct LoadedModel {
   double build_seconds = 0.0;
 };
 
-// Builds the chosen MDP. Throws InvalidInput on bad files or options.
+// Builds the chosen MDP. Throws InvalidInput on bad files or options, and,
+// before allocating it, on a lake whose model would not fit in this machine's
+// physical memory (kLakeBytesPerCell; the message says how much it would
+// need). Warns on stderr, without failing, when the model has goals (terminal
+// states; on a lake, its G cells) but none can be reached from the start: the
+// values then only count the rewards on the way, and V = 0 when those are 0.
 LoadedModel LoadModel(const ModelSourceOptions& options);
 
 // The lake map the options describe (world, map file or random); for `bellman

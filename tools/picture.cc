@@ -525,7 +525,8 @@ std::vector<KeyEntry> MarkKey() {
   for (const auto& [kind, meaning] :
        {std::pair{'S', "start"}, std::pair{'H', "hole"},
         std::pair{'G', "goal (terminal)"}}) {
-    key.push_back({[kind](double x, double y, Canvas& canvas) {
+    // An init-capture: clang before 16 cannot capture a structured binding.
+    key.push_back({[kind = kind](double x, double y, Canvas& canvas) {
                      canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
                      DrawMark(kind, false, x, y, kKeyIcon, kBlack, canvas);
                    },
@@ -914,6 +915,13 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
                 picture.x_label, 12.0, kInk, TextAnchor::kMiddle, false);
     canvas.Text({kMargin, top - 6.0}, picture.y_label, 12.0, kInk,
                 TextAnchor::kStart, false);
+    // The legend sits in the top right corner, as wide as its longest name
+    // (about 6.5 px a character of 11 px DejaVu Sans).
+    size_t longest_name = 0;
+    for (const Curve& curve : picture.curves) {
+      longest_name = std::max(longest_name, curve.name.size());
+    }
+    const double key_text_width = 6.5 * longest_name;
     std::vector<Point> points;
     for (size_t k = 0; k < picture.curves.size(); ++k) {
       const Curve& curve = picture.curves[k];
@@ -927,7 +935,7 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
       canvas.Polyline(points, color, 2.0, "curve");
       if (points.size() == 1) canvas.Disc(points[0], 3.0, color);
       const double key_y = top + 12.0 + 18.0 * k;
-      const double key_x = left + kPlotWidth - 200.0;
+      const double key_x = left + kPlotWidth - 12.0 - 30.0 - key_text_width;
       const std::array<Point, 2> sample = {
           {{key_x, key_y - 4.0}, {key_x + 24.0, key_y - 4.0}}};
       canvas.Polyline(sample, color, 2.0);

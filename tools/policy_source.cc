@@ -11,6 +11,23 @@
 #include "mdp/strings.h"
 
 namespace bellman {
+namespace {
+
+// A word of the file as a message shows it: bytes outside printable ASCII as
+// \xNN, cut short when long (a binary file may be one long "word").
+std::string Printable(const std::string& word) {
+  constexpr size_t kMaxShown = 24;
+  std::string shown;
+  for (size_t k = 0; k < word.size() && k < kMaxShown; ++k) {
+    const unsigned char c = static_cast<unsigned char>(word[k]);
+    shown += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c))
+                                   : StrFormat("\\x%02x", c);
+  }
+  if (word.size() > kMaxShown) shown += "...";
+  return shown;
+}
+
+}  // namespace
 
 DeterministicPolicy ParsePolicy(const std::string& text,
                                 const std::string& path, int num_states,
@@ -22,7 +39,9 @@ DeterministicPolicy ParsePolicy(const std::string& text,
     nlohmann::json json;
     try {
       json = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+      // Not only parse_error: a number too large for a double (1e400) is an
+      // out_of_range.
       throw InvalidInput(path + ": not valid JSON: " + e.what());
     }
     if (json.is_object()) {
@@ -65,7 +84,7 @@ DeterministicPolicy ParsePolicy(const std::string& text,
       if (used == 0 || used != word.size()) {
         throw InvalidInput(
             StrFormat("%s: entry %zu ('%s') is not an action index",
-                      path.c_str(), policy.size(), word.c_str()));
+                      path.c_str(), policy.size(), Printable(word).c_str()));
       }
       policy.push_back(action);
     }

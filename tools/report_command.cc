@@ -3,12 +3,14 @@
 #include <cmark-gfm.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -16,6 +18,10 @@
 #include "algorithms/greedy.h"
 #include "algorithms/irl.h"
 #include "algorithms/planning.h"
+#include "algorithms/policy_gradient.h"
+#include "algorithms/sampling.h"
+#include "algorithms/td.h"
+#include "algorithms/value_function.h"
 #include "backends/lp_registry.h"
 #include "mdp/error.h"
 #include "mdp/stopwatch.h"
@@ -26,6 +32,7 @@
 #include "tools/json_fields.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
+#include "tools/progress.h"
 
 namespace bellman {
 namespace po = boost::program_options;
@@ -38,29 +45,16 @@ constexpr int kMaxTabulatedStates = 1024;
 
 // Every number in report.md is printed by this rule, so that a script can find
 // each number of results.json in the text (tests/cli_report_test.cc does).
+// Integers in full, everything else to 4 significant digits.
 std::string Number(double value) {
   if (std::isnan(value)) return "n/a";
+  if (value == std::round(value) && std::abs(value) < 1e15) {
+    return StrFormat("%.0f", value);
+  }
   return StrFormat("%.4g", value);
 }
 
 std::string Percent(double fraction) { return Number(100.0 * fraction) + "%"; }
-
-// Progress on stderr, one line per stage, only when a person is watching.
-class Progress {
- public:
-  explicit Progress(bool quiet) : shown_(!quiet && ::isatty(2) == 1) {}
-  void Stage(const std::string& what) {
-    if (shown_) std::cerr << "report: " << what << "..." << std::flush;
-    stage_ = Stopwatch();
-  }
-  void Done() {
-    if (shown_) std::cerr << StrFormat(" done (%.2f s)\n", stage_.Seconds());
-  }
-
- private:
-  bool shown_;
-  Stopwatch stage_;
-};
 
 // The report as it is assembled: its Markdown text, its numbers, and the
 // pictures that go beside it.
@@ -356,6 +350,225 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
                  DrawCurves(curves, PictureFormat::kPng));
 }
 
+void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
+  PlanningOptions course;
+  course.gamma = gamma;
+  const StochasticPolicy pi = StochasticPolicy::FromDeterministic(
+      Plan(mdp, course).policy, mdp.num_actions());
+  report.Text(
+      "## 3. TD policy evaluation\n\n"
+      "The optimal policy's V^π estimated from samples (s uniform over the "
+      "non-terminal states, a ~ π, s' ~ P) and judged against the exact V^π. "
+      "c is the largest Bellman error max_s |f(s) − (T_π f)(s)|; the course's "
+      "bound says the sup error is at most c / (1 − γ).\n\n"
+      "| method | features | samples | sup error | ν-weighted error | c | "
+      "bound c/(1−γ) | bound holds |\n"
+      "|---|---|---:|---:|---:|---:|---:|---|\n");
+  constexpr int64_t kSamples = 200000;
+  Rng rng(seed);
+  const ReplayBuffer buffer = CollectSamples(
+      mdp, pi, StateDistribution::kUniform, kSamples, /*horizon=*/1000, rng);
+  const TransitionTable table = TabulateTransitions(buffer.transitions());
+  const std::vector<double> nu = UniformOverNonTerminal(mdp);
+  nlohmann::json runs = nlohmann::json::array();
+  const auto add = [&](const std::string& method, const std::string& features,
+                       const TdResult& result) {
+    if (result.summary.termination == Termination::kFailed) {
+      throw InvalidInput(method + " with " + features +
+                         " features: " + result.summary.message);
+    }
+    const PredictionAssessment assessment =
+        AssessPrediction(mdp, pi, result.values, nu, gamma);
+    report.Text(StrFormat("| %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                          method.c_str(), features.c_str(),
+                          Number(result.samples).c_str(),
+                          Number(assessment.sup_error).c_str(),
+                          Number(assessment.nu_weighted_error).c_str(),
+                          Number(assessment.bellman_error).c_str(),
+                          Number(assessment.bound).c_str(),
+                          assessment.bound_holds ? "yes" : "**no**"));
+    runs.push_back({{"method", method},
+                    {"features", features},
+                    {"samples", result.samples},
+                    {"sup_error", assessment.sup_error},
+                    {"nu_weighted_error", assessment.nu_weighted_error},
+                    {"bellman_error", assessment.bellman_error},
+                    {"bound", assessment.bound},
+                    {"bound_holds", assessment.bound_holds}});
+  };
+  const std::vector<std::string> feature_specs =
+      report.has_grid() ? std::vector<std::string>{"tabular", "poly:3"}
+                        : std::vector<std::string>{"tabular"};
+  OnlineTdOptions online;
+  online.gamma = gamma;
+  online.samples = kSamples;
+  online.seed = seed;
+  LstdOptions lstd;
+  lstd.gamma = gamma;
+  FittedTdOptions fitted;
+  fitted.gamma = gamma;
+  for (const std::string& spec : feature_specs) {
+    const AnyValueFunction f = BuildValueFunction(ParseFeatureSpec(spec), mdp);
+    add("online TD", spec, RunOnlineTdOnBuffer(mdp, buffer, f, online));
+    add("fitted TD (Ceres)", spec, RunFittedTd(mdp, table, f, fitted));
+    add("LSTD", spec,
+        RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd));
+  }
+  report.Text("\n");
+  report.results()["td"] = {{"runs", runs}};
+
+  // Online TD's error against the samples it has seen, tabular, from fresh
+  // uniform samples: each count is its own seeded run.
+  Curve error{"online TD, tabular: sup error", {}, {}};
+  Curve weighted{"online TD, tabular: ν-weighted error", {}, {}};
+  const AnyValueFunction tabular =
+      BuildValueFunction(ParseFeatureSpec("tabular"), mdp);
+  nlohmann::json curve = nlohmann::json::array();
+  for (const int64_t samples : {1000, 3000, 10000, 30000, 100000, 300000}) {
+    OnlineTdOptions run = online;
+    run.samples = samples;
+    const TdResult result = RunOnlineTd(mdp, pi, tabular, run);
+    const PredictionAssessment assessment =
+        AssessPrediction(mdp, pi, result.values, nu, gamma);
+    error.x.push_back(samples);
+    error.y.push_back(assessment.sup_error);
+    weighted.x.push_back(samples);
+    weighted.y.push_back(assessment.nu_weighted_error);
+    curve.push_back({{"samples", samples},
+                     {"sup_error", assessment.sup_error},
+                     {"nu_weighted_error", assessment.nu_weighted_error}});
+  }
+  report.results()["td"]["error_curve"] = curve;
+  report.Text(
+      "Online TD's error falls with the samples it sees:\n\n"
+      "| samples | sup error | ν-weighted error |\n|---:|---:|---:|\n");
+  for (size_t k = 0; k < error.x.size(); ++k) {
+    report.Text(StrFormat("| %s | %s | %s |\n", Number(error.x[k]).c_str(),
+                          Number(error.y[k]).c_str(),
+                          Number(weighted.y[k]).c_str()));
+  }
+  report.Text("\n");
+  CurvePicture picture;
+  picture.title = "Online TD: error against samples";
+  picture.x_label = "samples";
+  picture.y_label = "|f − V^π|";
+  picture.log_x = true;
+  picture.log_y = true;
+  picture.curves = {error, weighted};
+  report.Picture("td_error.png", "Online TD error against samples",
+                 DrawCurves(picture, PictureFormat::kPng));
+}
+
+void PolicyGradientSection(const Mdp& mdp, uint64_t seed,
+                           ProgressLine& progress, Report& report) {
+  constexpr int kEpisodes = 1000;
+  PolicyGradientOptions options;
+  options.seed = seed;
+  const StochasticPolicy uniform(mdp.num_states(), mdp.num_actions());
+  const ExactPolicyGradient exact =
+      ComputeExactPolicyGradient(mdp, uniform, options.horizon);
+  Rng rng(seed);
+  std::vector<Episode> episodes;
+  for (int k = 0; k < kEpisodes; ++k) {
+    episodes.push_back(SampleEpisode(mdp, uniform, options.horizon, rng));
+  }
+  double exact_norm = 0.0;
+  for (const double g : exact.gradient_s_a) exact_norm += g * g;
+  exact_norm = std::sqrt(exact_norm);
+  report.Text(StrFormat(
+      "## 4. Policy gradient\n\n"
+      "A softmax policy with a parameter per (s, a), horizon H = %d, "
+      "undiscounted as in the course. First the three estimators of the "
+      "gradient at the uniform policy (θ = 0), on the same %d episodes, "
+      "against the exact gradient from the model (norm %s): reward-to-go "
+      "and a baseline leave the mean alone and cut the variance.\n\n"
+      "| estimator | ‖g − ∇J‖ | ‖g − ∇J‖ / ‖∇J‖ | total variance |\n"
+      "|---|---:|---:|---:|\n",
+      options.horizon, kEpisodes, Number(exact_norm).c_str()));
+  nlohmann::json estimators = nlohmann::json::array();
+  for (const GradientEstimator estimator :
+       {GradientEstimator::kFullReturn, GradientEstimator::kRewardToGo,
+        GradientEstimator::kBaseline}) {
+    const Baseline baseline =
+        estimator == GradientEstimator::kBaseline
+            ? Baseline::TimeValues(exact.values_t_s, mdp.num_states())
+            : Baseline();
+    const GradientEstimate estimate =
+        EstimatePolicyGradient(mdp, uniform, episodes, estimator, baseline);
+    double distance = 0.0;
+    for (size_t i = 0; i < estimate.mean_s_a.size(); ++i) {
+      const double d = estimate.mean_s_a[i] - exact.gradient_s_a[i];
+      distance += d * d;
+    }
+    distance = std::sqrt(distance);
+    const std::string name = GradientEstimatorName(estimator);
+    report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
+                          Number(distance).c_str(),
+                          Number(distance / exact_norm).c_str(),
+                          Number(estimate.total_variance).c_str()));
+    estimators.push_back({{"estimator", name},
+                          {"distance_to_exact", distance},
+                          {"relative_distance", distance / exact_norm},
+                          {"total_variance", estimate.total_variance}});
+  }
+  report.Text("\n");
+  report.results()["policy_gradient"] = {{"horizon", options.horizon},
+                                         {"exact_gradient_norm", exact_norm},
+                                         {"estimators", estimators}};
+
+  const double optimum =
+      ComputeFiniteHorizonOptimum(mdp, options.horizon).objective;
+  if (progress.shown()) {
+    options.on_progress = [&](int steps, double) {
+      progress.Update("report: policy gradient", steps, options.iterations,
+                      "steps", "");
+    };
+  }
+  const PolicyGradientResult trained = TrainPolicyGradient(mdp, options);
+  const double gap = (optimum - trained.exact_objective) / std::abs(optimum);
+  report.results()["policy_gradient"]["optimum"] = optimum;
+  report.results()["policy_gradient"]["learned_objective"] =
+      trained.exact_objective;
+  report.results()["policy_gradient"]["gap_percent"] = 100.0 * gap;
+  report.Text(StrFormat(
+      "Training by gradient ascent (%s estimator, %s ascent, %d episodes a "
+      "step, %d steps) reaches J = %s against the finite-horizon optimum %s: "
+      "a gap of %s.\n\n",
+      GradientEstimatorName(options.estimator), AscentName(options.ascent),
+      options.episodes_per_step, options.iterations,
+      Number(trained.exact_objective).c_str(), Number(optimum).c_str(),
+      Percent(gap).c_str()));
+  Curve learned{"exact J of the policy", {}, {}};
+  for (const LearningCurvePoint& point : trained.learning_curve) {
+    if (std::isnan(point.exact_objective)) continue;
+    learned.x.push_back(point.iteration);
+    learned.y.push_back(point.exact_objective);
+  }
+  Curve best{"finite-horizon optimum",
+             {learned.x.front(), learned.x.back()},
+             {optimum, optimum}};
+  CurvePicture picture;
+  picture.title = "Policy gradient: the start value during training";
+  picture.x_label = "gradient steps";
+  picture.y_label = "J";
+  picture.curves = {learned, best};
+  report.Picture("pg_learning.png", "Policy-gradient learning curve",
+                 DrawCurves(picture, PictureFormat::kPng));
+  if (report.has_grid()) {
+    DeterministicPolicy greedy(mdp.num_states(), 0);
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      const std::span<const double> row = trained.policy.row(s);
+      greedy[s] = static_cast<int>(std::max_element(row.begin(), row.end()) -
+                                   row.begin());
+    }
+    GridPicture learned_policy;
+    learned_policy.title = "The learned policy's most likely actions";
+    learned_policy.policy = &greedy;
+    report.Picture("pg_policy.png", "The learned policy",
+                   DrawGridPicture(mdp, learned_policy, PictureFormat::kPng));
+  }
+}
+
 // report.md as an HTML page, through cmark-gfm (GitHub's CommonMark, with its
 // table extension), so the two say the same.
 std::string MarkdownToHtml(const std::string& markdown,
@@ -455,6 +668,7 @@ int RunReport(const std::vector<std::string>& args) {
   ModelSourceOptions source;
   std::string out = "bellman-report";
   double gamma = 0.9;
+  uint64_t sample_seed = 1;
   bool quiet = false;
   po::options_description report_group = OptionGroup("Report");
   report_group.add_options()(
@@ -462,19 +676,24 @@ int RunReport(const std::vector<std::string>& args) {
       "the folder to write report.md, report.html, results.json and the "
       "pictures into (an existing report there is replaced)")(
       "gamma", po::value(&gamma)->default_value(gamma, FormatNumber(gamma)),
-      "discount factor in [0, 1) of every part")(
-      "quiet,q", po::bool_switch(&quiet),
-      "no progress lines on stderr (they appear only when stderr is a "
-      "terminal)");
+      "discount factor in [0, 1) of planning, IRL and TD (policy gradient "
+      "is undiscounted over its horizon, as in the course)")(
+      "seed", SeedValue(&sample_seed, "seed"),
+      "seed of the samples of TD and policy gradient: the same seed gives the "
+      "same report");
   po::options_description options = OptionGroup("");
-  options.add(ModelSourceDescription(source)).add(report_group);
+  options.add(ModelSourceDescription(source))
+      .add(report_group)
+      .add(ProgressDescription(quiet));
   po::variables_map variables;
   if (!ParseSubcommand(
           args, options, "Usage: bellman report [options]",
           "Runs the course's study on one world and writes it up in a folder "
           "a person can\nopen: planning by every planner (values, policies, "
           "convergence), inverse RL\non every LP backend (the recovered "
-          "reward, the re-planned policy, the l1 path),\nwith pictures, "
+          "reward, the re-planned policy, the l1 path),\nTD evaluation "
+          "against the exact V^pi, and policy gradient (the estimators'\n"
+          "variances, training to the finite-horizon optimum), with pictures, "
           "report.md, the same as report.html, and every number in\n"
           "results.json.",
           variables)) {
@@ -485,29 +704,35 @@ int RunReport(const std::vector<std::string>& args) {
     throw InvalidInput("--gamma must be in [0, 1), got " + FormatNumber(gamma));
   }
   ReportFolder folder(out);
-  Progress progress(quiet);
-  progress.Stage("building the model");
-  const LoadedModel model = LoadModel(source);
-  progress.Done();
-  const Mdp& mdp = model.mdp;
+  ProgressLine progress(quiet);
+  // Each stage shows its name while it runs, then how long it took.
+  const auto stage = [&](const std::string& name, const auto& run) {
+    progress.Show("report: " + name + "...");
+    const Stopwatch stopwatch;
+    run();
+    progress.Finish(
+        StrFormat("report: %s (%.2f s)", name.c_str(), stopwatch.Seconds()));
+  };
+  std::optional<LoadedModel> model;
+  stage("building the model", [&] { model.emplace(LoadModel(source)); });
+  const Mdp& mdp = model->mdp;
   Report report(folder.staging(), mdp);
   report.Text(StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
-      model.name.c_str(), mdp.num_states(), mdp.num_actions(),
+      model->name.c_str(), mdp.num_states(), mdp.num_actions(),
       Number(gamma).c_str()));
-  report.results()["model"] = ModelJson(model);
+  report.results()["model"] = ModelJson(*model);
   report.results()["gamma"] = gamma;
-  progress.Stage("planning");
-  PlanningSection(mdp, gamma, report);
-  progress.Done();
-  progress.Stage("inverse RL");
-  IrlSection(mdp, gamma, report);
-  progress.Done();
+  stage("planning", [&] { PlanningSection(mdp, gamma, report); });
+  stage("inverse RL", [&] { IrlSection(mdp, gamma, report); });
+  stage("TD evaluation", [&] { TdSection(mdp, gamma, sample_seed, report); });
+  stage("policy gradient",
+        [&] { PolicyGradientSection(mdp, sample_seed, progress, report); });
   WriteFileAtomically((folder.staging() / "report.md").string(),
                       report.markdown());
   WriteFileAtomically(
       (folder.staging() / "report.html").string(),
-      MarkdownToHtml(report.markdown(), "Bellman report: " + model.name));
+      MarkdownToHtml(report.markdown(), "Bellman report: " + model->name));
   WriteFileAtomically((folder.staging() / "results.json").string(),
                       report.results().dump(2) + "\n");
   folder.Commit();

@@ -18,10 +18,11 @@ namespace bellman {
 namespace po = boost::program_options;
 namespace {
 
-// The fields that describe the model and the run, without the solution arrays.
+// The fields that describe the model and the run, without the solution arrays;
+// the wall-clock ones only when `timings`.
 nlohmann::json SolveJsonHeader(const LoadedModel& model,
                                const PlanningOptions& options,
-                               const Summary& summary) {
+                               const Summary& summary, bool timings) {
   nlohmann::json json = ModelJson(model);
   json.update({
       {"gamma", options.gamma},
@@ -37,9 +38,11 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
       {"residual", NumberOrNull(summary.bellman_residual)},
       {"bound", NumberOrNull(summary.value_error_bound)},
       {"policy_loss_bound", NumberOrNull(summary.policy_loss_bound)},
-      {"seconds", summary.seconds},
-      {"build_seconds", model.build_seconds},
   });
+  if (timings) {
+    json["seconds"] = summary.seconds;
+    json["build_seconds"] = model.build_seconds;
+  }
   if (options.algorithm == PlanningAlgorithm::kModifiedPolicyIteration) {
     json["evaluation_sweeps"] = options.evaluation_sweeps;
   }
@@ -51,8 +54,9 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
 // is the solve.
 std::string SolveJson(LoadedModel&& model, const PlanningOptions& options,
                       const PlanningResult& result,
-                      const nlohmann::json& lp_fields) {
-  nlohmann::json json = SolveJsonHeader(model, options, result.summary);
+                      const nlohmann::json& lp_fields, bool timings) {
+  nlohmann::json json =
+      SolveJsonHeader(model, options, result.summary, timings);
   json.update(lp_fields);
   { const Mdp released = std::move(model.mdp); }
   json["values"] = result.values;
@@ -163,14 +167,14 @@ int RunSolve(const std::vector<std::string>& args) {
     if (result.summary.termination == Termination::kFailed) {
       throw InvalidInput(result.summary.message);
     }
-    lp_fields = LpJson(lp_solver->name(), lp_result);
+    lp_fields = LpJson(lp_solver->name(), lp_result, output.timings);
   } else {
     result = Plan(model.mdp, planning);
   }
-  WriteOutput(output.output,
-              output.format == "json"
-                  ? SolveJson(std::move(model), planning, result, lp_fields)
-                  : SolveText(model, planning, result, ascii));
+  WriteOutput(output.output, output.format == "json"
+                                 ? SolveJson(std::move(model), planning, result,
+                                             lp_fields, output.timings)
+                                 : SolveText(model, planning, result, ascii));
   if (!result.summary.converged()) {
     std::cerr << "bellman: warning: " << result.summary.algorithm << " "
               << result.summary.message << "\n";

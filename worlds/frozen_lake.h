@@ -57,6 +57,14 @@ LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
 // True if a path of 4-neighbour steps over non-hole cells joins S to some G.
 bool GoalReachableAvoidingHoles(const LakeMap& map);
 
+// Peak memory, per cell, of building a lake's model and solving it by value
+// iteration: 20 bytes for each of up to 12 stored outcomes (next state,
+// probability, reward), 4 row offsets and 4 expected rewards, the start
+// distribution, the cell and terminal flags, and the solver's two value
+// arrays and policy. bench/README.md measured 332 MB for a 1024 x 1024 lake,
+// 317 bytes per cell.
+inline constexpr int64_t kLakeBytesPerCell = 320;
+
 // How the lake moves and pays. The defaults are the course's.
 struct FrozenLakeDynamics {
   // The intended direction happens with this probability; each perpendicular

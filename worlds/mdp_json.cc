@@ -546,7 +546,8 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
 }
 
 Mdp ReadGymJson(const std::string& path, double row_sum_tolerance) {
-  return ParseGymJson(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+  return ParseGymJson(ReadWholeFile(path, "Gymnasium"), path,
+                      row_sum_tolerance);
 }
 
 }  // namespace bellman

@@ -1,0 +1,427 @@
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "algorithms/policy_evaluation.h"
+#include "algorithms/td.h"
+#include "algorithms/value_function.h"
+#include "mdp/error.h"
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+#include "tools/command_line.h"
+#include "tools/commands.h"
+#include "tools/json_fields.h"
+#include "tools/model_source.h"
+#include "tools/picture.h"
+#include "tools/policy_source.h"
+#include "tools/render.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace {
+
+constexpr const char* kMethods[] = {"exact", "td", "fitted-td", "lstd"};
+
+// What the command line asks for, beside the algorithms' own options.
+struct EvaluateSettings {
+  std::string method = "td";
+  std::string features = "tabular";
+  std::string policy_file;
+  std::string policy_kind = "optimal";
+  bool expected = false;
+};
+
+// One run's answer and how it was reached.
+struct Evaluation {
+  std::string policy_source;
+  FeatureSpec features;
+  TdResult result;
+  PredictionAssessment assessment;
+};
+
+StochasticPolicy ChooseEvaluatedPolicy(const EvaluateSettings& settings,
+                                       const Mdp& mdp, double gamma,
+                                       std::string* source) {
+  if (settings.policy_kind == "uniform") {
+    *source = "uniform random policy";
+    return StochasticPolicy(mdp.num_states(), mdp.num_actions());
+  }
+  const ChosenPolicy chosen = ChoosePolicy(settings.policy_file, mdp, gamma);
+  *source = chosen.source;
+  return StochasticPolicy::FromDeterministic(chosen.policy, mdp.num_actions());
+}
+
+// The transitions the batch methods learn from: samples, or the model's
+// expectation under the uniform nu.
+TransitionTable BatchTransitions(const Mdp& mdp, const StochasticPolicy& pi,
+                                 const OnlineTdOptions& sampling,
+                                 bool expected) {
+  if (expected)
+    return ExpectedTransitions(mdp, pi, UniformOverNonTerminal(mdp));
+  Rng rng(sampling.seed);
+  const ReplayBuffer buffer =
+      CollectSamples(mdp, pi, sampling.state_distribution, sampling.samples,
+                     sampling.horizon, rng);
+  return TabulateTransitions(buffer.transitions());
+}
+
+Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
+                    const OnlineTdOptions& online,
+                    const FittedTdOptions& fitted, const LstdOptions& lstd) {
+  Evaluation evaluation;
+  const StochasticPolicy pi = ChooseEvaluatedPolicy(settings, mdp, online.gamma,
+                                                    &evaluation.policy_source);
+  evaluation.features = ParseFeatureSpec(settings.features);
+  TdResult& result = evaluation.result;
+  if (settings.method == "exact") {
+    const EvaluationResult exact = EvaluatePolicyExact(mdp, pi, online.gamma);
+    result.values = exact.values;
+    result.summary = exact.summary;
+    result.state_weights = UniformOverNonTerminal(mdp);
+  } else {
+    const AnyValueFunction f = BuildValueFunction(evaluation.features, mdp);
+    if (settings.method == "td") {
+      result = RunOnlineTd(mdp, pi, f, online);
+    } else {
+      const TransitionTable table =
+          BatchTransitions(mdp, pi, online, settings.expected);
+      result =
+          settings.method == "fitted-td"
+              ? RunFittedTd(mdp, table, f, fitted)
+              : RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd);
+    }
+    // The model's expectation is not a sample count.
+    if (settings.expected && settings.method != "td") result.samples = 0;
+    if (result.summary.termination == Termination::kFailed) {
+      throw InvalidInput(result.summary.message);
+    }
+  }
+  evaluation.assessment = AssessPrediction(mdp, pi, result.values,
+                                           result.state_weights, online.gamma);
+  return evaluation;
+}
+
+// Where state_weights come from: exact V^pi is judged under the uniform nu
+// whatever --nu says, and --expected uses the uniform nu too.
+std::string NuName(const EvaluateSettings& settings,
+                   const OnlineTdOptions& online) {
+  if (settings.method == "exact") return "uniform";
+  if (settings.expected && settings.method != "td") return "expected-uniform";
+  return StateDistributionName(online.state_distribution);
+}
+
+std::string EvaluateJson(const LoadedModel& model,
+                         const EvaluateSettings& settings,
+                         const OnlineTdOptions& online,
+                         const FittedTdOptions& fitted,
+                         const Evaluation& evaluation, bool timings) {
+  const TdResult& result = evaluation.result;
+  const PredictionAssessment& assessment = evaluation.assessment;
+  const Summary& summary = result.summary;
+  nlohmann::json json = ModelJson(model);
+  json.update({
+      {"method", settings.method},
+      {"features", settings.method == "exact" ? std::string("exact")
+                                              : evaluation.features.ToString()},
+      {"gamma", online.gamma},
+      {"policy_source", evaluation.policy_source},
+      {"nu", NuName(settings, online)},
+      {"samples", result.samples},
+      {"seed", online.seed},
+      {"algorithm", summary.algorithm},
+      {"termination", TerminationName(summary.termination)},
+      {"converged", summary.converged()},
+      {"message", summary.message},
+      {"iterations", summary.iterations},
+      {"num_parameters", result.parameters.size()},
+      {"values", result.values},
+      {"exact_values", assessment.exact_values},
+      {"errors",
+       {{"sup", assessment.sup_error},
+        {"nu_weighted", assessment.nu_weighted_error}}},
+      {"bellman_error", assessment.bellman_error},
+      {"bound", assessment.bound},
+      {"bound_holds", assessment.bound_holds},
+      {"state_weights", result.state_weights},
+  });
+  if (settings.method == "td") {
+    json.update({{"batch_size", online.batch_size},
+                 {"step_size", online.step_size},
+                 {"step_schedule", StepScheduleName(online.schedule)},
+                 {"step_decay_updates", online.decay_updates}});
+  }
+  if (settings.method == "fitted-td") {
+    json.update({{"loss", RegressionLossName(fitted.loss)},
+                 {"loss_scale", fitted.loss_scale},
+                 {"tolerance", fitted.tolerance},
+                 {"projected_residual_history", result.residual_history},
+                 {"ceres_iterations", result.inner_iterations}});
+  }
+  if (timings) {
+    json["seconds"] = summary.seconds;
+    json["build_seconds"] = model.build_seconds;
+  }
+  return json.dump(2) + "\n";
+}
+
+// Two drawings side by side, line by line.
+std::string SideBySide(const std::string& left, const std::string& right) {
+  std::istringstream left_lines(left), right_lines(right);
+  std::string a, b, out;
+  size_t width = 0;
+  for (std::istringstream probe(left); std::getline(probe, a);) {
+    width = std::max(width, a.size());
+  }
+  while (true) {
+    const bool more_left = static_cast<bool>(std::getline(left_lines, a));
+    const bool more_right = static_cast<bool>(std::getline(right_lines, b));
+    if (!more_left && !more_right) break;
+    if (!more_left) a.clear();
+    if (!more_right) b.clear();
+    out += a + std::string(width - a.size() + 4, ' ') + b + "\n";
+  }
+  return out;
+}
+
+std::string EvaluateText(const LoadedModel& model,
+                         const EvaluateSettings& settings,
+                         const OnlineTdOptions& online,
+                         const Evaluation& evaluation) {
+  const Mdp& mdp = model.mdp;
+  const TdResult& result = evaluation.result;
+  const PredictionAssessment& assessment = evaluation.assessment;
+  std::string text =
+      StrFormat("%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
+                model.name.c_str(), mdp.num_states(), mdp.num_actions(),
+                FormatNumber(online.gamma).c_str(),
+                evaluation.policy_source.c_str(), settings.method.c_str());
+  if (settings.method != "exact") {
+    text += StrFormat(", features %s (%zu parameters), ",
+                      evaluation.features.ToString().c_str(),
+                      result.parameters.size());
+    text +=
+        result.samples > 0
+            ? StrFormat("%lld samples", static_cast<long long>(result.samples))
+            : std::string("the model's expected transitions");
+  }
+  text += "\n\n";
+  if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
+    text += SideBySide("f(s)\n" + RenderValueGrid(*mdp.grid(), result.values),
+                       "V^pi(s)\n" + RenderValueGrid(*mdp.grid(),
+                                                     assessment.exact_values)) +
+            "\n";
+  } else if (mdp.grid()) {
+    text += StrFormat(
+        "(a %dx%d grid is too large to draw as text; --format json gives "
+        "every value)\n\n",
+        mdp.grid()->rows, mdp.grid()->cols);
+  } else {
+    text += "state            f(s)       V^pi(s)\n";
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      text += StrFormat("%-12s %10.4f %10.4f\n", mdp.state_name(s).c_str(),
+                        result.values[s], assessment.exact_values[s]);
+    }
+    text += "\n";
+  }
+  text += StrFormat(
+      "Prediction error: sup %.4g, nu-weighted %.4g\n"
+      "Largest Bellman error c = %.4g; bound c/(1-gamma) = %.4g: %s\n",
+      assessment.sup_error, assessment.nu_weighted_error,
+      assessment.bellman_error, assessment.bound,
+      assessment.bound_holds ? "holds" : "VIOLATED");
+  text += result.summary.algorithm + ": " + result.summary.message + "\n";
+  return text;
+}
+
+}  // namespace
+
+int RunEvaluate(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  OutputOptions output;
+  EvaluateSettings settings;
+  OnlineTdOptions online;
+  FittedTdOptions fitted;
+  LstdOptions lstd;
+  std::string nu = StateDistributionName(online.state_distribution);
+  std::string schedule = StepScheduleName(online.schedule);
+  std::string loss = RegressionLossName(fitted.loss);
+
+  po::options_description what = OptionGroup("What to evaluate");
+  what.add_options()(
+      "method", po::value(&settings.method)->default_value(settings.method),
+      "exact (sparse LU of V^pi), td (online TD(0), eq. 18-19), fitted-td "
+      "(batch regression on a fixed buffer with Ceres, target held per outer "
+      "step), lstd (closed form, linear features)")(
+      "features",
+      po::value(&settings.features)->default_value(settings.features),
+      "f(s; theta): tabular, poly:D (monomials of the grid row and column up "
+      "to degree D), rbf:K[:W] (K x K Gaussian bumps of width W, default the "
+      "spacing), file:PATH (S rows of d numbers), nn:H (H tanh units)")(
+      "gamma",
+      po::value(&online.gamma)
+          ->default_value(online.gamma, FormatNumber(online.gamma)),
+      "discount factor in [0, 1)")(
+      "policy", po::value(&settings.policy_file)->value_name("FILE"),
+      "the policy to evaluate: one action per state (JSON array, `bellman "
+      "solve --format json` output, or integers); default the optimal policy "
+      "by value iteration")(
+      "policy-kind",
+      po::value(&settings.policy_kind)->default_value(settings.policy_kind),
+      "without --policy: optimal, or uniform (every action with probability "
+      "1/A)");
+  po::options_description sampling = OptionGroup("Samples");
+  sampling.add_options()(
+      "samples", po::value(&online.samples)->default_value(online.samples),
+      "N: transitions (td: consumed in N / batch updates; fitted-td, lstd: "
+      "the buffer)")(
+      "seed", SeedValue(&online.seed, "seed"),
+      "seed of the samples (and of a network's initial weights)")(
+      "nu", po::value(&nu)->default_value(nu),
+      "where states come from: uniform (over non-terminal states), on-policy "
+      "(running pi from rho), replay (a buffer filled by running pi, sampled "
+      "uniformly; for fitted-td and lstd the same as on-policy)")(
+      "horizon", po::value(&online.horizon)->default_value(online.horizon),
+      "on-policy, replay: steps before an episode restarts from rho")(
+      "buffer-size",
+      po::value(&online.buffer_size)->default_value(online.buffer_size),
+      "td with replay: transitions in the buffer (0: N)")(
+      "expected", po::bool_switch(&settings.expected),
+      "fitted-td, lstd: the model's expected transitions under the uniform nu "
+      "instead of samples (model-based)");
+  po::options_description td = OptionGroup("Online TD (--method td)");
+  td.add_options()(
+      "batch", po::value(&online.batch_size)->default_value(online.batch_size),
+      "B: transitions per semi-gradient step")(
+      "step-size",
+      po::value(&online.step_size)
+          ->default_value(online.step_size, FormatNumber(online.step_size)),
+      "mu_0 > 0")("step-schedule",
+                  po::value(&schedule)->default_value(schedule),
+                  "constant (mu_n = mu_0) or decaying (mu_n = mu_0 / (1 + n / "
+                  "n_0), Robbins-Monro)")(
+      "step-decay",
+      po::value(&online.decay_updates)
+          ->default_value(online.decay_updates,
+                          FormatNumber(online.decay_updates)),
+      "n_0 of the decaying schedule, in updates");
+  po::options_description batch = OptionGroup("Fitted TD and LSTD");
+  batch.add_options()("loss", po::value(&loss)->default_value(loss),
+                      ("fitted-td: rho of the regression, one of: " +
+                       JoinNames(RegressionLossNames()))
+                          .c_str())(
+      "loss-scale",
+      po::value(&fitted.loss_scale)
+          ->default_value(fitted.loss_scale, FormatNumber(fitted.loss_scale)),
+      "delta of huber and soft-l1")(
+      "tolerance",
+      po::value(&fitted.tolerance)
+          ->default_value(fitted.tolerance, FormatNumber(fitted.tolerance)),
+      "fitted-td: stop when the projected Bellman residual is below this")(
+      "max-outer-iterations",
+      po::value(&fitted.max_outer_iterations)
+          ->default_value(fitted.max_outer_iterations),
+      "fitted-td: outer steps (Ceres solves) at most")(
+      "threads",
+      po::value(&fitted.num_threads)->default_value(fitted.num_threads),
+      "fitted-td: Ceres threads (the answer does not depend on them)")(
+      "ridge",
+      po::value(&lstd.ridge)
+          ->default_value(lstd.ridge, FormatNumber(lstd.ridge)),
+      "lstd: solve (A + ridge I) theta = b");
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source))
+      .add(what)
+      .add(sampling)
+      .add(td)
+      .add(batch)
+      .add(OutputDescription(output));
+  std::string plot;
+  po::options_description drawing = OptionGroup("Drawing");
+  drawing.add_options()(
+      "plot", po::value(&plot)->value_name("FILE"),
+      "also draw the learned f(s) on the grid into FILE, .png or .svg (grid "
+      "worlds only)");
+  options.add(drawing);
+
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman evaluate [options]",
+          "Policy evaluation from samples: learns f(s; theta) ~ V^pi by "
+          "temporal differences\n"
+          "(online TD(0), fitted TD with Ceres, or LSTD) with tabular, linear "
+          "or neural\n"
+          "features, and judges it against the exact V^pi: the prediction "
+          "error (sup and\n"
+          "nu-weighted), the largest Bellman error c, and the course's bound "
+          "|f - V^pi| <= c/(1-gamma).\n"
+          "Exit code 3 if fitted TD stopped before its tolerance.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  CheckOutputFormat(output);
+  bool known = false;
+  for (const char* name : kMethods) known |= settings.method == name;
+  if (!known) {
+    throw InvalidInput("unknown --method '" + settings.method +
+                       "'; expected one of: exact, td, fitted-td, lstd");
+  }
+  if (settings.policy_kind != "optimal" && settings.policy_kind != "uniform") {
+    throw InvalidInput("unknown --policy-kind '" + settings.policy_kind +
+                       "'; expected optimal or uniform");
+  }
+  if (settings.policy_kind == "uniform" && !settings.policy_file.empty()) {
+    throw InvalidInput(
+        "choose --policy FILE or --policy-kind uniform, not both");
+  }
+  online.state_distribution = ParseStateDistribution(nu);
+  online.schedule = ParseStepSchedule(schedule);
+  fitted.loss = ParseRegressionLoss(loss);
+  fitted.gamma = lstd.gamma = online.gamma;
+  fitted.seed = online.seed;
+  std::string error;
+  if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
+      !lstd.IsValid(&error)) {
+    throw InvalidInput(error);
+  }
+  // Bad specs fail before any work (sampling 10^6 transitions included).
+  if (!ParseFeatureSpec(settings.features).linear() &&
+      settings.method == "lstd") {
+    throw InvalidInput("--method lstd needs linear features, not '" +
+                       settings.features + "'");
+  }
+
+  if (!plot.empty()) PictureFormatOfPath(plot);  // before any work
+
+  const LoadedModel model = LoadModel(source);
+  if (!plot.empty() && !model.mdp.grid()) {
+    throw InvalidInput("--plot draws grid pictures, and " + model.name +
+                       " has no grid; --format json gives every value");
+  }
+  const Evaluation evaluation =
+      Evaluate(model.mdp, settings, online, fitted, lstd);
+  if (!plot.empty()) {
+    GridPicture picture;
+    picture.title = "f(s) by " + settings.method + " (" +
+                    evaluation.features.ToString() + ")";
+    picture.value_label = "f(s)";
+    picture.values = evaluation.result.values;
+    WritePicture(plot, [&](PictureFormat format) {
+      return DrawGridPicture(model.mdp, picture, format);
+    });
+  }
+  WriteOutput(output.output,
+              output.format == "json"
+                  ? EvaluateJson(model, settings, online, fitted, evaluation,
+                                 output.timings)
+                  : EvaluateText(model, settings, online, evaluation));
+  const Summary& summary = evaluation.result.summary;
+  if (summary.termination == Termination::kIterationLimit) {
+    std::cerr << "bellman: warning: " << summary.algorithm << " "
+              << summary.message << "\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace bellman

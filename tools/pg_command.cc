@@ -1,0 +1,408 @@
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "algorithms/policy_gradient.h"
+#include "algorithms/sampling.h"
+#include "mdp/error.h"
+#include "mdp/stopwatch.h"
+#include "mdp/strings.h"
+#include "tools/atomic_file.h"
+#include "tools/command_line.h"
+#include "tools/commands.h"
+#include "tools/json_fields.h"
+#include "tools/model_source.h"
+#include "tools/picture.h"
+#include "tools/progress.h"
+#include "tools/render.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace {
+
+// The learning curve is printed at about this many points in text.
+constexpr int kCurveLines = 10;
+
+double Norm(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x * x;
+  return std::sqrt(sum);
+}
+
+DeterministicPolicy MostLikelyActions(const StochasticPolicy& policy) {
+  DeterministicPolicy actions(policy.num_states(), 0);
+  for (int s = 0; s < policy.num_states(); ++s) {
+    const std::span<const double> pi = policy.row(s);
+    for (int a = 1; a < policy.num_actions(); ++a) {
+      if (pi[a] > pi[actions[s]]) actions[s] = a;
+    }
+  }
+  return actions;
+}
+
+std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
+  std::vector<std::vector<double>> rows;
+  for (int s = 0; s < policy.num_states(); ++s) {
+    const std::span<const double> pi = policy.row(s);
+    rows.emplace_back(pi.begin(), pi.end());
+  }
+  return rows;
+}
+
+// --check: the exact V_t, or a TD baseline learned from episodes sampled
+// before (and independent of) those it is applied to.
+Baseline ChooseBaseline(const std::string& baseline, int num_states,
+                        const ExactPolicyGradient& exact,
+                        const std::vector<double>& td_values_s) {
+  if (baseline == "exact") {
+    return Baseline::TimeValues(exact.values_t_s, num_states);
+  }
+  if (baseline == "td") return Baseline::StateValues(td_values_s);
+  return Baseline();
+}
+
+BaselineSource ParseBaselineSource(const std::string& name) {
+  if (name == "exact") return BaselineSource::kExact;
+  if (name == "none") return BaselineSource::kNone;
+  if (name == "td") return BaselineSource::kTd;
+  throw InvalidInput("unknown baseline '" + name +
+                     "'; available: exact, none, td");
+}
+
+std::string TrainText(const LoadedModel& model,
+                      const PolicyGradientOptions& options,
+                      const PolicyGradientResult& result, double optimum,
+                      bool ascii) {
+  const Mdp& mdp = model.mdp;
+  std::string text = StrFormat(
+      "%s: %d states, %d actions, horizon %d, gamma %s\n"
+      "policy gradient: %s estimator, %s baseline, %s ascent, %d episodes "
+      "per step, step size %s\n\n",
+      model.name.c_str(), mdp.num_states(), mdp.num_actions(), options.horizon,
+      FormatNumber(options.gamma).c_str(),
+      GradientEstimatorName(options.estimator),
+      BaselineSourceName(options.baseline), AscentName(options.ascent),
+      options.episodes_per_step, FormatNumber(options.step_size).c_str());
+  text += "Learning curve\n  iteration  estimated J      exact J\n";
+  const int every = std::max(1, options.iterations / kCurveLines);
+  for (const LearningCurvePoint& point : result.learning_curve) {
+    if (point.iteration % every != 0 && point.iteration != options.iterations) {
+      continue;
+    }
+    text +=
+        StrFormat("  %9d  %11s  %11s\n", point.iteration,
+                  std::isnan(point.estimated_objective)
+                      ? "-"
+                      : StrFormat("%.4f", point.estimated_objective).c_str(),
+                  std::isnan(point.exact_objective)
+                      ? "-"
+                      : StrFormat("%.4f", point.exact_objective).c_str());
+  }
+  text += "\n";
+  const DeterministicPolicy actions = MostLikelyActions(result.policy);
+  if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
+    text += "Learned policy, most likely action (S start, H hole, G goal)\n" +
+            RenderPolicyGrid(mdp, actions, ascii) + "\n";
+  }
+  text += StrFormat(
+      "exact J of the learned policy %.6f; finite-horizon optimum %.6f; gap "
+      "%.2f%%\n",
+      result.exact_objective, optimum,
+      100.0 * (optimum - result.exact_objective) / std::abs(optimum));
+  text += result.summary.BriefReport() + "\n";
+  return text;
+}
+
+nlohmann::json TrainJson(const LoadedModel& model,
+                         const PolicyGradientOptions& options,
+                         const PolicyGradientResult& result, double optimum,
+                         bool timings) {
+  nlohmann::json json = ModelJson(model);
+  nlohmann::json curve = nlohmann::json::array();
+  for (const LearningCurvePoint& point : result.learning_curve) {
+    curve.push_back(
+        {{"iteration", point.iteration},
+         {"estimated_objective", NumberOrNull(point.estimated_objective)},
+         {"exact_objective", NumberOrNull(point.exact_objective)}});
+  }
+  json.update({
+      {"mode", "train"},
+      {"horizon", options.horizon},
+      {"gamma", options.gamma},
+      {"estimator", GradientEstimatorName(options.estimator)},
+      {"baseline", BaselineSourceName(options.baseline)},
+      {"ascent", AscentName(options.ascent)},
+      {"episodes_per_step", options.episodes_per_step},
+      {"iterations", options.iterations},
+      {"step_size", options.step_size},
+      {"step_decay", options.step_decay},
+      {"step_limit", options.step_limit},
+      {"seed", options.seed},
+      {"learning_curve", curve},
+      {"exact_objective", NumberOrNull(result.exact_objective)},
+      {"optimum", optimum},
+      {"gap", NumberOrNull(optimum - result.exact_objective)},
+      {"relative_gap",
+       NumberOrNull((optimum - result.exact_objective) / std::abs(optimum))},
+      {"theta", result.theta_s_a},
+      {"policy", PolicyRows(result.policy)},
+      {"most_likely_actions", MostLikelyActions(result.policy)},
+  });
+  if (timings) {
+    json["seconds"] = result.summary.seconds;
+    json["build_seconds"] = model.build_seconds;
+  }
+  return json;
+}
+
+// The three estimators on the same episodes at theta = 0, against the exact
+// gradient.
+std::string Check(const LoadedModel& model,
+                  const PolicyGradientOptions& options,
+                  const std::string& baseline_name,
+                  const OutputOptions& output) {
+  const Stopwatch stopwatch;
+  const Mdp& mdp = model.mdp;
+  const int S = mdp.num_states();
+  const StochasticPolicy policy(S, mdp.num_actions());
+  const ExactPolicyGradient exact =
+      ComputeExactPolicyGradient(mdp, policy, options.horizon, options.gamma);
+  Rng rng(options.seed);
+  std::vector<double> td_values_s;
+  std::vector<Episode> episodes;
+  if (baseline_name == "td") {
+    for (int k = 0; k < options.episodes_per_step; ++k) {
+      episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
+    }
+    td_values_s =
+        LearnTdBaseline(mdp, episodes, options.horizon, options.gamma);
+    episodes.clear();
+  }
+  for (int k = 0; k < options.episodes_per_step; ++k) {
+    episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
+  }
+  const Baseline baseline =
+      ChooseBaseline(baseline_name, S, exact, td_values_s);
+  const double exact_norm = Norm(exact.gradient_s_a);
+  nlohmann::json rows = nlohmann::json::array();
+  std::string table =
+      StrFormat("  %-13s %12s %12s %14s %14s\n", "estimator", "|g - grad|",
+                "relative", "total var", "var of mean");
+  for (const std::string& name : GradientEstimatorNames()) {
+    const GradientEstimate estimate = EstimatePolicyGradient(
+        mdp, policy, episodes, ParseGradientEstimator(name), baseline,
+        options.gamma);
+    std::vector<double> difference = estimate.mean_s_a;
+    for (size_t i = 0; i < difference.size(); ++i) {
+      difference[i] -= exact.gradient_s_a[i];
+    }
+    const double error = Norm(difference);
+    const double relative = exact_norm > 0.0 ? error / exact_norm : NAN;
+    rows.push_back(
+        {{"estimator", name},
+         {"error_norm", error},
+         {"relative_error", NumberOrNull(relative)},
+         {"total_variance", estimate.total_variance},
+         {"variance_of_mean", estimate.total_variance / estimate.episodes},
+         {"estimate", estimate.mean_s_a}});
+    table += StrFormat("  %-13s %12.4g %12.4g %14.4g %14.4g\n", name.c_str(),
+                       error, relative, estimate.total_variance,
+                       estimate.total_variance / estimate.episodes);
+  }
+  if (output.format == "json") {
+    nlohmann::json json = ModelJson(model);
+    json.update({{"mode", "check"},
+                 {"horizon", options.horizon},
+                 {"gamma", options.gamma},
+                 {"episodes", options.episodes_per_step},
+                 {"seed", options.seed},
+                 {"baseline", baseline_name},
+                 {"theta", "zero (uniform policy)"},
+                 {"exact_objective", exact.objective},
+                 {"exact_gradient", exact.gradient_s_a},
+                 {"exact_gradient_norm", exact_norm},
+                 {"estimators", rows}});
+    if (output.timings) json["seconds"] = stopwatch.Seconds();
+    return json.dump(2) + "\n";
+  }
+  return StrFormat(
+             "%s: %d states, %d actions, horizon %d, gamma %s\n"
+             "uniform policy (theta = 0): exact J %.6f, |exact gradient| "
+             "%.6g\n"
+             "%d episodes, the same for every estimator; baseline of eq. 10: "
+             "%s\n\n",
+             model.name.c_str(), S, mdp.num_actions(), options.horizon,
+             FormatNumber(options.gamma).c_str(), exact.objective, exact_norm,
+             options.episodes_per_step, baseline_name.c_str()) +
+         table +
+         "\ntotal var: sum over (s, a) of the sample variance of one "
+         "episode's estimate;\nvar of mean: that / episodes, the expected "
+         "|g - grad|^2.\n";
+}
+
+}  // namespace
+
+int RunPg(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  PolicyGradientOptions pg;
+  pg.exact_objective_every = 100;
+  OutputOptions output;
+  std::string estimator = GradientEstimatorName(pg.estimator);
+  std::string baseline = BaselineSourceName(pg.baseline);
+  std::string ascent = AscentName(pg.ascent);
+  bool check = false;
+  bool ascii = false;
+  int check_episodes = 1000;
+
+  po::options_description learning = OptionGroup("Policy gradient");
+  learning.add_options()(
+      "horizon", po::value(&pg.horizon)->default_value(pg.horizon),
+      "H: steps per episode at most (an episode also ends in a terminal "
+      "state)")(
+      "gamma",
+      po::value(&pg.gamma)->default_value(pg.gamma, FormatNumber(pg.gamma)),
+      "discount in (0, 1]; 1 is the course's undiscounted R(tau)")(
+      "episodes",
+      po::value(&pg.episodes_per_step)->default_value(pg.episodes_per_step),
+      "K: episodes per gradient step (at least 2)")(
+      "iterations", po::value(&pg.iterations)->default_value(pg.iterations),
+      "gradient steps")(
+      "step-size",
+      po::value(&pg.step_size)
+          ->default_value(pg.step_size, FormatNumber(pg.step_size)),
+      "step n ascends by step-size / (1 + step-decay * n)")(
+      "step-decay",
+      po::value(&pg.step_decay)
+          ->default_value(pg.step_decay, FormatNumber(pg.step_decay)),
+      "decay of the step size (0: fixed)")(
+      "estimator", po::value(&estimator)->default_value(estimator),
+      ("one of: " + JoinNames(GradientEstimatorNames()) +
+       " (eq. 3, 5 and 10 of the course)")
+          .c_str())("baseline", po::value(&baseline)->default_value(baseline),
+                    "baseline of eq. 10: exact (V_t of the current policy, "
+                    "from the model), td (LSTD on the previous step's "
+                    "episodes) or none (0)")(
+      "ascent", po::value(&ascent)->default_value(ascent),
+      ("one of: " + JoinNames(AscentNames()) +
+       " (plain: theta += step g; per-visit: rows divided by visits per "
+       "episode; natural: also by pi(a|s))")
+          .c_str())("probability-floor",
+                    po::value(&pg.probability_floor)
+                        ->default_value(pg.probability_floor,
+                                        FormatNumber(pg.probability_floor)),
+                    "natural ascent: divide by max(pi(a|s), this)")(
+      "step-limit",
+      po::value(&pg.step_limit)
+          ->default_value(pg.step_limit, FormatNumber(pg.step_limit)),
+      "largest change of one parameter per step (0: none)")(
+      "exact-every",
+      po::value(&pg.exact_objective_every)
+          ->default_value(pg.exact_objective_every),
+      "the learning curve's exact J every this many steps (and at the last; "
+      "0: never): one evaluation of the model each, so 1 doubles the run "
+      "time")("seed", SeedValue(&pg.seed, "seed"),
+              "seed of the sampled episodes")(
+      "check", po::bool_switch(&check),
+      "instead of training: each estimator at theta = 0 against the exact "
+      "gradient, on the same episodes")(
+      "check-episodes",
+      po::value(&check_episodes)->default_value(check_episodes),
+      "--check: episodes to estimate from");
+  po::options_description drawing = OptionGroup("Drawing");
+  std::string plot;
+  drawing.add_options()("ascii", po::bool_switch(&ascii),
+                        "draw the policy with < v > ^ instead of arrows")(
+      "plot", po::value(&plot)->value_name("FILE"),
+      "also draw the learning curve (exact J against steps, with the "
+      "optimum) into FILE, .png or .svg");
+  po::options_description options = OptionGroup("");
+  bool quiet = false;
+  options.add(ModelSourceDescription(source))
+      .add(learning)
+      .add(OutputDescription(output))
+      .add(drawing)
+      .add(ProgressDescription(quiet));
+
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman pg [options]",
+          "Policy gradient with a softmax policy (one parameter per state and "
+          "action) over\n"
+          "a finite horizon: trains by gradient ascent from the uniform "
+          "policy and prints\n"
+          "the learning curve, the learned policy and its gap to the "
+          "finite-horizon\n"
+          "optimum; with --check, compares the three Monte-Carlo estimators "
+          "with the exact\n"
+          "gradient and shows their variances on the same episodes.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  CheckOutputFormat(output);
+  pg.estimator = ParseGradientEstimator(estimator);
+  pg.baseline = ParseBaselineSource(baseline);
+  pg.ascent = ParseAscent(ascent);
+  std::string error;
+  if (!pg.IsValid(&error)) throw InvalidInput(error);
+  if (check_episodes < 2) {
+    throw InvalidInput(StrFormat(
+        "--check-episodes must be at least 2 (for a variance), got %d",
+        check_episodes));
+  }
+
+  if (!plot.empty()) {
+    PictureFormatOfPath(plot);  // an unknown extension fails before any work
+    if (check) {
+      throw InvalidInput(
+          "--plot draws the learning curve, which --check has not");
+    }
+  }
+
+  const LoadedModel model = LoadModel(source);
+  if (check) {
+    PolicyGradientOptions check_options = pg;
+    check_options.episodes_per_step = check_episodes;
+    WriteOutput(output.output, Check(model, check_options, baseline, output));
+    return kExitOk;
+  }
+  const double optimum =
+      ComputeFiniteHorizonOptimum(model.mdp, pg.horizon, pg.gamma).objective;
+  ProgressLine progress(quiet);
+  if (progress.shown()) {
+    pg.on_progress = [&](int steps, double estimated_objective) {
+      progress.Update(
+          "policy gradient", steps, pg.iterations, "steps",
+          "J of the last step's episodes " + FormatNumber(estimated_objective));
+    };
+  }
+  const PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
+  progress.Clear();
+  if (!plot.empty()) {
+    Curve learned{"exact J of the policy", {}, {}};
+    for (const LearningCurvePoint& point : result.learning_curve) {
+      if (std::isnan(point.exact_objective)) continue;
+      learned.x.push_back(point.iteration);
+      learned.y.push_back(point.exact_objective);
+    }
+    CurvePicture picture;
+    picture.title = "Policy gradient on " + model.name;
+    picture.x_label = "gradient steps";
+    picture.y_label = "J";
+    picture.curves = {learned,
+                      {"finite-horizon optimum",
+                       {0.0, static_cast<double>(pg.iterations)},
+                       {optimum, optimum}}};
+    WritePicture(plot, [&](PictureFormat format) {
+      return DrawCurves(picture, format);
+    });
+  }
+  WriteOutput(
+      output.output,
+      output.format == "json"
+          ? TrainJson(model, pg, result, optimum, output.timings).dump(2) + "\n"
+          : TrainText(model, pg, result, optimum, ascii));
+  return kExitOk;
+}
+
+}  // namespace bellman
