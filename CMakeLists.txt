@@ -21,17 +21,18 @@ option(BELLMAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(BELLMAN_SANITIZE)
-  # -O1 keeps the suite fast enough for CI while leaving stack traces readable;
-  # no recovery, so the first report fails the test that triggered it.
+  # -O1 keeps the suite fast enough for CI, and -g1 (line tables only) gives
+  # reports their file:line at a fraction of -g's compile time; no recovery,
+  # so the first report fails the test that triggered it.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O1 -g)
+                      -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(BELLMAN_FUZZ)
   # Every library is instrumented for libFuzzer's coverage and checked by ASan
   # and UBSan; only the fuzz targets link libFuzzer's main (fuzz/).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                      -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -51,7 +51,7 @@ std::vector<NamedModel> Models() {
   for (const auto& [rows, cols, seed] : std::vector<std::tuple<int, int, int>>{
            {8, 8, 1}, {16, 16, 2}, {12, 20, 3}}) {
     models.push_back({StrFormat("random_lake_%dx%d_seed%d", rows, cols, seed),
-                      [rows, cols, seed] {
+                      [rows = rows, cols = cols, seed = seed] {
                         return BuildFrozenLake(
                             RandomLakeMap(rows, cols, 0.2, seed));
                       }});

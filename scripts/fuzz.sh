@@ -19,9 +19,14 @@ if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli
 
 fuzzers=()
 for target in "${targets[@]}"; do fuzzers+=("${target}_fuzzer"); done
-BELLMAN_BUILD_DIR=$build_dir BELLMAN_CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ \
-  -DBELLMAN_FUZZ=ON -DBELLMAN_BUILD_TESTS=OFF -DBELLMAN_BUILD_BENCHMARKS=OFF" \
-  "$root/scripts/build.sh" "${fuzzers[@]}"
+if [ "${BELLMAN_FUZZ_BUILT:-0}" = 1 ]; then
+  # scripts/test.sh built them beside the sanitized tests, in that folder.
+  cmake --build "$build_dir" --parallel "$(nproc)" $(printf -- '--target %s ' "${fuzzers[@]}")
+else
+  BELLMAN_BUILD_DIR=$build_dir BELLMAN_CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ \
+    -DBELLMAN_FUZZ=ON -DBELLMAN_BUILD_TESTS=OFF -DBELLMAN_BUILD_BENCHMARKS=OFF" \
+    "$root/scripts/build.sh" "${fuzzers[@]}"
+fi
 
 declare -A dictionary=([lake_map]=lake_map [mdp_json]=json [gym_json]=json
                        [policy]=json [cli]=cli)

@@ -2,11 +2,15 @@
 # The whole test suite, as CI runs it (.ci/run), in three stages:
 # 1. sets up, builds everything (library, tools, tests, benchmarks) in
 #    ${BELLMAN_BUILD_DIR:-build} and runs every test with CTest;
-# 2. builds the tests again with AddressSanitizer and UndefinedBehaviorSanitizer
-#    in ${BELLMAN_SANITIZE_BUILD_DIR:-build-sanitize} and runs them: any report
-#    fails the run (BELLMAN_SANITIZE=0 skips this stage);
+# 2. builds the tests again with clang, AddressSanitizer and
+#    UndefinedBehaviorSanitizer in ${BELLMAN_SANITIZE_BUILD_DIR:-build-sanitize}
+#    and runs them: any report fails the run (BELLMAN_SANITIZE=0 skips this
+#    stage). The same folder builds the fuzz targets (its libraries carry
+#    libFuzzer's coverage as well), so CI compiles the project twice, not three
+#    times;
 # 3. runs every fuzz target for ${BELLMAN_FUZZ_SECONDS:-10} seconds
-#    (scripts/fuzz.sh; 0 skips this stage).
+#    (scripts/fuzz.sh, with the targets of stage 2 when it ran; 0 skips this
+#    stage).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${BELLMAN_BUILD_DIR:-$root/build}
@@ -19,22 +23,31 @@ stage "Release build and tests"
 "$root/scripts/build.sh"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 600
 
+sanitized=0
 if [ "${BELLMAN_SANITIZE:-1}" != 0 ]; then
-  stage "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
+  stage "AddressSanitizer + UndefinedBehaviorSanitizer build (clang) and tests"
   BELLMAN_BUILD_DIR=$sanitize_dir \
-    BELLMAN_CMAKE_ARGS="-DBELLMAN_SANITIZE=ON -DBELLMAN_BUILD_BENCHMARKS=OFF ${BELLMAN_CMAKE_ARGS:-}" \
+    BELLMAN_CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ -DBELLMAN_SANITIZE=ON -DBELLMAN_FUZZ=ON -DBELLMAN_BUILD_BENCHMARKS=OFF ${BELLMAN_CMAKE_ARGS:-}" \
     "$root/scripts/build.sh"
   # Exit codes of their own, so that a report in a command a test expects to
   # fail with exit code 1 still fails the test; the tests' commands inherit
   # these settings.
-  export ASAN_OPTIONS="exitcode=86:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:strict_init_order=1"
-  export UBSAN_OPTIONS="exitcode=87:print_stacktrace=1:halt_on_error=1"
-  export LSAN_OPTIONS="exitcode=88:suppressions=$root/scripts/lsan.supp"
-  ctest --test-dir "$sanitize_dir" --output-on-failure --parallel "$(nproc)" --timeout 900
+  (
+    export ASAN_OPTIONS="exitcode=86:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:strict_init_order=1"
+    export UBSAN_OPTIONS="exitcode=87:print_stacktrace=1:halt_on_error=1"
+    export LSAN_OPTIONS="exitcode=88:suppressions=$root/scripts/lsan.supp"
+    ctest --test-dir "$sanitize_dir" --output-on-failure --parallel "$(nproc)" --timeout 900
+  )
+  sanitized=1
 fi
 
 if [ "$fuzz_seconds" != 0 ]; then
   stage "Fuzzing, ${fuzz_seconds} s per target"
-  "$root/scripts/fuzz.sh" "$fuzz_seconds"
+  if [ "$sanitized" = 1 ]; then
+    BELLMAN_FUZZ_BUILD_DIR=$sanitize_dir BELLMAN_FUZZ_BUILT=1 \
+      "$root/scripts/fuzz.sh" "$fuzz_seconds"
+  else
+    "$root/scripts/fuzz.sh" "$fuzz_seconds"
+  fi
 fi
 stage "All stages passed"

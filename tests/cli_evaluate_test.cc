@@ -120,7 +120,7 @@ TEST_F(CliTest, EvaluateHelpTeachesTheMethods) {
   const CommandResult result = Run("evaluate --help");
   EXPECT_EQ(result.exit_code, 0);
   for (const char* word : {"fitted-td", "lstd", "poly:D", "rbf:K", "on-policy",
-                           "soft-l1", "--seed", "--threads"}) {
+                           "soft-l1", "--seed"}) {
     EXPECT_THAT(result.out, HasSubstr(word)) << word;
   }
 }
@@ -141,7 +141,6 @@ TEST_F(CliTest, EvaluateRejectsBadInputWithOneLine) {
   ExpectFailure("evaluate --method mc", 1, "unknown --method 'mc'");
   ExpectFailure("evaluate --nu everywhere", 1, "unknown state distribution");
   ExpectFailure("evaluate --method fitted-td --loss cauchy", 1, "unknown loss");
-  ExpectFailure("evaluate --method fitted-td --threads 0", 1, "threads");
   const std::string rows = Write("rows.txt", "1\n2\n3\n").string();
   ExpectFailure("evaluate --world frozenlake4x4 --features file:" + rows, 1,
                 "3 rows of features for a model of 16 states");

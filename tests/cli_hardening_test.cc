@@ -151,6 +151,8 @@ TEST_F(CliTest, JsonIsByteIdenticalAcrossRuns) {
       "--format json",
       "evaluate --world frozenlake4x4 --method td --samples 2000 "
       "--seed 3 --format json",
+      "evaluate --world frozenlake4x4 --method fitted-td --features poly:2 "
+      "--samples 2000 --seed 3 --format json",
       "backends --format json",
       "worlds --format json",
   };

@@ -321,9 +321,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
       po::value(&fitted.max_outer_iterations)
           ->default_value(fitted.max_outer_iterations),
       "fitted-td: outer steps (Ceres solves) at most")(
-      "threads",
-      po::value(&fitted.num_threads)->default_value(fitted.num_threads),
-      "fitted-td: Ceres threads (the answer does not depend on them)")(
+
       "ridge",
       po::value(&lstd.ridge)
           ->default_value(lstd.ridge, FormatNumber(lstd.ridge)),
