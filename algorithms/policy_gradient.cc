@@ -549,7 +549,7 @@ PolicyGradientResult TrainPolicyGradient(
     }
     double total_return = 0.0;
     for (Episode& episode : episodes) {
-      episode = SampleEpisode(mdp, result.policy, options.horizon, rng);
+      SampleEpisodeInto(mdp, result.policy, options.horizon, rng, &episode);
       total_return += DiscountedReturn(episode, options.gamma);
     }
     point.estimated_objective = total_return / options.episodes_per_step;

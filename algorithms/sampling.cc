@@ -12,13 +12,19 @@ void CheckHorizon(int horizon) {
   }
 }
 
+// Into *episode, reusing its storage: a training loop samples hundreds of
+// thousands of episodes, and allocating each anew costs as much as sampling.
 template <typename ChooseAction>
-Episode SampleFrom(const Mdp& mdp, ChooseAction&& choose_action, int state,
-                   int horizon, Rng& rng) {
-  Episode episode;
+void SampleFrom(const Mdp& mdp, ChooseAction&& choose_action, int state,
+                int horizon, Rng& rng, Episode* out) {
+  Episode& episode = *out;
+  episode.states.clear();
+  episode.actions.clear();
+  episode.rewards.clear();
+  episode.terminated = false;
   if (mdp.is_terminal(state)) {
     episode.terminated = true;
-    return episode;
+    return;
   }
   for (int t = 0; t < horizon; ++t) {
     const int action = choose_action(state);
@@ -32,18 +38,25 @@ Episode SampleFrom(const Mdp& mdp, ChooseAction&& choose_action, int state,
     }
     state = outcome.next_state;
   }
-  return episode;
 }
 
 }  // namespace
 
 Episode SampleEpisode(const Mdp& mdp, const StochasticPolicy& policy,
                       int horizon, Rng& rng) {
+  Episode episode;
+  SampleEpisodeInto(mdp, policy, horizon, rng, &episode);
+  return episode;
+}
+
+void SampleEpisodeInto(const Mdp& mdp, const StochasticPolicy& policy,
+                       int horizon, Rng& rng, Episode* episode) {
   CheckPolicyFits(mdp, policy);
   CheckHorizon(horizon);
   const int start = mdp.SampleStartState(rng);
-  return SampleFrom(
-      mdp, [&](int s) { return policy.Sample(s, rng); }, start, horizon, rng);
+  SampleFrom(
+      mdp, [&](int s) { return policy.Sample(s, rng); }, start, horizon, rng,
+      episode);
 }
 
 Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,
@@ -55,8 +68,10 @@ Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,
   }
   CheckHorizon(horizon);
   const int start = mdp.SampleStartState(rng);
-  return SampleFrom(
-      mdp, [&](int s) { return policy[s]; }, start, horizon, rng);
+  Episode episode;
+  SampleFrom(
+      mdp, [&](int s) { return policy[s]; }, start, horizon, rng, &episode);
+  return episode;
 }
 
 Episode SampleEpisodeFrom(const Mdp& mdp, const StochasticPolicy& policy,
@@ -67,9 +82,11 @@ Episode SampleEpisodeFrom(const Mdp& mdp, const StochasticPolicy& policy,
     throw InvalidInput(StrFormat("start state %d is not in 0..%d", start_state,
                                  mdp.num_states() - 1));
   }
-  return SampleFrom(
+  Episode episode;
+  SampleFrom(
       mdp, [&](int s) { return policy.Sample(s, rng); }, start_state, horizon,
-      rng);
+      rng, &episode);
+  return episode;
 }
 
 double TotalReturn(const Episode& episode) {

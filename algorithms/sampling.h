@@ -35,6 +35,10 @@ Episode SampleEpisode(const Mdp& mdp, const StochasticPolicy& policy,
                       int horizon, Rng& rng);
 Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,
                       int horizon, Rng& rng);
+// The same into *episode, reusing its storage (the same draws, so the same
+// episode as SampleEpisode for the same rng state).
+void SampleEpisodeInto(const Mdp& mdp, const StochasticPolicy& policy,
+                       int horizon, Rng& rng, Episode* episode);
 // The same from a given first state instead of rho.
 Episode SampleEpisodeFrom(const Mdp& mdp, const StochasticPolicy& policy,
                           int start_state, int horizon, Rng& rng);

@@ -41,6 +41,24 @@ TEST(SampleEpisode, CorridorEpisodeHasItsClosedForm) {
   }
 }
 
+// Reusing one Episode gives the episodes fresh ones would, draw for draw: no
+// step of a longer earlier episode survives into a shorter later one.
+TEST(SampleEpisode, IntoReusesStorageAndDrawsTheSame) {
+  const Mdp mdp = testing::RandomMdp(12, 3, 3, 2, 7);
+  const StochasticPolicy uniform(12, 3);
+  Rng fresh(4);
+  Rng reused(4);
+  Episode episode;
+  for (int k = 0; k < 50; ++k) {
+    const Episode expected = SampleEpisode(mdp, uniform, 30, fresh);
+    SampleEpisodeInto(mdp, uniform, 30, reused, &episode);
+    EXPECT_EQ(episode.states, expected.states) << k;
+    EXPECT_EQ(episode.actions, expected.actions) << k;
+    EXPECT_EQ(episode.rewards, expected.rewards) << k;
+    EXPECT_EQ(episode.terminated, expected.terminated) << k;
+  }
+}
+
 TEST(SampleEpisode, HorizonCutsTheEpisodeShort) {
   const Mdp corridor = testing::Corridor(6);
   const DeterministicPolicy only_action(6, 0);
@@ -94,8 +112,7 @@ TEST(SampleEpisode, MeanDiscountedReturnEstimatesTheStartValue) {
     policy.mutable_row(s)[1] = 0.3;
   }
   const double gamma = 0.8;
-  const std::vector<double> v =
-      EvaluatePolicyExact(mdp, policy, gamma).values;
+  const std::vector<double> v = EvaluatePolicyExact(mdp, policy, gamma).values;
   double start_value = 0.0;
   for (int s = 0; s < kStates; ++s) {
     start_value += mdp.start_distribution()[s] * v[s];
@@ -142,7 +159,8 @@ TEST(ReplayBuffer, SamplesUniformly) {
   Rng rng(9);
   for (int k = 0; k < kDraws; ++k) ++counts[buffer.Sample(rng).state];
   const double expected = static_cast<double>(kDraws) / kSlots;
-  const double deviation = std::sqrt(kDraws * (1.0 / kSlots) * (1 - 1.0 / kSlots));
+  const double deviation =
+      std::sqrt(kDraws * (1.0 / kSlots) * (1 - 1.0 / kSlots));
   for (const int count : counts) EXPECT_NEAR(count, expected, 5 * deviation);
 }
 
@@ -182,16 +200,16 @@ TEST(Sampling, BadArgumentsAreRefused) {
                InvalidInput);
   EXPECT_THROW(ReplayBuffer(0), InvalidInput);
   ReplayBuffer buffer(10);
-  EXPECT_THROW(CollectTransitions(corridor, StochasticPolicy(4, 1), 0, 5, rng,
-                                  &buffer),
-               InvalidInput);
+  EXPECT_THROW(
+      CollectTransitions(corridor, StochasticPolicy(4, 1), 0, 5, rng, &buffer),
+      InvalidInput);
   MdpBuilder builder(2, 1);
   builder.AddTransition(0, 0, 1, 1.0, 0.0);
   builder.SetTerminal(1);
   builder.SetStartState(1);
   const Mdp starts_terminal = std::move(builder).Build();
-  EXPECT_THROW(CollectTransitions(starts_terminal, StochasticPolicy(2, 1), 5,
-                                  5, rng, &buffer),
+  EXPECT_THROW(CollectTransitions(starts_terminal, StochasticPolicy(2, 1), 5, 5,
+                                  rng, &buffer),
                InvalidInput);
 }
 
