@@ -27,6 +27,11 @@ void CollectNumbers(const nlohmann::json& json, std::vector<double>* numbers) {
   }
 }
 
+// The 4x4 lake with a short policy-gradient training: every section and
+// picture, in seconds even under the sanitizers (the training's default of
+// 12000 steps is the benchmark's business).
+constexpr char kQuickReport[] = "--world frozenlake4x4 --pg-iterations 300";
+
 bool NoPartialFolderIn(const fs::path& folder) {
   for (const auto& entry : fs::directory_iterator(folder)) {
     if (entry.path().filename().string().find(".partial-") !=
@@ -40,7 +45,7 @@ bool NoPartialFolderIn(const fs::path& folder) {
 TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
   const fs::path out = dir_ / "report";
   const CommandResult result =
-      Run("report --world frozenlake4x4 --out " + out.string());
+      Run("report " + std::string(kQuickReport) + " --out " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string markdown = ReadFile(out / "report.md");
   const nlohmann::json results =
@@ -90,8 +95,10 @@ TEST_F(CliTest, ReportOpensInHeadlessChromium) {
   const char* kChromium = "/usr/bin/chromium";
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
-            0);
+  ASSERT_EQ(
+      Run("report " + std::string(kQuickReport) + " --out " + out.string())
+          .exit_code,
+      0);
   // The flags a sandboxed machine without a network and a display needs
   // (no D-Bus, no GPU, no background requests), and a fresh profile.
   const std::string flags =
@@ -130,11 +137,15 @@ TEST_F(CliTest, ReportOpensInHeadlessChromium) {
 
 TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
-            0);
+  ASSERT_EQ(
+      Run("report " + std::string(kQuickReport) + " --out " + out.string())
+          .exit_code,
+      0);
   const std::string first = ReadFile(out / "results.json");
-  ASSERT_EQ(Run("report --world frozenlake4x4 --out " + out.string()).exit_code,
-            0);
+  ASSERT_EQ(
+      Run("report " + std::string(kQuickReport) + " --out " + out.string())
+          .exit_code,
+      0);
   EXPECT_EQ(ReadFile(out / "results.json"), first);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }

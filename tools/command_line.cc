@@ -106,7 +106,14 @@ bool ParseSubcommand(const std::vector<std::string>& args,
   all.add_options()("help,h", "show this help and exit");
   all.add(options);
   try {
-    po::store(po::command_line_parser(args).options(all).run(), variables);
+    // No positional arguments: without this empty description Boost drops
+    // them silently (`bellman solve foo`, or every option after a `--`).
+    const po::positional_options_description no_positional_arguments;
+    po::store(po::command_line_parser(args)
+                  .options(all)
+                  .positional(no_positional_arguments)
+                  .run(),
+              variables);
     if (variables.count("help")) {
       std::cout << usage << "\n\n" << about << "\n" << all << "\n";
       return false;

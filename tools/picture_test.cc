@@ -114,7 +114,9 @@ TEST(GridPicture, PngCellColoursFollowTheValues) {
   for (int s = 0; s < 64; ++s) {
     for (int t = 0; t < 64; ++t) {
       // Values closer than one 8-bit colour step may round to one colour.
-      if (v[s] > v[t] + 0.01) EXPECT_GT(luminance[s], luminance[t]) << s << t;
+      if (v[s] > v[t] + 0.01) {
+        EXPECT_GT(luminance[s], luminance[t]) << s << " " << t;
+      }
     }
   }
 }

@@ -459,11 +459,12 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
                  DrawCurves(picture, PictureFormat::kPng));
 }
 
-void PolicyGradientSection(const Mdp& mdp, uint64_t seed,
+void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
                            ProgressLine& progress, Report& report) {
   constexpr int kEpisodes = 1000;
   PolicyGradientOptions options;
   options.seed = seed;
+  options.iterations = iterations;
   const StochasticPolicy uniform(mdp.num_states(), mdp.num_actions());
   const ExactPolicyGradient exact =
       ComputeExactPolicyGradient(mdp, uniform, options.horizon);
@@ -669,6 +670,7 @@ int RunReport(const std::vector<std::string>& args) {
   std::string out = "bellman-report";
   double gamma = 0.9;
   uint64_t sample_seed = 1;
+  int pg_iterations = PolicyGradientOptions{}.iterations;
   bool quiet = false;
   po::options_description report_group = OptionGroup("Report");
   report_group.add_options()(
@@ -680,7 +682,10 @@ int RunReport(const std::vector<std::string>& args) {
       "is undiscounted over its horizon, as in the course)")(
       "seed", SeedValue(&sample_seed, "seed"),
       "seed of the samples of TD and policy gradient: the same seed gives the "
-      "same report");
+      "same report")(
+      "pg-iterations", po::value(&pg_iterations)->default_value(pg_iterations),
+      "gradient steps of the policy-gradient training (its defaults reach "
+      "within 5% of the 8x8 optimum; fewer for a quick look)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(report_group)
@@ -702,6 +707,10 @@ int RunReport(const std::vector<std::string>& args) {
   CheckModelSource(variables);
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     throw InvalidInput("--gamma must be in [0, 1), got " + FormatNumber(gamma));
+  }
+  if (pg_iterations <= 0) {
+    throw InvalidInput(
+        StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
   }
   ReportFolder folder(out);
   ProgressLine progress(quiet);
@@ -726,8 +735,9 @@ int RunReport(const std::vector<std::string>& args) {
   stage("planning", [&] { PlanningSection(mdp, gamma, report); });
   stage("inverse RL", [&] { IrlSection(mdp, gamma, report); });
   stage("TD evaluation", [&] { TdSection(mdp, gamma, sample_seed, report); });
-  stage("policy gradient",
-        [&] { PolicyGradientSection(mdp, sample_seed, progress, report); });
+  stage("policy gradient", [&] {
+    PolicyGradientSection(mdp, sample_seed, pg_iterations, progress, report);
+  });
   WriteFileAtomically((folder.staging() / "report.md").string(),
                       report.markdown());
   WriteFileAtomically(
