@@ -51,6 +51,17 @@ int StochasticPolicy::Sample(int s, Rng& rng) const {
   return SampleIndex(row(s).data(), num_actions_, rng);
 }
 
+DeterministicPolicy MostLikelyActions(const StochasticPolicy& policy) {
+  DeterministicPolicy actions(policy.num_states(), 0);
+  for (int s = 0; s < policy.num_states(); ++s) {
+    const std::span<const double> pi = policy.row(s);
+    for (int a = 1; a < policy.num_actions(); ++a) {
+      if (pi[a] > pi[actions[s]]) actions[s] = a;
+    }
+  }
+  return actions;
+}
+
 void CheckPolicyFits(const Mdp& mdp, const StochasticPolicy& policy) {
   if (policy.num_states() != mdp.num_states() ||
       policy.num_actions() != mdp.num_actions()) {

@@ -52,6 +52,10 @@ class StochasticPolicy {
   std::vector<double> pi_s_a_;
 };
 
+// The most likely action of each state, ties to the lowest index: a
+// stochastic policy drawn as arrows, or compared with a deterministic one.
+DeterministicPolicy MostLikelyActions(const StochasticPolicy& policy);
+
 // Throws InvalidInput unless `policy` has the model's numbers of states and
 // actions: O(1), for loops that cannot afford Validate's O(S*A) each time.
 void CheckPolicyFits(const Mdp& mdp, const StochasticPolicy& policy);

@@ -50,3 +50,21 @@ TEST(ValidatePolicyTest, NamesTheLengthAndTheBadAction) {
 
 }  // namespace
 }  // namespace bellman
+
+namespace bellman {
+namespace {
+
+// Each state's largest probability wins; equal ones go to the lowest action.
+TEST(MostLikelyActions, TakesTheLargestProbabilityTiesToTheLowest) {
+  StochasticPolicy policy(3, 3);  // uniform: all ties
+  policy.mutable_row(1)[0] = 0.2;
+  policy.mutable_row(1)[1] = 0.1;
+  policy.mutable_row(1)[2] = 0.7;
+  policy.mutable_row(2)[0] = 0.1;
+  policy.mutable_row(2)[1] = 0.45;
+  policy.mutable_row(2)[2] = 0.45;
+  EXPECT_EQ(MostLikelyActions(policy), (DeterministicPolicy{0, 2, 1}));
+}
+
+}  // namespace
+}  // namespace bellman

@@ -11,6 +11,7 @@
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/json_fields.h"
+#include "tools/learning_curve.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
 #include "tools/progress.h"
@@ -27,17 +28,6 @@ double Norm(const std::vector<double>& v) {
   double sum = 0.0;
   for (const double x : v) sum += x * x;
   return std::sqrt(sum);
-}
-
-DeterministicPolicy MostLikelyActions(const StochasticPolicy& policy) {
-  DeterministicPolicy actions(policy.num_states(), 0);
-  for (int s = 0; s < policy.num_states(); ++s) {
-    const std::span<const double> pi = policy.row(s);
-    for (int a = 1; a < policy.num_actions(); ++a) {
-      if (pi[a] > pi[actions[s]]) actions[s] = a;
-    }
-  }
-  return actions;
 }
 
 std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
@@ -379,20 +369,8 @@ int RunPg(const std::vector<std::string>& args) {
   const PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
   if (!plot.empty()) {
-    Curve learned{"exact J of the policy", {}, {}};
-    for (const LearningCurvePoint& point : result.learning_curve) {
-      if (std::isnan(point.exact_objective)) continue;
-      learned.x.push_back(point.iteration);
-      learned.y.push_back(point.exact_objective);
-    }
-    CurvePicture picture;
-    picture.title = "Policy gradient on " + model.name;
-    picture.x_label = "gradient steps";
-    picture.y_label = "J";
-    picture.curves = {learned,
-                      {"finite-horizon optimum",
-                       {0.0, static_cast<double>(pg.iterations)},
-                       {optimum, optimum}}};
+    const CurvePicture picture = LearningCurvePicture(
+        "Policy gradient on " + model.name, result, optimum);
     WritePicture(plot, [&](PictureFormat format) {
       return DrawCurves(picture, format);
     });

@@ -30,6 +30,7 @@
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/json_fields.h"
+#include "tools/learning_curve.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
 #include "tools/progress.h"
@@ -539,29 +540,12 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
       options.episodes_per_step, options.iterations,
       Number(trained.exact_objective).c_str(), Number(optimum).c_str(),
       Percent(gap).c_str()));
-  Curve learned{"exact J of the policy", {}, {}};
-  for (const LearningCurvePoint& point : trained.learning_curve) {
-    if (std::isnan(point.exact_objective)) continue;
-    learned.x.push_back(point.iteration);
-    learned.y.push_back(point.exact_objective);
-  }
-  Curve best{"finite-horizon optimum",
-             {learned.x.front(), learned.x.back()},
-             {optimum, optimum}};
-  CurvePicture picture;
-  picture.title = "Policy gradient: the start value during training";
-  picture.x_label = "gradient steps";
-  picture.y_label = "J";
-  picture.curves = {learned, best};
+  const CurvePicture picture = LearningCurvePicture(
+      "Policy gradient: the start value during training", trained, optimum);
   report.Picture("pg_learning.png", "Policy-gradient learning curve",
                  DrawCurves(picture, PictureFormat::kPng));
   if (report.has_grid()) {
-    DeterministicPolicy greedy(mdp.num_states(), 0);
-    for (int s = 0; s < mdp.num_states(); ++s) {
-      const std::span<const double> row = trained.policy.row(s);
-      greedy[s] = static_cast<int>(std::max_element(row.begin(), row.end()) -
-                                   row.begin());
-    }
+    const DeterministicPolicy greedy = MostLikelyActions(trained.policy);
     GridPicture learned_policy;
     learned_policy.title = "The learned policy's most likely actions";
     learned_policy.policy = &greedy;
