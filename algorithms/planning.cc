@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "algorithms/backup.h"
 #include "algorithms/iteration_settings.h"
@@ -64,9 +65,14 @@ std::vector<double> EvaluatePolicy(const Mdp& mdp,
   return EvaluatePolicyKrylov(mdp, policy, gamma, previous).values;
 }
 
-void RecordChange(double change, Summary& summary) {
-  summary.last_change = change;
-  summary.change_history.push_back(change);
+void RecordChange(const PlanningOptions& options, int iteration, double change,
+                  Summary& summary) {
+  summary.iterations = iteration;
+  if (!std::isnan(change)) {
+    summary.last_change = change;
+    summary.change_history.push_back(change);
+  }
+  if (options.on_iteration) options.on_iteration(iteration, change);
 }
 
 PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
@@ -95,8 +101,7 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
       }
       v.swap(next);
     }
-    summary.iterations = iteration;
-    RecordChange(change, summary);
+    RecordChange(options, iteration, change, summary);
     if (change < options.tolerance) {
       summary.termination = Termination::kConverged;
       break;
@@ -120,11 +125,11 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   std::vector<double> previous;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     std::vector<double> v = EvaluatePolicy(mdp, policy, gamma, previous);
+    double change = std::numeric_limits<double>::quiet_NaN();
     if (!previous.empty()) {
-      double change = 0.0;
+      change = 0.0;
       for (int s = 0; s < S; ++s)
         change = std::max(change, std::abs(v[s] - previous[s]));
-      RecordChange(change, summary);
     }
     bool switched = false;
     for (int s = 0; s < S; ++s) {
@@ -138,7 +143,7 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
         }
       }
     }
-    summary.iterations = iteration;
+    RecordChange(options, iteration, change, summary);
     previous = std::move(v);
     if (!switched) {
       summary.termination = Termination::kConverged;
@@ -183,8 +188,7 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
       next[s] = best;
       residual = std::max(residual, std::abs(best - v[s]));
     }
-    summary.iterations = iteration;
-    RecordChange(residual, summary);
+    RecordChange(options, iteration, residual, summary);
     if (residual < options.tolerance) {
       summary.termination = Termination::kConverged;
       break;

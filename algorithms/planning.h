@@ -1,6 +1,7 @@
 #ifndef BELLMAN_ALGORITHMS_PLANNING_H_
 #define BELLMAN_ALGORITHMS_PLANNING_H_
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,27 +16,22 @@ namespace bellman {
 // Planning: V* and an optimal policy of a known model.
 enum class PlanningAlgorithm {
   // V_0 = 0; V_{k+1} = T V_k for every state at once; stop after the first
-  // sweep with
-  // ||V_{k+1} - V_k||_inf < tolerance. iterations = sweeps. The course's
-  // algorithm.
+  // sweep with ||V_{k+1} - V_k||_inf < tolerance. iterations = sweeps. The
+  // course's algorithm.
   kValueIteration,
-  // The same, but each state's new value is used by the states after it in the
-  // same
-  // sweep (Gauss-Seidel); stops on the same rule.
+  // The same, but each state's new value is used by the states after it in
+  // the same sweep (Gauss-Seidel); stops on the same rule.
   kGaussSeidel,
   // Howard: from the initial policy (action 0 everywhere unless given),
-  // evaluate
-  // exactly, then switch a state's action only to one strictly better (by more
-  // than
-  // the tie tolerance); stop when no state switches. iterations = improvement
-  // steps,
-  // the last (which changes nothing) included.
+  // evaluate exactly, then switch a state's action only to one strictly
+  // better (by more than the tie tolerance); stop when no state switches.
+  // iterations = improvement steps, the last (which changes nothing)
+  // included.
   kPolicyIteration,
   // From V_0 = 0: take the greedy policy of V and its residual ||T V - V||;
-  // stop when
-  // that is below the tolerance, else apply that policy's T_pi
-  // `evaluation_sweeps`
-  // times (the first is T V itself). iterations = improvement steps.
+  // stop when that is below the tolerance, else apply that policy's T_pi
+  // `evaluation_sweeps` times (the first is T V itself). iterations =
+  // improvement steps.
   kModifiedPolicyIteration,
   // The primal LP of V*, solved by an LP backend: PlanByLinearProgram in
   // lp_planning.h, which takes the solver. Plan() has none and refuses it.
@@ -62,6 +58,11 @@ struct PlanningOptions {
   // Policy iteration: where to start; empty means action 0 in every state.
   DeterministicPolicy initial_policy;
   double tie_tolerance = kDefaultTieTolerance;
+  // Called after every sweep or improvement step with its number and the
+  // change it recorded (NaN for policy iteration's first step, which has
+  // nothing to compare with), for a progress line: algorithms never print.
+  // Empty: not called.
+  std::function<void(int iteration, double change)> on_iteration;
 
   // Checks what can be checked without the model; Plan() also checks gamma = 1
   // and the initial policy against the model.

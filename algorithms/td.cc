@@ -99,7 +99,11 @@ void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
                                                                : 0);
   const double inverse_decay = 1.0 / options.decay_updates;
   const bool constant = options.schedule == StepSchedule::kConstant;
+  const bool reports = static_cast<bool>(options.on_progress);
   for (int64_t n = 0; n < updates; ++n) {
+    if (reports && n > 0 && n % kOnlineProgressUpdates == 0) {
+      options.on_progress(n * B);
+    }
     const double mu = constant
                           ? options.step_size
                           : options.step_size /
@@ -124,6 +128,7 @@ void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
       }
     }
   }
+  if (reports) options.on_progress(updates * B);
 }
 
 TdResult FinishOnline(const Mdp& mdp, const AnyValueFunction& f,
@@ -380,6 +385,7 @@ void FitByCeres(const F& f, const TransitionTable& table,
     const double residual = UpdateTargetsAndResidual(
         f, table, theta, options.gamma, fitted, gradient);
     result.residual_history.push_back(residual);
+    if (options.on_progress) options.on_progress(k, residual);
     summary.iterations = k;
     summary.last_change = residual;
     if (residual < options.tolerance) {

@@ -2,6 +2,7 @@
 #define BELLMAN_ALGORITHMS_TD_H_
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -81,6 +82,10 @@ struct OnlineTdOptions {
   // kReplay: transitions collected into the buffer; 0 means `samples`.
   int64_t buffer_size = 0;
   uint64_t seed = 1;  // the samples, and the network's initial weights
+  // Called every kOnlineProgressUpdates updates and after the last, with the
+  // samples consumed so far, for a progress line (algorithms never print).
+  // Empty: not called.
+  std::function<void(int64_t samples_done)> on_progress;
 
   // False, with the violated constraint in *error, for gamma outside [0, 1),
   // samples <= 0 or above kMaxSamples, batch_size <= 0 or above samples,
@@ -88,6 +93,10 @@ struct OnlineTdOptions {
   // 0.
   bool IsValid(std::string* error) const;
 };
+
+// Between two calls of OnlineTdOptions::on_progress: a few milliseconds of
+// updates, so that the call costs nothing against them.
+inline constexpr int64_t kOnlineProgressUpdates = int64_t{1} << 16;
 
 // Online TD draws at most this many samples (the on-policy stream is stored:
 // 24 bytes a transition).
@@ -220,6 +229,9 @@ struct FittedTdOptions {
   // another order, which can move the last step Ceres accepts.
   int num_threads = 1;
   uint64_t seed = 1;  // the network's initial weights
+  // Called at every outer step k = 0, 1, ... with the projected Bellman
+  // residual of theta_k, for a progress line. Empty: not called.
+  std::function<void(int outer_steps, double residual)> on_progress;
 
   bool IsValid(std::string* error) const;
 };

@@ -24,3 +24,8 @@ target_link_libraries(bellman_pg_bench PRIVATE bellman::algorithms bellman::worl
 add_executable(bellman_td_bench td_benchmark.cc)
 target_link_libraries(bellman_td_bench PRIVATE bellman::algorithms bellman::worlds
                                                benchmark::benchmark)
+
+# Pictures: grid pictures from 8x8 to a 1024x1024 heat map, PNG and SVG, and long curves.
+add_executable(bellman_picture_bench picture_benchmark.cc)
+target_link_libraries(bellman_picture_bench PRIVATE bellman::tools bellman::algorithms
+                                                    bellman::worlds benchmark::benchmark)

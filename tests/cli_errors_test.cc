@@ -36,13 +36,6 @@ void PrintTo(const CatalogueRow& row, std::ostream* out) {
   *out << "docs/errors.md:" << row.line << ": bellman " << row.command;
 }
 
-// The repository: BELLMAN_SOURCE_DIR when CTest runs the test; while CMake
-// lists the tests it is not set, and this file's own path tells.
-fs::path SourceDir() {
-  if (const char* dir = std::getenv("BELLMAN_SOURCE_DIR")) return dir;
-  return fs::path(__FILE__).parent_path().parent_path();
-}
-
 std::string Trim(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t");
   if (first == std::string::npos) return "";

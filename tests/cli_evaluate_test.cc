@@ -9,11 +9,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::string ChainFile() {
-  return std::string(std::getenv("BELLMAN_SOURCE_DIR")) +
-         "/tests/data/json/chain2.json";
-}
-
 // chain2.json: "go" reaches the terminal state with 0.9 (paying 1) and stays
 // with 0.1, so V(start) = 0.9 / (1 - 0.1 gamma) under the optimal policy, and
 // model-based LSTD with one-hot features is that value exactly.
@@ -25,15 +20,17 @@ TEST_F(CliTest, EvaluatePlotsTheLearnedValues) {
       Run("evaluate --method lstd --expected --plot " + plot.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(ReadFile(plot).substr(0, 8), "\x89PNG\r\n\x1a\n");
-  ExpectFailure("evaluate --mdp " + ChainFile() + " --plot " + plot.string(), 1,
-                "has no grid");
+  ExpectFailure("evaluate --mdp " + JsonDataFile("chain2.json") + " --plot " +
+                    plot.string(),
+                1, "has no grid");
   ExpectFailure("evaluate --plot " + (dir_ / "f.gif").string(), 1,
                 "a picture file must end in .png or .svg");
 }
 
 TEST_F(CliTest, EvaluateLstdOnTheModelIsTheClosedForm) {
-  const CommandResult result = Run(
-      "evaluate --method lstd --expected --format json --mdp " + ChainFile());
+  const CommandResult result =
+      Run("evaluate --method lstd --expected --format json --mdp " +
+          JsonDataFile("chain2.json"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_NEAR(json["values"][0].get<double>(), 0.9 / (1.0 - 0.09), 1e-12);
@@ -134,8 +131,9 @@ TEST_F(CliTest, EvaluateRejectsBadInputWithOneLine) {
   ExpectFailure("evaluate --gamma 1", 1, "gamma");
   ExpectFailure("evaluate --features poly:0", 1, "degree");
   ExpectFailure("evaluate --features splines", 1, "unknown family");
-  ExpectFailure("evaluate --features poly:2 --mdp " + ChainFile(), 1,
-                "need a grid world");
+  ExpectFailure(
+      "evaluate --features poly:2 --mdp " + JsonDataFile("chain2.json"), 1,
+      "need a grid world");
   ExpectFailure("evaluate --method lstd --features nn:4", 1,
                 "needs linear features");
   ExpectFailure("evaluate --method mc", 1, "unknown --method 'mc'");

@@ -23,6 +23,19 @@ struct CommandResult {
   std::string err;
 };
 
+// The repository: BELLMAN_SOURCE_DIR when CTest runs the test; otherwise (a
+// test binary run by hand, or CMake listing the tests) this file's own path
+// tells.
+inline std::filesystem::path SourceDir() {
+  if (const char* dir = std::getenv("BELLMAN_SOURCE_DIR")) return dir;
+  return std::filesystem::path(__FILE__).parent_path().parent_path();
+}
+
+// A model file of tests/data/json.
+inline std::string JsonDataFile(const std::string& name) {
+  return (SourceDir() / "tests/data/json" / name).string();
+}
+
 inline std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream contents;
@@ -58,6 +71,15 @@ class CliTest : public ::testing::Test {
     result.out = ReadFile(out);
     result.err = ReadFile(err);
     return result;
+  }
+
+  // Runs `bellman ARGS` with stderr on a pseudo-terminal (script(1), from
+  // util-linux), as a person at a terminal would: what the terminal showed,
+  // stdout and stderr together, comes back in `out`. ARGS must not contain a
+  // single quote.
+  CommandResult RunOnTerminal(const std::string& args) {
+    return RunShell("script -qfec '" + std::string(BELLMAN_BINARY) + " " +
+                    args + "' /dev/null");
   }
 
   std::filesystem::path Write(const std::string& name,

@@ -32,21 +32,17 @@ TEST_F(CliTest, PgTrainsAndDrawsThePolicy) {
 // a progress line on stderr, rewritten in place and cleared at the end; with
 // --quiet, or when stderr is not a terminal (every other test here), nothing.
 TEST_F(CliTest, PgShowsProgressOnlyOnATerminal) {
-  const std::string pg = std::string(BELLMAN_BINARY) +
-                         " pg --world frozenlake4x4 --horizon 20 "
-                         "--iterations 400 --episodes 10 --format json "
-                         "--output " +
-                         (dir_ / "pg.json").string();
-  const auto on_terminal = [&](const std::string& command) {
-    return RunShell("script -qfec '" + command + "' /dev/null");
-  };
-  const CommandResult shown = on_terminal(pg);
+  const std::string pg =
+      "pg --world frozenlake4x4 --horizon 20 --iterations 400 --episodes 10 "
+      "--format json --output " +
+      (dir_ / "pg.json").string();
+  const CommandResult shown = RunOnTerminal(pg);
   ASSERT_EQ(shown.exit_code, 0) << shown.err;
-  EXPECT_THAT(shown.out, HasSubstr("\rpolicy gradient: 100/400 (25%)"));
+  EXPECT_THAT(shown.out, HasSubstr("\rpolicy gradient: 100/400 steps (25%)"));
   EXPECT_THAT(shown.out, HasSubstr("steps/s"));
   EXPECT_THAT(shown.out, HasSubstr("\r\033[K"));  // cleared at the end
   EXPECT_TRUE(nlohmann::json::parse(ReadFile(dir_ / "pg.json")).is_object());
-  const CommandResult quiet = on_terminal(pg + " --quiet");
+  const CommandResult quiet = RunOnTerminal(pg + " --quiet");
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.out, "");
 }

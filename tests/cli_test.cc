@@ -129,24 +129,19 @@ TEST_F(CliTest, MapFileIsSolved) {
   EXPECT_EQ(json["grid"]["cells"][0], "SFG");
 }
 
-std::string DataFile(const std::string& name) {
-  return std::string(std::getenv("BELLMAN_SOURCE_DIR")) + "/tests/data/json/" +
-         name;
-}
-
 // chain2.json: "go" reaches the terminal state with 0.9 (paying 1) and stays
 // with 0.1, so V(start) = 0.9 + 0.1 gamma V(start) = 0.9 / (1 - 0.1 gamma).
 TEST_F(CliTest, MdpFileIsSolvedExactly) {
   const CommandResult result =
       Run("solve --algorithm policy-iteration --format json --mdp " +
-          DataFile("chain2.json"));
+          JsonDataFile("chain2.json"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_NEAR(json["values"][0].get<double>(), 0.9 / (1.0 - 0.1 * 0.9), 1e-12);
   EXPECT_EQ(json["policy"][0], 1);
   EXPECT_EQ(json["action_names"][1], "go");
   EXPECT_FALSE(json.contains("grid"));
-  const CommandResult text = Run("solve --mdp " + DataFile("chain2.json"));
+  const CommandResult text = Run("solve --mdp " + JsonDataFile("chain2.json"));
   EXPECT_THAT(text.out, HasSubstr("start"));
   EXPECT_THAT(text.out, HasSubstr("(terminal)"));
 }
@@ -155,7 +150,7 @@ TEST_F(CliTest, MdpFileIsSolvedExactly) {
 // world.
 TEST_F(CliTest, GymTableSolvesLikeTheBuiltInLake) {
   const nlohmann::json gym = nlohmann::json::parse(
-      Run("solve --format json --gym " + DataFile("frozenlake4x4_gym.json"))
+      Run("solve --format json --gym " + JsonDataFile("frozenlake4x4_gym.json"))
           .out);
   const nlohmann::json world = nlohmann::json::parse(
       Run("solve --format json --world frozenlake4x4").out);
@@ -172,7 +167,8 @@ TEST_F(CliTest, GymTableSolvesLikeTheBuiltInLake) {
 }
 
 TEST_F(CliTest, BadMdpFiles) {
-  ExpectFailure("solve --mdp " + DataFile("typo_termnal.json"), 1, "termnal");
+  ExpectFailure("solve --mdp " + JsonDataFile("typo_termnal.json"), 1,
+                "termnal");
   ExpectFailure(
       "solve --mdp " + Write("broken.json", "{\"states\": 2,").string(), 1,
       "broken.json:1:");
@@ -187,7 +183,7 @@ TEST_F(CliTest, BadMdpFiles) {
   ExpectFailure("solve --mdp " + (dir_ / "absent.json").string(), 1,
                 "absent.json: cannot open MDP file: No such file or directory");
   ExpectFailure(
-      "solve --mdp " + DataFile("chain2.json") + " --holes-terminal", 1,
+      "solve --mdp " + JsonDataFile("chain2.json") + " --holes-terminal", 1,
       "--holes-terminal applies to lakes, not to --mdp or --gym files");
 }
 

@@ -13,7 +13,9 @@
 #include "tools/json_fields.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
+#include "tools/plot_option.h"
 #include "tools/policy_source.h"
+#include "tools/progress.h"
 #include "tools/render.h"
 
 namespace bellman {
@@ -34,6 +36,8 @@ struct EvaluateSettings {
 // One run's answer and how it was reached.
 struct Evaluation {
   std::string policy_source;
+  // The evaluated policy's action per state, when it has one (not uniform).
+  DeterministicPolicy deterministic_policy;
   FeatureSpec features;
   TdResult result;
   PredictionAssessment assessment;
@@ -41,14 +45,16 @@ struct Evaluation {
 
 StochasticPolicy ChooseEvaluatedPolicy(const EvaluateSettings& settings,
                                        const Mdp& mdp, double gamma,
-                                       std::string* source) {
+                                       Evaluation& evaluation) {
   if (settings.policy_kind == "uniform") {
-    *source = "uniform random policy";
+    evaluation.policy_source = "uniform random policy";
     return StochasticPolicy(mdp.num_states(), mdp.num_actions());
   }
-  const ChosenPolicy chosen = ChoosePolicy(settings.policy_file, mdp, gamma);
-  *source = chosen.source;
-  return StochasticPolicy::FromDeterministic(chosen.policy, mdp.num_actions());
+  ChosenPolicy chosen = ChoosePolicy(settings.policy_file, mdp, gamma);
+  evaluation.policy_source = chosen.source;
+  evaluation.deterministic_policy = std::move(chosen.policy);
+  return StochasticPolicy::FromDeterministic(evaluation.deterministic_policy,
+                                             mdp.num_actions());
 }
 
 // The transitions the batch methods learn from: samples, or the model's
@@ -65,13 +71,35 @@ TransitionTable BatchTransitions(const Mdp& mdp, const StochasticPolicy& pi,
   return TabulateTransitions(buffer.transitions());
 }
 
+// Shows online TD's samples and fitted TD's outer steps on `progress`, which
+// must outlive the runs.
+void ShowProgress(ProgressLine& progress, OnlineTdOptions& online,
+                  FittedTdOptions& fitted) {
+  if (!progress.shown()) return;
+  online.on_progress = [&progress, total = online.samples](int64_t samples) {
+    progress.Update("online TD", static_cast<double>(samples),
+                    static_cast<double>(total), "samples", "");
+  };
+  fitted.on_progress = [&progress, tolerance = fitted.tolerance,
+                        estimate = GeometricEstimate(fitted.tolerance)](
+                           int steps, double residual) mutable {
+    progress.UpdateTowardEstimate(
+        "fitted TD", steps, estimate.TotalIterations(steps, residual),
+        "outer steps",
+        StrFormat("projected Bellman residual %.3g (tolerance %s)", residual,
+                  FormatNumber(tolerance).c_str()));
+  };
+}
+
 Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
-                    const OnlineTdOptions& online,
-                    const FittedTdOptions& fitted, const LstdOptions& lstd) {
+                    OnlineTdOptions online, FittedTdOptions fitted,
+                    const LstdOptions& lstd, ProgressLine& progress) {
   Evaluation evaluation;
-  const StochasticPolicy pi = ChooseEvaluatedPolicy(settings, mdp, online.gamma,
-                                                    &evaluation.policy_source);
+  progress.Show("choosing the policy...");
+  const StochasticPolicy pi =
+      ChooseEvaluatedPolicy(settings, mdp, online.gamma, evaluation);
   evaluation.features = ParseFeatureSpec(settings.features);
+  ShowProgress(progress, online, fitted);
   TdResult& result = evaluation.result;
   if (settings.method == "exact") {
     const EvaluationResult exact = EvaluatePolicyExact(mdp, pi, online.gamma);
@@ -81,10 +109,15 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
   } else {
     const AnyValueFunction f = BuildValueFunction(evaluation.features, mdp);
     if (settings.method == "td") {
+      progress.Show("online TD...");
       result = RunOnlineTd(mdp, pi, f, online);
     } else {
+      progress.Show(settings.expected ? "tabulating the model's transitions..."
+                                      : "collecting samples...");
       const TransitionTable table =
           BatchTransitions(mdp, pi, online, settings.expected);
+      progress.Show(settings.method == "lstd" ? "solving LSTD..."
+                                              : "fitted TD...");
       result =
           settings.method == "fitted-td"
               ? RunFittedTd(mdp, table, f, fitted)
@@ -96,6 +129,7 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
       throw InvalidInput(result.summary.message);
     }
   }
+  progress.Show("comparing with the exact V^pi...");
   evaluation.assessment = AssessPrediction(mdp, pi, result.values,
                                            result.state_weights, online.gamma);
   return evaluation;
@@ -238,6 +272,7 @@ std::string EvaluateText(const LoadedModel& model,
 int RunEvaluate(const std::vector<std::string>& args) {
   ModelSourceOptions source;
   OutputOptions output;
+  bool quiet = false;
   EvaluateSettings settings;
   OnlineTdOptions online;
   FittedTdOptions fitted;
@@ -335,11 +370,10 @@ int RunEvaluate(const std::vector<std::string>& args) {
       .add(OutputDescription(output));
   std::string plot;
   po::options_description drawing = OptionGroup("Drawing");
-  drawing.add_options()(
-      "plot", po::value(&plot)->value_name("FILE"),
-      "also draw the learned f(s) on the grid into FILE, .png or .svg (grid "
-      "worlds only)");
-  options.add(drawing);
+  AddPlotOption(drawing, plot,
+                "the learned f(s) on the grid with the evaluated policy's "
+                "arrows (grid worlds only)");
+  options.add(drawing).add(ProgressDescription(quiet));
 
   po::variables_map variables;
   if (!ParseSubcommand(
@@ -389,21 +423,24 @@ int RunEvaluate(const std::vector<std::string>& args) {
                        settings.features + "'");
   }
 
-  if (!plot.empty()) PictureFormatOfPath(plot);  // before any work
+  CheckPlotFile(plot);
 
+  ProgressLine progress(quiet);
+  progress.Show("building the model...");
   const LoadedModel model = LoadModel(source);
-  if (!plot.empty() && !model.mdp.grid()) {
-    throw InvalidInput("--plot draws grid pictures, and " + model.name +
-                       " has no grid; --format json gives every value");
-  }
+  CheckGridPlot(plot, model);
   const Evaluation evaluation =
-      Evaluate(model.mdp, settings, online, fitted, lstd);
+      Evaluate(model.mdp, settings, online, fitted, lstd, progress);
+  progress.Clear();
   if (!plot.empty()) {
     GridPicture picture;
     picture.title = "f(s) by " + settings.method + " (" +
                     evaluation.features.ToString() + ")";
     picture.value_label = "f(s)";
     picture.values = evaluation.result.values;
+    if (!evaluation.deterministic_policy.empty()) {
+      picture.policy = &evaluation.deterministic_policy;
+    }
     WritePicture(plot, [&](PictureFormat format) {
       return DrawGridPicture(model.mdp, picture, format);
     });

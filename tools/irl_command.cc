@@ -12,8 +12,12 @@
 #include "tools/json_fields.h"
 #include "tools/lp_commands.h"
 #include "tools/model_source.h"
+#include "tools/picture.h"
+#include "tools/plot_option.h"
 #include "tools/policy_source.h"
+#include "tools/progress.h"
 #include "tools/render.h"
+#include "tools/study_pictures.h"
 
 namespace bellman {
 namespace po = boost::program_options;
@@ -301,6 +305,36 @@ void WarnIfNeeded(const IrlRun& run) {
   }
 }
 
+// One l1 value's picture: the recovered reward with the re-planned policy
+// (grid worlds only); several values' picture: the path.
+void Plot(const std::string& plot, const Setting& setting,
+          const std::vector<IrlRun>& runs) {
+  const Mdp& mdp = setting.model.mdp;
+  if (runs.size() == 1) {
+    const IrlRun& run = runs.front();
+    const GridPicture picture = IrlRewardPicture(
+        StrFormat("%s: R(s) at l1 %s (%s) and the policy re-planned on it",
+                  setting.model.name.c_str(), FormatNumber(run.l1).c_str(),
+                  run.result.lp_backend.c_str()),
+        run.result.reward, run.replanning.course_rerun.plan.policy,
+        run.replanning.course_rerun.agreement);
+    WritePicture(plot, [&](PictureFormat format) {
+      return DrawGridPicture(mdp, picture, format);
+    });
+    return;
+  }
+  std::vector<IrlPathPoint> path;
+  for (const IrlRun& run : runs) {
+    path.push_back({run.l1, run.result.objective, run.result.reward_l1_norm});
+  }
+  const CurvePicture picture = IrlPathPicture(
+      StrFormat("%s: the l1 path of IRL (%s)", setting.model.name.c_str(),
+                runs.front().result.lp_backend.c_str()),
+      path);
+  WritePicture(
+      plot, [&](PictureFormat format) { return DrawCurves(picture, format); });
+}
+
 }  // namespace
 
 int RunIrl(const std::vector<std::string>& args) {
@@ -312,6 +346,8 @@ int RunIrl(const std::vector<std::string>& args) {
   std::string formulation = IrlFormulationName(irl.formulation);
   std::string policy_file;
   bool ascii = false;
+  bool quiet = false;
+  std::string plot;
 
   po::options_description irl_group = OptionGroup("Inverse RL");
   irl_group.add_options()(
@@ -335,12 +371,17 @@ int RunIrl(const std::vector<std::string>& args) {
   po::options_description drawing = OptionGroup("Drawing");
   drawing.add_options()("ascii", po::bool_switch(&ascii),
                         "draw policies with < v > ^ instead of arrows");
+  AddPlotOption(drawing, plot,
+                "the recovered reward with the re-planned policy (grid worlds "
+                "only), or with several --l1 values the path: objective and "
+                "||R||_1 against lambda");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(irl_group)
       .add(LpDescription(lp))
       .add(OutputDescription(output))
-      .add(drawing);
+      .add(drawing)
+      .add(ProgressDescription(quiet));
 
   po::variables_map variables;
   if (!ParseSubcommand(
@@ -363,8 +404,14 @@ int RunIrl(const std::vector<std::string>& args) {
   const LpOptions lp_options = ToLpOptions(lp);
   const std::unique_ptr<LpSolver> solver = CreateSolver(lp);
 
+  CheckPlotFile(plot);
+
+  ProgressLine progress(quiet);
+  progress.Show("building the model...");
   const LoadedModel model = LoadModel(source);
   const Mdp& mdp = model.mdp;
+  if (l1_values.size() == 1) CheckGridPlot(plot, model);
+  progress.Show("choosing the expert...");
   const ChosenPolicy chosen = ChoosePolicy(policy_file, mdp, irl.gamma);
   const DeterministicPolicy& expert = chosen.policy;
   const std::string& expert_source = chosen.source;
@@ -372,6 +419,14 @@ int RunIrl(const std::vector<std::string>& args) {
 
   std::vector<IrlRun> runs;
   for (const double l1 : l1_values) {
+    if (l1_values.size() == 1) {
+      progress.Show("solving the IRL LP on " + solver->name() + "...");
+    } else {
+      progress.Update("IRL l1 path on " + solver->name(),
+                      static_cast<double>(runs.size()),
+                      static_cast<double>(l1_values.size()), "LPs",
+                      "l1 " + FormatNumber(l1));
+    }
     IrlOptions point = irl;
     point.l1 = l1;
     IrlRun run{l1, SolveIrl(mdp, expert, point, *solver, lp_options), {}};
@@ -380,20 +435,25 @@ int RunIrl(const std::vector<std::string>& args) {
                                    run.result.message.c_str()));
     }
     run.replanning = ReplanOnReward(mdp, expert, run.result.reward, point);
+    ClearProgressForWarning();
     WarnIfNeeded(run);
     runs.push_back(std::move(run));
   }
 
+  if (runs.size() > 1) progress.Show("the l1 above which R = 0...");
+  const IrlThreshold threshold =
+      runs.size() > 1 ? IrlL1Threshold(mdp, expert, irl, *solver, lp_options)
+                      : IrlThreshold{};
+  progress.Clear();
+  if (runs.size() > 1 && !threshold.found()) {
+    throw InvalidInput("the l1 threshold's LP: " + threshold.message);
+  }
+  if (!plot.empty()) Plot(plot, setting, runs);
   const bool json = output.format == "json";
   if (runs.size() == 1) {
     WriteOutput(output.output, json ? RunJsonText(setting, runs.front())
                                     : RunText(setting, runs.front(), ascii));
     return kExitOk;
-  }
-  const IrlThreshold threshold =
-      IrlL1Threshold(mdp, expert, irl, *solver, lp_options);
-  if (!threshold.found()) {
-    throw InvalidInput("the l1 threshold's LP: " + threshold.message);
   }
   WriteOutput(output.output, json ? PathJsonText(setting, runs, threshold)
                                   : PathText(setting, runs, threshold));

@@ -10,6 +10,7 @@
 #include "mdp/stopwatch.h"
 #include "mdp/strings.h"
 #include "tools/command_line.h"
+#include "tools/progress.h"
 #include "worlds/mdp_json.h"
 #include "worlds/world_registry.h"
 
@@ -83,6 +84,7 @@ void WarnIfNoGoalReachable(const LoadedModel& model) {
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (reached[s] && is_goal(s)) return;
   }
+  ClearProgressForWarning();
   std::cerr << "bellman: warning: " << model.name
             << (grid ? ": no goal G can be reached from the start S"
                      : ": no terminal state can be reached from the start "

@@ -11,11 +11,12 @@
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/json_fields.h"
-#include "tools/learning_curve.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
+#include "tools/plot_option.h"
 #include "tools/progress.h"
 #include "tools/render.h"
+#include "tools/study_pictures.h"
 
 namespace bellman {
 namespace po = boost::program_options;
@@ -301,10 +302,9 @@ int RunPg(const std::vector<std::string>& args) {
   po::options_description drawing = OptionGroup("Drawing");
   std::string plot;
   drawing.add_options()("ascii", po::bool_switch(&ascii),
-                        "draw the policy with < v > ^ instead of arrows")(
-      "plot", po::value(&plot)->value_name("FILE"),
-      "also draw the learning curve (exact J against steps, with the "
-      "optimum) into FILE, .png or .svg");
+                        "draw the policy with < v > ^ instead of arrows");
+  AddPlotOption(drawing, plot,
+                "the learning curve (exact J against steps, with the optimum)");
   po::options_description options = OptionGroup("");
   bool quiet = false;
   options.add(ModelSourceDescription(source))
@@ -341,12 +341,10 @@ int RunPg(const std::vector<std::string>& args) {
         check_episodes));
   }
 
-  if (!plot.empty()) {
-    PictureFormatOfPath(plot);  // an unknown extension fails before any work
-    if (check) {
-      throw InvalidInput(
-          "--plot draws the learning curve, which --check has not");
-    }
+  CheckPlotFile(plot);
+  if (!plot.empty() && check) {
+    throw InvalidInput(
+        "--plot draws the learning curve, which --check has not");
   }
 
   const LoadedModel model = LoadModel(source);
@@ -369,8 +367,9 @@ int RunPg(const std::vector<std::string>& args) {
   const PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
   if (!plot.empty()) {
+    const LearningRun run{"exact J of the policy", &result};
     const CurvePicture picture = LearningCurvePicture(
-        "Policy gradient on " + model.name, result, optimum);
+        "Policy gradient on " + model.name, {&run, 1}, optimum);
     WritePicture(plot, [&](PictureFormat format) {
       return DrawCurves(picture, format);
     });

@@ -477,7 +477,7 @@ void DrawLegend(const Layout& layout, const GridLayout& grid,
   const double top = layout.grid_y + 14.0;
   const double height =
       std::max(grid.rows * layout.cell, kMinLegendHeight) - 14.0;
-  canvas.Text({x, top - 4.0}, label, 12.0, kInk, TextAnchor::kStart, true);
+  canvas.Text({x, top - 11.0}, label, 12.0, kInk, TextAnchor::kStart, true);
   constexpr int kStrips = 64;
   for (int k = 0; k < kStrips; ++k) {
     const double t = 1.0 - (k + 0.5) / kStrips;
@@ -594,6 +594,32 @@ void CheckGrid(const Mdp& mdp) {
   }
 }
 
+// One flag per state, set for `states`; `what` names them in the error for
+// one that is not a state.
+std::vector<uint8_t> StateFlags(const Mdp& mdp, std::span<const int> states,
+                                const char* what) {
+  std::vector<uint8_t> flags(mdp.num_states(), 0);
+  for (const int s : states) {
+    if (s < 0 || s >= mdp.num_states()) {
+      throw InvalidInput(StrFormat("%s state %d is not in 0..%d", what, s,
+                                   mdp.num_states() - 1));
+    }
+    flags[s] = 1;
+  }
+  return flags;
+}
+
+// A key icon: a frame of `color` around a frozen cell.
+KeyEntry FrameKey(Rgb color, const std::string& text) {
+  return {[color](double x, double y, Canvas& canvas) {
+            canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
+            canvas.Frame(x, y, kKeyIcon, kKeyIcon, 2.0, color);
+          },
+          text};
+}
+
+double FrameWidth(double cell) { return std::max(1.0, 0.07 * cell); }
+
 void CheckArrows(const Mdp& mdp, const DeterministicPolicy& policy) {
   if (policy.size() != static_cast<size_t>(mdp.num_states())) {
     throw InvalidInput(StrFormat("a policy of %zu actions for %d states",
@@ -623,29 +649,27 @@ constexpr std::array<Rgb, 7> kCurveColors = {{{0.0, 0.447, 0.698},
                                               {0.337, 0.706, 0.914},
                                               {0.0, 0.0, 0.0}}};
 
-// Tick values for [low, high]: 1, 2 or 5 times a power of ten apart, about
-// five of them.
-std::vector<double> LinearTicks(double low, double high) {
-  const double raw_step = (high - low) / 5.0;
+// The distance of the ticks of [low, high]: 1, 2 or 5 times a power of ten,
+// for four to seven ticks (the axis extends to the ticks around the data, so
+// a coarser step would waste up to a step's room at each end).
+double TickStep(double low, double high) {
+  const double raw_step = (high - low) / 6.0;
   const double magnitude = std::pow(10.0, std::floor(std::log10(raw_step)));
   double step = magnitude;
   for (const double factor : {2.0, 5.0, 10.0}) {
     if (step >= raw_step) break;
     step = factor * magnitude;
   }
-  std::vector<double> ticks;
-  for (double tick = std::ceil(low / step) * step; tick <= high + 1e-9 * step;
-       tick += step) {
-    ticks.push_back(std::abs(tick) < 1e-12 * step ? 0.0 : tick);
-  }
-  return ticks;
+  return step;
 }
 
-// A value axis: linear, or log10 with ticks at the decades.
+// A value axis: linear with ticks `step` apart, or log10 with ticks at the
+// decades.
 struct Axis {
   double low = 0.0;
   double high = 1.0;
   bool log = false;
+  double step = 1.0;
 
   double Position(double value) const {
     const double v = log ? std::log10(value) : value;
@@ -655,7 +679,15 @@ struct Axis {
     return std::isfinite(value) && (!log || value > 0.0);
   }
   std::vector<double> Ticks() const {
-    if (!log) return LinearTicks(low, high);
+    if (!log) {
+      std::vector<double> ticks;
+      const int count = static_cast<int>(std::round((high - low) / step));
+      for (int k = 0; k <= count; ++k) {
+        const double tick = low + k * step;
+        ticks.push_back(std::abs(tick) < 1e-12 * step ? 0.0 : tick);
+      }
+      return ticks;
+    }
     std::vector<double> ticks;
     const int first = static_cast<int>(std::ceil(low - 1e-9));
     const int last = static_cast<int>(std::floor(high + 1e-9));
@@ -668,7 +700,7 @@ struct Axis {
 
 Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
   Axis axis{std::numeric_limits<double>::infinity(),
-            -std::numeric_limits<double>::infinity(), log};
+            -std::numeric_limits<double>::infinity(), log, 1.0};
   for (const std::vector<double>* values : series) {
     for (const double value : *values) {
       if (!axis.Shows(value)) continue;
@@ -691,10 +723,9 @@ Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
     axis.high += 0.5;
   }
   // Out to the ticks around the data, so that both ends are labelled.
-  const std::vector<double> ticks = LinearTicks(axis.low, axis.high);
-  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-  axis.low = std::floor(axis.low / step + 1e-9) * step;
-  axis.high = std::ceil(axis.high / step - 1e-9) * step;
+  axis.step = TickStep(axis.low, axis.high);
+  axis.low = std::floor(axis.low / axis.step + 1e-9) * axis.step;
+  axis.high = std::ceil(axis.high / axis.step - 1e-9) * axis.step;
   return axis;
 }
 
@@ -760,6 +791,8 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                                  picture.values.size(), mdp.num_states()));
   }
   if (picture.policy != nullptr) CheckArrows(mdp, *picture.policy);
+  const std::vector<uint8_t> framed =
+      StateFlags(mdp, picture.framed_states, "framed");
   const bool has_values = !picture.values.empty();
   double low = 0.0;
   double high = 1.0;
@@ -791,8 +824,14 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                   StrFormat("%.3f", picture.values[s]), 0.17 * cell, mark,
                   TextAnchor::kMiddle, false);
     }
+    if (framed[s]) {
+      canvas.Frame(x, y, cell, cell, FrameWidth(cell), kVermillion, "framed");
+    }
   };
-  const std::vector<KeyEntry> key = MarkKey();
+  std::vector<KeyEntry> key = MarkKey();
+  if (!picture.framed_label.empty()) {
+    key.push_back(FrameKey(kVermillion, picture.framed_label));
+  }
   const Layout layout = LayOut(grid, !picture.title.empty(), has_values, key);
   return Render(layout, format, [&](Canvas& canvas) {
     DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
@@ -813,14 +852,8 @@ std::string DrawPolicyComparison(const Mdp& mdp,
   CheckArrows(mdp, *picture.second);
   const DeterministicPolicy& first = *picture.first;
   const DeterministicPolicy& second = *picture.second;
-  std::vector<uint8_t> differs_for_real(mdp.num_states(), 0);
-  for (const int s : picture.disagreeing_states) {
-    if (s < 0 || s >= mdp.num_states()) {
-      throw InvalidInput(StrFormat("disagreeing state %d is not in 0..%d", s,
-                                   mdp.num_states() - 1));
-    }
-    differs_for_real[s] = 1;
-  }
+  const std::vector<uint8_t> differs_for_real =
+      StateFlags(mdp, picture.disagreeing_states, "disagreeing");
   const GridLayout& grid = *mdp.grid();
   const auto fill_of = [&](int s) { return KindColor(grid.cell_of_state(s)); };
   const auto content = [&](int s, double x, double y, double cell, Rgb mark,
@@ -831,7 +864,7 @@ std::string DrawPolicyComparison(const Mdp& mdp,
     if (first[s] == second[s]) return;
     canvas.Polygon(ArrowShape(second[s], centre, 0.4 * cell), kVermillion,
                    "second-arrow");
-    const double line = std::max(1.0, 0.07 * cell);
+    const double line = FrameWidth(cell);
     if (differs_for_real[s]) {
       canvas.Frame(x, y, cell, cell, line, kVermillion, "differs");
     } else {
@@ -846,21 +879,44 @@ std::string DrawPolicyComparison(const Mdp& mdp,
                      color);
     };
   };
-  const auto frame_icon = [](Rgb color) {
-    return [color](double x, double y, Canvas& canvas) {
-      canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
-      canvas.Frame(x, y, kKeyIcon, kKeyIcon, 2.0, color);
-    };
-  };
   key.push_back({arrow_icon(kBlack, 0.8), picture.first_label});
   key.push_back({arrow_icon(kVermillion, 0.6),
                  picture.second_label + " where it differs"});
-  key.push_back({frame_icon(kBlue), "a tie: both actions are best"});
-  key.push_back({frame_icon(kVermillion), "a real disagreement"});
+  key.push_back(FrameKey(kBlue, "a tie: both actions are best"));
+  key.push_back(FrameKey(kVermillion, "a real disagreement"));
   const Layout layout = LayOut(grid, !picture.title.empty(), false, key);
   return Render(layout, format, [&](Canvas& canvas) {
     DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
   });
+}
+
+// Of the four corners a box can take between `first` (its top left at the
+// top left) and `last` (its top left at the bottom right), the one that
+// covers the fewest points of `lines`, each segment sampled along its length;
+// top right first on a tie, where a legend is looked for.
+Point LeastCoveredCorner(const std::vector<std::vector<Point>>& lines,
+                         Point first, Point last, double width, double height) {
+  const std::array<Point, 4> corners = {{{last.x, first.y},
+                                         {last.x, last.y},
+                                         {first.x, first.y},
+                                         {first.x, last.y}}};
+  std::array<int, 4> covered{};
+  constexpr int kSamplesPerSegment = 16;
+  for (const std::vector<Point>& line : lines) {
+    for (size_t i = 0; i + 1 < line.size(); ++i) {
+      for (int j = 0; j < kSamplesPerSegment; ++j) {
+        const double t = (j + 0.5) / kSamplesPerSegment;
+        const Point p{line[i].x + t * (line[i + 1].x - line[i].x),
+                      line[i].y + t * (line[i + 1].y - line[i].y)};
+        for (size_t c = 0; c < corners.size(); ++c) {
+          covered[c] += p.x >= corners[c].x && p.x <= corners[c].x + width &&
+                        p.y >= corners[c].y && p.y <= corners[c].y + height;
+        }
+      }
+    }
+  }
+  return corners[std::min_element(covered.begin(), covered.end()) -
+                 covered.begin()];
 }
 
 std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
@@ -915,31 +971,42 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
                 picture.x_label, 12.0, kInk, TextAnchor::kMiddle, false);
     canvas.Text({kMargin, top - 6.0}, picture.y_label, 12.0, kInk,
                 TextAnchor::kStart, false);
-    // The legend sits in the top right corner, as wide as its longest name
-    // (about 6.5 px a character of 11 px DejaVu Sans).
+    std::vector<std::vector<Point>> lines(picture.curves.size());
+    for (size_t k = 0; k < picture.curves.size(); ++k) {
+      const Curve& curve = picture.curves[k];
+      const Rgb color = kCurveColors[k % kCurveColors.size()];
+      for (size_t i = 0; i < curve.x.size(); ++i) {
+        if (x_axis.Shows(curve.x[i]) && y_axis.Shows(curve.y[i])) {
+          lines[k].push_back(to_pixel(curve.x[i], curve.y[i]));
+        }
+      }
+      canvas.Polyline(lines[k], color, 2.0, "curve");
+      if (lines[k].size() == 1) canvas.Disc(lines[k][0], 3.0, color);
+    }
+    // The legend is as wide as its longest name (about 6.5 px a character of
+    // 11 px DejaVu Sans), on a box of paper in the corner it hides least of.
     size_t longest_name = 0;
     for (const Curve& curve : picture.curves) {
       longest_name = std::max(longest_name, curve.name.size());
     }
-    const double key_text_width = 6.5 * longest_name;
-    std::vector<Point> points;
+    const double box_width = 30.0 + 6.5 * longest_name + 12.0;
+    const double box_height = 18.0 * picture.curves.size() + 6.0;
+    const Point corner =
+        LeastCoveredCorner(lines, {left + 6.0, top + 6.0},
+                           {left + kPlotWidth - 6.0 - box_width,
+                            top + kPlotHeight - 6.0 - box_height},
+                           box_width, box_height);
+    canvas.Rect(corner.x, corner.y, box_width, box_height, kPaper);
+    canvas.Frame(corner.x, corner.y, box_width, box_height, 1.0, kGridLine,
+                 "legend");
     for (size_t k = 0; k < picture.curves.size(); ++k) {
-      const Curve& curve = picture.curves[k];
       const Rgb color = kCurveColors[k % kCurveColors.size()];
-      points.clear();
-      for (size_t i = 0; i < curve.x.size(); ++i) {
-        if (x_axis.Shows(curve.x[i]) && y_axis.Shows(curve.y[i])) {
-          points.push_back(to_pixel(curve.x[i], curve.y[i]));
-        }
-      }
-      canvas.Polyline(points, color, 2.0, "curve");
-      if (points.size() == 1) canvas.Disc(points[0], 3.0, color);
-      const double key_y = top + 12.0 + 18.0 * k;
-      const double key_x = left + kPlotWidth - 12.0 - 30.0 - key_text_width;
+      const double key_y = corner.y + 16.0 + 18.0 * k;
+      const double key_x = corner.x + 6.0;
       const std::array<Point, 2> sample = {
           {{key_x, key_y - 4.0}, {key_x + 24.0, key_y - 4.0}}};
       canvas.Polyline(sample, color, 2.0);
-      canvas.Text({key_x + 30.0, key_y}, curve.name, 11.0, kInk,
+      canvas.Text({key_x + 30.0, key_y}, picture.curves[k].name, 11.0, kInk,
                   TextAnchor::kStart, false);
     }
   });

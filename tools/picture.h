@@ -47,14 +47,18 @@ struct GridPicture {
   std::span<const double> values;
   const DeterministicPolicy* policy = nullptr;
   bool numbers = true;  // the value in each cell, where it fits
+  // States framed in vermillion, e.g. where a re-planned policy differs from
+  // the expert's; `framed_label` (if not empty) explains the frame in the key.
+  std::span<const int> framed_states;
+  std::string framed_label;
 };
 
 // Cells smaller than this (in pixels) are drawn as one raster image.
 inline constexpr int kMinVectorCellPixels = 4;
 
 // The picture of `picture` over `mdp`'s grid as the bytes of a PNG or SVG file.
-// Throws InvalidInput when the model has no grid, or `values` / `policy` do not
-// have one entry per state.
+// Throws InvalidInput when the model has no grid, `values` / `policy` do not
+// have one entry per state, or a framed state is not a state.
 std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                             PictureFormat format);
 

@@ -179,6 +179,34 @@ TEST(GridPicture, SvgHasOneCellElementPerState) {
   EXPECT_EQ(document.select_nodes("/svg/circle[@class='hole']").size(), 11u);
 }
 
+// Framed states get one vermillion frame each, at their cell, and a key
+// entry; a framed state that is not a state is refused.
+TEST(GridPicture, FramesTheStatesItIsGiven) {
+  const Course course;
+  const std::vector<int> framed = {0, 9, 62};
+  GridPicture picture;
+  picture.values = course.planned.values;
+  picture.framed_states = framed;
+  picture.framed_label = "framed";
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(
+      DrawGridPicture(course.mdp, picture, PictureFormat::kSvg).c_str()));
+  const pugi::xpath_node_set frames =
+      document.select_nodes("/svg/rect[@class='framed']");
+  ASSERT_EQ(frames.size(), framed.size());
+  for (size_t k = 0; k < framed.size(); ++k) {
+    // A frame sits inside its cell: its left edge within the cell's column.
+    const double x = frames[k].node().attribute("x").as_double();
+    const double y = frames[k].node().attribute("y").as_double();
+    EXPECT_EQ(static_cast<int>((x - kMargin) / kCell), framed[k] % 8) << k;
+    EXPECT_EQ(static_cast<int>((y - kMargin) / kCell), framed[k] / 8) << k;
+  }
+  const std::vector<int> outside = {64};
+  picture.framed_states = outside;
+  EXPECT_THROW(DrawGridPicture(course.mdp, picture, PictureFormat::kPng),
+               InvalidInput);
+}
+
 // Cells of one pixel: the grid becomes one image, the same size in both
 // formats, with the values' colours pixel for pixel.
 TEST(GridPicture, LargeGridsBecomeAHeatMap) {
@@ -289,6 +317,39 @@ TEST(Curves, LogAxisSpacesDecadesEvenly) {
   EXPECT_EQ(PolylinePoints(curves[1].node()).size(), 1u);
   const DecodedPng png(DrawCurves(picture, PictureFormat::kPng));
   EXPECT_TRUE(png.ok());
+}
+
+// The legend goes to the corner where it hides the least of the curves: top
+// right over a curve that falls to the right; bottom right when one curve
+// runs along the top and another along the bottom on the left.
+TEST(Curves, TheLegendAvoidsTheCurves) {
+  const auto legend_is_high = [](const CurvePicture& picture) {
+    pugi::xml_document document;
+    EXPECT_TRUE(
+        document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+    const pugi::xpath_node legend =
+        document.select_node("/svg/rect[@class='legend']");
+    EXPECT_TRUE(legend);
+    const pugi::xpath_node_set curves =
+        document.select_nodes("/svg/polyline[@class='curve']");
+    double low = 1e300;
+    double high = -1e300;
+    for (const pugi::xpath_node& curve : curves) {
+      for (const auto& [x, y] : PolylinePoints(curve.node())) {
+        low = std::min(low, y);
+        high = std::max(high, y);
+      }
+    }
+    return legend.node().attribute("y").as_double() < (low + high) / 2;
+  };
+  CurvePicture falls;
+  // Short of the axis' ends (0 and 3), where the inset box would not reach.
+  falls.curves.push_back({"falls", {0, 1, 2, 3}, {2.9, 2.9, 0.1, 0.1}});
+  EXPECT_TRUE(legend_is_high(falls));
+  CurvePicture ceiling;
+  ceiling.curves.push_back({"ceiling", {0, 3}, {2.9, 2.9}});
+  ceiling.curves.push_back({"floor on the left", {0, 1}, {0.1, 0.1}});
+  EXPECT_FALSE(legend_is_high(ceiling));
 }
 
 TEST(Curves, MismatchedLengthsAreRefused) {

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "mdp/strings.h"
@@ -12,35 +14,91 @@ namespace {
 
 constexpr double kSecondsBetweenDraws = 0.1;
 
+// A time left, which is an estimate: rounded, and never "0 s".
 std::string Duration(double seconds) {
-  if (seconds < 60.0) return StrFormat("%.0f s", seconds);
+  if (seconds < 1.0) return "<1 s";
+  if (seconds < 60.0) return StrFormat("~%.0f s", seconds);
   const long whole = static_cast<long>(seconds);
-  return StrFormat("%ld min %02ld s", whole / 60, whole % 60);
+  return StrFormat("~%ld min %02ld s", whole / 60, whole % 60);
+}
+
+// The progress line alive now: a command has one at a time.
+ProgressLine* active_line = nullptr;
+
+// A count or rate for reading at a glance: whole below 10^5, else three
+// digits with k or M.
+std::string Count(double value) {
+  if (value < 1e5) {
+    return value >= 100.0 || value == std::floor(value)
+               ? StrFormat("%.0f", value)
+               : StrFormat("%.3g", value);
+  }
+  if (value < 1e6) return StrFormat("%.3gk", value / 1e3);
+  return StrFormat("%.3gM", value / 1e6);
 }
 
 }  // namespace
 
 ProgressLine::ProgressLine(bool quiet)
-    : shown_(!quiet && ::isatty(STDERR_FILENO) == 1) {}
+    : shown_(!quiet && ::isatty(STDERR_FILENO) == 1) {
+  active_line = this;
+}
 
-ProgressLine::~ProgressLine() { Clear(); }
+ProgressLine::~ProgressLine() {
+  Clear();
+  if (active_line == this) active_line = nullptr;
+}
+
+void ProgressLine::BeginStage() {
+  stage_start_ = since_start_.Seconds();
+  counted_.clear();
+}
+
+void ClearProgressForWarning() {
+  if (active_line != nullptr) active_line->Clear();
+}
 
 void ProgressLine::Update(const std::string& what, double done, double total,
                           const std::string& unit, const std::string& detail) {
+  Draw(what, done, total, false, unit, detail);
+}
+
+void ProgressLine::UpdateTowardEstimate(const std::string& what, double done,
+                                        double estimated_total,
+                                        const std::string& unit,
+                                        const std::string& detail) {
+  Draw(what, done, estimated_total, true, unit, detail);
+}
+
+void ProgressLine::Draw(const std::string& what, double done, double total,
+                        bool estimated, const std::string& unit,
+                        const std::string& detail) {
   if (!shown_) return;
   const double now = since_start_.Seconds();
+  // The rate is of this count alone: from the Show() that began its stage,
+  // or, when it follows another count, from its own first update.
+  if (what != counted_) {
+    count_start_ = counted_.empty() ? stage_start_ : now;
+    done_at_start_ = counted_.empty() ? 0.0 : done;
+    counted_ = what;
+  }
   if (drawn_ && now - last_drawn_ < kSecondsBetweenDraws) return;
   last_drawn_ = now;
-  const double rate = now > 0.0 ? done / now : 0.0;
-  std::string line = StrFormat(
-      "%s: %.0f/%.0f (%.0f%%), %s %s/s", what.c_str(), done, total,
-      100.0 * done / total,
-      (rate >= 100.0 ? StrFormat("%.0f", rate) : StrFormat("%.3g", rate))
-          .c_str(),
-      unit.c_str());
+  const double counting = now - count_start_;
+  const double rate = counting > 0.0 ? (done - done_at_start_) / counting : 0.0;
+  const bool known = total > 0.0;
+  std::string line = what + ": " + Count(done);
+  if (known) {
+    line += estimated ? "/~" : "/";
+    line += Count(total);
+  }
+  line += " " + unit;
+  if (known)
+    line += StrFormat(" (%.0f%%)", 100.0 * std::min(done / total, 1.0));
+  if (rate > 0.0) line += ", " + Count(rate) + " " + unit + "/s";
   if (!detail.empty()) line += ", " + detail;
-  if (rate > 0.0 && done < total) {
-    line += ", ~" + Duration((total - done) / rate) + " left";
+  if (known && rate > 0.0 && done < total) {
+    line += ", " + Duration((total - done) / rate) + " left";
   }
   // \r returns to the start of the line; \033[K clears what a longer previous
   // line left.
@@ -51,6 +109,7 @@ void ProgressLine::Update(const std::string& what, double done, double total,
 
 void ProgressLine::Show(const std::string& text) {
   if (!shown_) return;
+  BeginStage();
   std::fprintf(stderr, "\r%s\033[K", text.c_str());
   std::fflush(stderr);
   drawn_ = true;
@@ -58,6 +117,7 @@ void ProgressLine::Show(const std::string& text) {
 
 void ProgressLine::Finish(const std::string& text) {
   if (!shown_) return;
+  BeginStage();
   std::fprintf(stderr, "\r%s\033[K\n", text.c_str());
   std::fflush(stderr);
   drawn_ = false;
@@ -68,6 +128,14 @@ void ProgressLine::Clear() {
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
   drawn_ = false;
+}
+
+double GeometricEstimate::TotalIterations(int iteration, double value) {
+  const double factor = previous_ > 0.0 ? value / previous_ : 0.0;
+  previous_ = value;
+  if (!(factor > 0.0 && factor < 1.0)) return 0.0;
+  if (value < tolerance_) return iteration;
+  return iteration + std::ceil(std::log(tolerance_ / value) / std::log(factor));
 }
 
 boost::program_options::options_description ProgressDescription(bool& quiet) {

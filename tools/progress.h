@@ -20,11 +20,18 @@ class ProgressLine {
   ProgressLine& operator=(const ProgressLine&) = delete;
 
   bool shown() const { return shown_; }
-  // "what: done/total (p%), rate/s, detail, ~t left", from the time since the
-  // line was made.
+  // "what: done/total unit (p%), rate unit/s, detail, ~t left", the rate
+  // since the last Show() (or the construction), or since the first update of
+  // `what` when another count came before it in the stage; a total <= 0 is
+  // unknown and leaves out the share and the time left.
   void Update(const std::string& what, double done, double total,
               const std::string& unit, const std::string& detail);
-  // Replaces the line with `text` at once (a stage starting).
+  // The same with a total that is an estimate, shown as "done/~total".
+  void UpdateTowardEstimate(const std::string& what, double done,
+                            double estimated_total, const std::string& unit,
+                            const std::string& detail);
+  // Replaces the line with `text` at once: a stage starting, whose count (if
+  // any) starts now.
   void Show(const std::string& text);
   // Replaces the line with `text` and a newline (a finished stage).
   void Finish(const std::string& text);
@@ -32,10 +39,40 @@ class ProgressLine {
   void Clear();
 
  private:
+  void Draw(const std::string& what, double done, double total, bool estimated,
+            const std::string& unit, const std::string& detail);
+
   bool shown_;
   bool drawn_ = false;
   Stopwatch since_start_;
   double last_drawn_ = -1.0;
+  void BeginStage();
+
+  // When the stage began (construction, Show or Finish); what is being
+  // counted, since when, and from how many.
+  double stage_start_ = 0.0;
+  std::string counted_;
+  double count_start_ = 0.0;
+  double done_at_start_ = 0.0;
+};
+
+// Clears the line of the progress line alive now, if one is drawn, so that a
+// warning written to stderr starts a line of its own.
+void ClearProgressForWarning();
+
+// For runs that stop when a quantity shrinking about geometrically (value
+// iteration's change, fitted TD's residual) falls below a tolerance: the
+// iterations they will take in all, from the shrink factor of the last two
+// values, log(tolerance / value) / log(factor) more. 0 while unknown: before
+// two values, or when the last did not shrink.
+class GeometricEstimate {
+ public:
+  explicit GeometricEstimate(double tolerance) : tolerance_(tolerance) {}
+  double TotalIterations(int iteration, double value);
+
+ private:
+  double tolerance_;
+  double previous_ = 0.0;
 };
 
 // The --quiet option of commands that show progress.

@@ -30,10 +30,10 @@
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/json_fields.h"
-#include "tools/learning_curve.h"
 #include "tools/model_source.h"
 #include "tools/picture.h"
 #include "tools/progress.h"
+#include "tools/study_pictures.h"
 
 namespace bellman {
 namespace po = boost::program_options;
@@ -274,10 +274,9 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       const IrlResult& last = solved.back().second;
       const DeterministicPolicy& replanned_policy =
           replanned.course_rerun.plan.policy;
-      GridPicture reward;
-      reward.title = "Recovered reward R(s), " + backend;
-      reward.value_label = "R(s)";
-      reward.values = last.reward;
+      const GridPicture reward = IrlRewardPicture(
+          "Recovered reward R(s) and the policy re-planned on it, " + backend,
+          last.reward, replanned_policy, agreement);
       pictures.push_back({"irl_reward_" + backend + ".png",
                           "Recovered reward (" + backend + ")",
                           DrawGridPicture(mdp, reward, PictureFormat::kPng)});
@@ -311,8 +310,7 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
     throw InvalidInput("the IRL l1 threshold: " + threshold.message);
   }
   constexpr int kPathPoints = 12;
-  Curve objective{"LP objective", {}, {}};
-  Curve norm{"‖R‖₁", {}, {}};
+  std::vector<IrlPathPoint> points;
   nlohmann::json path = nlohmann::json::array();
   for (int k = 0; k < kPathPoints; ++k) {
     IrlOptions point = options;
@@ -322,10 +320,7 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       throw InvalidInput(StrFormat("IRL at l1 %s: %s", Number(point.l1).c_str(),
                                    result.message.c_str()));
     }
-    objective.x.push_back(point.l1);
-    objective.y.push_back(result.objective);
-    norm.x.push_back(point.l1);
-    norm.y.push_back(result.reward_l1_norm);
+    points.push_back({point.l1, result.objective, result.reward_l1_norm});
     path.push_back({{"l1", point.l1},
                     {"objective", result.objective},
                     {"reward_l1_norm", result.reward_l1_norm}});
@@ -337,18 +332,17 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       "(%s), R = 0 is the only optimum.\n\n"
       "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
       Number(threshold.l1).c_str(), backends.front().c_str()));
-  for (size_t k = 0; k < objective.x.size(); ++k) {
-    report.Text(StrFormat("| %s | %s | %s |\n", Number(objective.x[k]).c_str(),
-                          Number(objective.y[k]).c_str(),
-                          Number(norm.y[k]).c_str()));
+  for (const IrlPathPoint& point : points) {
+    report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
+                          Number(point.objective).c_str(),
+                          Number(point.reward_l1_norm).c_str()));
   }
   report.Text("\n");
-  CurvePicture curves;
-  curves.title = "The l1 path of IRL (" + backends.front() + ")";
-  curves.x_label = "lambda, the weight of ‖R‖₁";
-  curves.curves = {objective, norm};
-  report.Picture("irl_path.png", "The l1 path",
-                 DrawCurves(curves, PictureFormat::kPng));
+  report.Picture(
+      "irl_path.png", "The l1 path",
+      DrawCurves(IrlPathPicture("The l1 path of IRL (" + backends.front() + ")",
+                                points),
+                 PictureFormat::kPng));
 }
 
 void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
@@ -460,6 +454,11 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
                  DrawCurves(picture, PictureFormat::kPng));
 }
 
+// The course's three estimators, the one with the least variance last.
+constexpr std::array kEstimators = {GradientEstimator::kFullReturn,
+                                    GradientEstimator::kRewardToGo,
+                                    GradientEstimator::kBaseline};
+
 void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
                            ProgressLine& progress, Report& report) {
   constexpr int kEpisodes = 1000;
@@ -488,9 +487,7 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
       "|---|---:|---:|---:|\n",
       options.horizon, kEpisodes, Number(exact_norm).c_str()));
   nlohmann::json estimators = nlohmann::json::array();
-  for (const GradientEstimator estimator :
-       {GradientEstimator::kFullReturn, GradientEstimator::kRewardToGo,
-        GradientEstimator::kBaseline}) {
+  for (const GradientEstimator estimator : kEstimators) {
     const Baseline baseline =
         estimator == GradientEstimator::kBaseline
             ? Baseline::TimeValues(exact.values_t_s, mdp.num_states())
@@ -520,34 +517,58 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
 
   const double optimum =
       ComputeFiniteHorizonOptimum(mdp, options.horizon).objective;
-  if (progress.shown()) {
-    options.on_progress = [&](int steps, double) {
-      progress.Update("report: policy gradient", steps, options.iterations,
-                      "steps", "");
-    };
-  }
-  const PolicyGradientResult trained = TrainPolicyGradient(mdp, options);
-  const double gap = (optimum - trained.exact_objective) / std::abs(optimum);
-  report.results()["policy_gradient"]["optimum"] = optimum;
-  report.results()["policy_gradient"]["learned_objective"] =
-      trained.exact_objective;
-  report.results()["policy_gradient"]["gap_percent"] = 100.0 * gap;
   report.Text(StrFormat(
-      "Training by gradient ascent (%s estimator, %s ascent, %d episodes a "
-      "step, %d steps) reaches J = %s against the finite-horizon optimum %s: "
-      "a gap of %s.\n\n",
-      GradientEstimatorName(options.estimator), AscentName(options.ascent),
-      options.episodes_per_step, options.iterations,
-      Number(trained.exact_objective).c_str(), Number(optimum).c_str(),
-      Percent(gap).c_str()));
-  const CurvePicture picture = LearningCurvePicture(
-      "Policy gradient: the start value during training", trained, optimum);
-  report.Picture("pg_learning.png", "Policy-gradient learning curve",
-                 DrawCurves(picture, PictureFormat::kPng));
+      "Then training by gradient ascent with each estimator, from the same "
+      "seed (%s ascent, %d episodes a step, %d steps), against the "
+      "finite-horizon optimum J* = %s:\n\n"
+      "| estimator | learned J | gap to J* |\n|---|---:|---:|\n",
+      AscentName(options.ascent), options.episodes_per_step, options.iterations,
+      Number(optimum).c_str()));
+  // Kept in place: the curves' runs point into it.
+  std::vector<PolicyGradientResult> trained;
+  trained.reserve(kEstimators.size());
+  std::vector<LearningRun> runs;
+  nlohmann::json training = nlohmann::json::array();
+  for (const GradientEstimator estimator : kEstimators) {
+    const std::string name = GradientEstimatorName(estimator);
+    PolicyGradientOptions run = options;
+    run.estimator = estimator;
+    if (progress.shown()) {
+      run.on_progress = [&progress, &run, name](int steps, double) {
+        progress.Update("report: policy gradient, " + name, steps,
+                        run.iterations, "steps", "");
+      };
+    }
+    progress.Show("report: policy gradient, " + name + "...");
+    trained.push_back(TrainPolicyGradient(mdp, run));
+    runs.push_back({name, &trained.back()});
+    const double learned = trained.back().exact_objective;
+    const double gap = (optimum - learned) / std::abs(optimum);
+    report.Text(StrFormat("| %s | %s | %s |\n", name.c_str(),
+                          Number(learned).c_str(), Percent(gap).c_str()));
+    training.push_back({{"estimator", name},
+                        {"learned_objective", learned},
+                        {"gap_percent", 100.0 * gap}});
+  }
+  report.Text(
+      "\nThe estimators differ in their noise alone, so the ones with less "
+      "variance climb more steadily.\n\n");
+  report.results()["policy_gradient"]["optimum"] = optimum;
+  report.results()["policy_gradient"]["training"] = training;
+  report.Picture(
+      "pg_learning.png", "Policy-gradient learning curves",
+      DrawCurves(LearningCurvePicture(
+                     "Policy gradient: the start value during training, by "
+                     "estimator",
+                     runs, optimum),
+                 PictureFormat::kPng));
   if (report.has_grid()) {
-    const DeterministicPolicy greedy = MostLikelyActions(trained.policy);
+    const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
     GridPicture learned_policy;
-    learned_policy.title = "The learned policy's most likely actions";
+    learned_policy.title =
+        "The most likely actions of the policy learned "
+        "with " +
+        runs.back().name;
     learned_policy.policy = &greedy;
     report.Picture("pg_policy.png", "The learned policy",
                    DrawGridPicture(mdp, learned_policy, PictureFormat::kPng));

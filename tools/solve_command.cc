@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,9 @@
 #include "tools/json_fields.h"
 #include "tools/lp_commands.h"
 #include "tools/model_source.h"
+#include "tools/picture.h"
+#include "tools/plot_option.h"
+#include "tools/progress.h"
 #include "tools/render.h"
 
 namespace bellman {
@@ -88,6 +92,38 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
   return text;
 }
 
+// Shows each sweep or improvement step on `progress`: value iteration and
+// modified PI toward the sweeps their geometric convergence predicts, policy
+// iteration (a few slow steps, no such estimate) by count alone.
+void ShowIterations(ProgressLine& progress, PlanningOptions& planning) {
+  if (!progress.shown()) return;
+  const std::string name = PlanningAlgorithmName(planning.algorithm);
+  const bool sweeps =
+      planning.algorithm == PlanningAlgorithm::kValueIteration ||
+      planning.algorithm == PlanningAlgorithm::kGaussSeidel;
+  const std::string unit = sweeps ? "sweeps" : "improvement steps";
+  const double tolerance = planning.tolerance;
+  const bool estimated =
+      planning.algorithm != PlanningAlgorithm::kPolicyIteration;
+  planning.on_iteration = [&progress, name, unit, tolerance, estimated,
+                           estimate = GeometricEstimate(tolerance)](
+                              int iteration, double change) mutable {
+    // Policy iteration stops when no action switches, not on the tolerance.
+    const std::string detail =
+        std::isnan(change) ? std::string()
+        : estimated        ? StrFormat("change %.3g (tolerance %s)", change,
+                                       FormatNumber(tolerance).c_str())
+                           : StrFormat("change %.3g", change);
+    if (estimated) {
+      progress.UpdateTowardEstimate(name, iteration,
+                                    estimate.TotalIterations(iteration, change),
+                                    unit, detail);
+    } else {
+      progress.Update(name, iteration, 0.0, unit, detail);
+    }
+  };
+}
+
 }  // namespace
 
 int RunSolve(const std::vector<std::string>& args) {
@@ -97,6 +133,8 @@ int RunSolve(const std::vector<std::string>& args) {
   LpCommandOptions lp;
   std::string algorithm = PlanningAlgorithmName(planning.algorithm);
   bool ascii = false;
+  bool quiet = false;
+  std::string plot;
 
   const std::string algorithm_names = JoinNames(PlanningAlgorithmNames());
   po::options_description solver = OptionGroup("Planning");
@@ -125,12 +163,16 @@ int RunSolve(const std::vector<std::string>& args) {
   po::options_description drawing = OptionGroup("Drawing");
   drawing.add_options()("ascii", po::bool_switch(&ascii),
                         "draw the policy with < v > ^ instead of arrows");
+  AddPlotOption(drawing, plot,
+                "the values with the policy's arrows on the grid (grid worlds "
+                "only)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(solver)
       .add(LpDescription(lp))
       .add(OutputDescription(output))
-      .add(drawing);
+      .add(drawing)
+      .add(ProgressDescription(quiet));
 
   po::variables_map variables;
   if (!ParseSubcommand(args, options, "Usage: bellman solve [options]",
@@ -157,10 +199,16 @@ int RunSolve(const std::vector<std::string>& args) {
   const std::unique_ptr<LpSolver> lp_solver =
       by_lp ? CreateSolver(lp) : nullptr;
 
+  CheckPlotFile(plot);
+
+  ProgressLine progress(quiet);
+  progress.Show("building the model...");
   LoadedModel model = LoadModel(source);
+  CheckGridPlot(plot, model);
   PlanningResult result;
   nlohmann::json lp_fields = nlohmann::json::object();
   if (by_lp) {
+    progress.Show("solving the LP of V* on " + lp_solver->name() + "...");
     LpResult lp_result;
     result = PlanByLinearProgram(model.mdp, planning, *lp_solver, lp_options,
                                  &lp_result);
@@ -169,7 +217,20 @@ int RunSolve(const std::vector<std::string>& args) {
     }
     lp_fields = LpJson(lp_solver->name(), lp_result, output.timings);
   } else {
+    progress.Show(std::string(PlanningAlgorithmName(planning.algorithm)) +
+                  "...");
+    ShowIterations(progress, planning);
     result = Plan(model.mdp, planning);
+  }
+  progress.Clear();
+  if (!plot.empty()) {
+    GridPicture picture;
+    picture.title = model.name + ": " + result.summary.algorithm;
+    picture.values = result.values;
+    picture.policy = &result.policy;
+    WritePicture(plot, [&](PictureFormat format) {
+      return DrawGridPicture(model.mdp, picture, format);
+    });
   }
   WriteOutput(output.output, output.format == "json"
                                  ? SolveJson(std::move(model), planning, result,

@@ -1,0 +1,26 @@
+#include "tools/plot_option.h"
+
+#include "mdp/error.h"
+#include "tools/picture.h"
+
+namespace bellman {
+
+void AddPlotOption(boost::program_options::options_description& group,
+                   std::string& plot, const std::string& drawn) {
+  group.add_options()(
+      "plot", boost::program_options::value(&plot)->value_name("FILE"),
+      ("also draw " + drawn + " into FILE, a .png or .svg picture").c_str());
+}
+
+void CheckPlotFile(const std::string& plot) {
+  if (!plot.empty()) PictureFormatOfPath(plot);
+}
+
+void CheckGridPlot(const std::string& plot, const LoadedModel& model) {
+  if (!plot.empty() && !model.mdp.grid()) {
+    throw InvalidInput("--plot draws grid pictures, and " + model.name +
+                       " has no grid; --format json gives every value");
+  }
+}
+
+}  // namespace bellman
