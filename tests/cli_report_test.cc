@@ -150,6 +150,33 @@ TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
 
+// Ctrl-C in the middle of a report (once its first picture is written, with
+// a training long enough to be cut short) ends it as SIGINT does, with the
+// previous report left as it was and no partial folder; a partial folder that
+// an earlier report left when it was killed outright is removed by the next.
+TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
+  const fs::path out = dir_ / "report";
+  ASSERT_EQ(
+      Run("report " + std::string(kQuickReport) + " --out " + out.string())
+          .exit_code,
+      0);
+  const std::string before = ReadFile(out / "results.json");
+  // 4194304 is above any process id Linux gives (pid_max is at most 2^22).
+  fs::create_directories(dir_ / ".report.partial-4194304");
+  const std::string report = std::string(BELLMAN_BINARY) +
+                             " report --world frozenlake4x4 "
+                             "--pg-iterations 1000000 --out " +
+                             out.string();
+  const CommandResult interrupted = RunShell(
+      "cd " + dir_.string() + " && (" + report +
+      " & pid=$!; tries=0; until ls .report.partial-*/vi_values.png "
+      ">/dev/null 2>&1 || [ $tries -ge 600 ]; do sleep 0.05; "
+      "tries=$((tries + 1)); done; kill -INT $pid; wait $pid; echo $?)");
+  EXPECT_EQ(interrupted.out, "130\n") << interrupted.err;
+  EXPECT_EQ(ReadFile(out / "results.json"), before);
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
 TEST_F(CliTest, ReportRefusesOutputsItCannotOwn) {
   const fs::path file = Write("a_file", "keep me\n");
   ExpectFailure("report --out " + file.string(), 1, "is not a folder");

@@ -1,5 +1,6 @@
 #include "tools/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
@@ -9,8 +10,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <iterator>
+#include <optional>
 
 #include "mdp/error.h"
 
@@ -23,18 +26,59 @@ namespace {
 
 constexpr int kCleanedUpSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
-// The temporary file a signal handler must remove. A signal handler may only
-// read memory that no other code changes under it: the name is written while
-// these signals are blocked, and the handler reads nothing else.
+// What a signal handler must remove: the temporary file, and the pending
+// folder with the files recorded in it. A signal handler may only read memory
+// that no other code changes under it: all of it is written while these
+// signals are blocked, and the handler reads nothing else.
 char pending_temporary[PATH_MAX];
 volatile sig_atomic_t temporary_pending = 0;
+char pending_folder[PATH_MAX];
+int pending_folder_fd = -1;
+char pending_folder_files[kMaxPendingFolderFiles][NAME_MAX + 1];
+volatile sig_atomic_t pending_folder_file_count = 0;
+volatile sig_atomic_t folder_pending = 0;
 
-extern "C" void RemovePendingTemporary(int signal_number) {
-  // unlink, signal and raise are async-signal-safe.
+extern "C" void RemovePending(int signal_number) {
+  // unlink, unlinkat, rmdir, signal and raise are async-signal-safe.
   if (temporary_pending) unlink(pending_temporary);
+  if (folder_pending) {
+    for (int k = 0; k < pending_folder_file_count; ++k) {
+      unlinkat(pending_folder_fd, pending_folder_files[k], 0);
+    }
+    rmdir(pending_folder);
+  }
   signal(signal_number, SIG_DFL);
   raise(signal_number);
 }
+
+}  // namespace
+
+// Installs RemovePending for the signals above for the lifetime of the
+// object, then puts back what was there before.
+class HandlersInstalled {
+ public:
+  HandlersInstalled() {
+    struct sigaction action = {};
+    action.sa_handler = RemovePending;
+    sigemptyset(&action.sa_mask);
+    for (int k = 0; k < kNumSignals; ++k) {
+      sigaction(kCleanedUpSignals[k], &action, &previous_[k]);
+    }
+  }
+  ~HandlersInstalled() {
+    for (int k = 0; k < kNumSignals; ++k) {
+      sigaction(kCleanedUpSignals[k], &previous_[k], nullptr);
+    }
+  }
+  HandlersInstalled(const HandlersInstalled&) = delete;
+  HandlersInstalled& operator=(const HandlersInstalled&) = delete;
+
+ private:
+  static constexpr int kNumSignals = std::size(kCleanedUpSignals);
+  struct sigaction previous_[kNumSignals];
+};
+
+namespace {
 
 // Blocks the signals above for the lifetime of the object.
 class SignalsBlocked {
@@ -69,12 +113,7 @@ class PendingTemporary {
     if (fd_ < 0) FailWriting(path, errno);
     std::memcpy(pending_temporary, name_.c_str(), name_.size() + 1);
     temporary_pending = 1;
-    struct sigaction action = {};
-    action.sa_handler = RemovePendingTemporary;
-    sigemptyset(&action.sa_mask);
-    for (int k = 0; k < kNumSignals; ++k) {
-      sigaction(kCleanedUpSignals[k], &action, &previous_[k]);
-    }
+    handlers_.emplace();
   }
   // Removes the file unless it was renamed into place.
   ~PendingTemporary() {
@@ -82,9 +121,7 @@ class PendingTemporary {
     if (!renamed_) unlink(name_.c_str());
     const SignalsBlocked blocked;
     temporary_pending = 0;
-    for (int k = 0; k < kNumSignals; ++k) {
-      sigaction(kCleanedUpSignals[k], &previous_[k], nullptr);
-    }
+    handlers_.reset();
   }
   PendingTemporary(const PendingTemporary&) = delete;
   PendingTemporary& operator=(const PendingTemporary&) = delete;
@@ -105,11 +142,10 @@ class PendingTemporary {
   }
 
  private:
-  static constexpr int kNumSignals = std::size(kCleanedUpSignals);
   std::string name_;
   int fd_ = -1;
   bool renamed_ = false;
-  struct sigaction previous_[kNumSignals];
+  std::optional<HandlersInstalled> handlers_;
 };
 
 }  // namespace
@@ -142,6 +178,92 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   if (const int error = temporary.RenameTo(path); error != 0) {
     FailWriting(path, error);
   }
+}
+
+PendingFolder::PendingFolder(const std::string& path) : path_(path) {
+  if (path.size() >= sizeof(pending_folder)) {
+    throw InvalidInput(path +
+                       ": cannot create: " + std::strerror(ENAMETOOLONG));
+  }
+  const SignalsBlocked blocked;
+  if (folder_pending) {
+    throw InvalidInput(path + ": another folder is being written");
+  }
+  if (mkdir(path.c_str(), 0777) != 0) {
+    throw InvalidInput(path + ": cannot create: " + std::strerror(errno));
+  }
+  pending_folder_fd = open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (pending_folder_fd < 0) {
+    const int error = errno;
+    rmdir(path.c_str());
+    throw InvalidInput(path + ": cannot open: " + std::strerror(error));
+  }
+  std::memcpy(pending_folder, path.c_str(), path.size() + 1);
+  pending_folder_file_count = 0;
+  folder_pending = 1;
+  handlers_ = std::make_unique<HandlersInstalled>();
+}
+
+PendingFolder::~PendingFolder() {
+  if (!folder_pending) return;  // kept
+  const SignalsBlocked blocked;
+  std::error_code error;
+  std::filesystem::remove_all(path_, error);
+  Release();
+}
+
+void PendingFolder::Release() {
+  close(pending_folder_fd);
+  pending_folder_fd = -1;
+  folder_pending = 0;
+  pending_folder_file_count = 0;
+  handlers_.reset();
+}
+
+void PendingFolder::Write(const std::string& name, std::string_view contents) {
+  if (name.empty() || name.size() > NAME_MAX ||
+      name.find('/') != std::string::npos) {
+    throw InvalidInput("'" + name + "' is not a file name");
+  }
+  {
+    // Recorded before it exists: a signal while it is written removes the
+    // temporary file, and unlinking the name that is not there yet is
+    // harmless.
+    const SignalsBlocked blocked;
+    if (pending_folder_file_count == kMaxPendingFolderFiles) {
+      throw InvalidInput(path_ + ": more than " +
+                         std::to_string(kMaxPendingFolderFiles) + " files");
+    }
+    std::memcpy(pending_folder_files[pending_folder_file_count], name.c_str(),
+                name.size() + 1);
+    pending_folder_file_count = pending_folder_file_count + 1;
+  }
+  WriteFileAtomically(path_ + "/" + name, contents);
+}
+
+void PendingFolder::KeepAs(const std::string& target) {
+  namespace fs = std::filesystem;
+  // Signals wait until the folder is in place and the previous one gone, so
+  // that no signal can leave the target missing.
+  const SignalsBlocked blocked;
+  std::error_code error;
+  const fs::path previous = path_ + ".previous";
+  const bool replacing = fs::exists(target, error);
+  if (replacing) {
+    fs::remove_all(previous, error);
+    fs::rename(target, previous, error);
+    if (error) {
+      throw InvalidInput(target + ": cannot replace: " + error.message());
+    }
+  }
+  fs::rename(path_, target, error);
+  if (error) {
+    std::error_code ignored;
+    if (replacing) fs::rename(previous, target, ignored);
+    throw InvalidInput(target + ": cannot write: " + error.message());
+  }
+  Release();
+  if (replacing) fs::remove_all(previous, error);
 }
 
 void WriteOutput(const std::string& path, std::string_view contents) {

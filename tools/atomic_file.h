@@ -1,6 +1,7 @@
 #ifndef BELLMAN_TOOLS_ATOMIC_FILE_H_
 #define BELLMAN_TOOLS_ATOMIC_FILE_H_
 
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,37 @@ namespace bellman {
 // cannot be caught: it leaves the previous file intact too, but may leave the
 // temporary file.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+// A folder being filled, which appears whole or not at all: it is created
+// under a temporary name, files are written into it with Write(), and
+// KeepAs() renames it into place. Until then it is removed with its files by
+// the destructor (an error) and by SIGINT, SIGTERM and SIGHUP, which then end
+// the process as they would have. One at a time, flat, of at most
+// kMaxPendingFolderFiles files; SIGKILL cannot be caught and leaves it.
+inline constexpr int kMaxPendingFolderFiles = 256;
+class HandlersInstalled;
+class PendingFolder {
+ public:
+  // Creates the folder `path`, which must not exist. Throws InvalidInput
+  // naming the path and the system's reason.
+  explicit PendingFolder(const std::string& path);
+  ~PendingFolder();
+  PendingFolder(const PendingFolder&) = delete;
+  PendingFolder& operator=(const PendingFolder&) = delete;
+
+  const std::string& path() const { return path_; }
+  // Writes the file `name` (no folders) in the folder, atomically.
+  void Write(const std::string& name, std::string_view contents);
+  // Renames the folder to `target`, replacing a folder there (and what is in
+  // it), and keeps it. Signals wait until it is done.
+  void KeepAs(const std::string& target);
+
+ private:
+  void Release();
+
+  std::string path_;
+  std::unique_ptr<HandlersInstalled> handlers_;
+};
 
 // Writes to `path` atomically, or to standard output when `path` is empty or
 // "-".

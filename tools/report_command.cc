@@ -1,10 +1,12 @@
 // `bellman report`: the course study of one world in one folder.
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -61,7 +63,7 @@ std::string Percent(double fraction) { return Number(100.0 * fraction) + "%"; }
 // pictures that go beside it.
 class Report {
  public:
-  Report(const fs::path& folder, const Mdp& mdp) : folder_(folder), mdp_(mdp) {}
+  Report(PendingFolder& folder, const Mdp& mdp) : folder_(folder), mdp_(mdp) {}
 
   void Text(const std::string& markdown) { markdown_ += markdown; }
   nlohmann::json& results() { return results_; }
@@ -70,7 +72,7 @@ class Report {
   // Writes the picture as FILE.png into the folder and links it in the text.
   void Picture(const std::string& file, const std::string& caption,
                const std::string& bytes) {
-    WriteFileAtomically((folder_ / file).string(), bytes);
+    folder_.Write(file, bytes);
     markdown_ += "![" + caption + "](" + file + ")\n\n";
   }
   bool has_grid() const { return mdp_.grid().has_value(); }
@@ -108,7 +110,7 @@ class Report {
   }
 
  private:
-  fs::path folder_;
+  PendingFolder& folder_;
   const Mdp& mdp_;
   std::string markdown_;
   nlohmann::json results_;
@@ -604,69 +606,62 @@ std::string MarkdownToHtml(const std::string& markdown,
   return html;
 }
 
-// The report is made in a sibling folder and renamed into place at the end, so
-// an error leaves no half-written report. An existing report is replaced; any
-// other existing folder is left alone.
-class ReportFolder {
- public:
-  explicit ReportFolder(const fs::path& target) : target_(target) {
-    std::error_code error;
-    if (fs::exists(target, error)) {
-      if (!fs::is_directory(target, error)) {
-        throw InvalidInput(target.string() +
-                           ": exists and is not a folder; --out needs a "
-                           "folder to write the report into");
-      }
-      if (!fs::is_empty(target, error) &&
-          !fs::exists(target / "results.json", error)) {
-        throw InvalidInput(target.string() +
-                           ": a folder that holds something other than a "
-                           "Bellman report; choose another --out");
-      }
+// Removes the staging folders of `name` in `parent` that a report which
+// ended without cleaning up (SIGKILL, a crash) left: ".NAME.partial-PID" (and
+// its ".previous") whose process is gone.
+void RemoveAbandonedStaging(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".partial-";
+  std::error_code error;
+  for (const fs::directory_entry& entry :
+       fs::directory_iterator(parent, error)) {
+    const std::string file = entry.path().filename().string();
+    if (file.rfind(prefix, 0) != 0) continue;
+    const std::string rest = file.substr(prefix.size());
+    const size_t digits = rest.find_first_not_of("0123456789");
+    const std::string pid = rest.substr(0, digits);
+    if (pid.empty() || pid.size() > 9 ||
+        (digits != std::string::npos && rest.substr(digits) != ".previous")) {
+      continue;
     }
-    const fs::path parent =
-        target.has_parent_path() ? target.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, error)) {
-      throw InvalidInput(parent.string() + ": no such folder to put " +
-                         target.filename().string() + " in");
-    }
-    staging_ = parent / ("." + target.filename().string() + ".partial-" +
-                         std::to_string(::getpid()));
-    fs::remove_all(staging_, error);
-    if (!fs::create_directory(staging_, error)) {
-      throw InvalidInput(staging_.string() +
-                         ": cannot create: " + error.message());
+    // This process has made none yet: one with its id is an earlier
+    // process's, whose id was given again.
+    const pid_t owner = static_cast<pid_t>(std::stol(pid));
+    if (owner == ::getpid() || (::kill(owner, 0) != 0 && errno == ESRCH)) {
+      std::error_code ignored;
+      fs::remove_all(entry.path(), ignored);
     }
   }
-  ~ReportFolder() {
-    std::error_code error;
-    if (!staging_.empty()) fs::remove_all(staging_, error);
-  }
-  const fs::path& staging() const { return staging_; }
+}
 
-  void Commit() {
-    std::error_code error;
-    const fs::path previous = staging_.string() + ".previous";
-    const bool replacing = fs::exists(target_, error);
-    if (replacing) fs::rename(target_, previous, error);
-    if (error) {
-      throw InvalidInput(target_.string() +
-                         ": cannot replace: " + error.message());
+// The report is made in a hidden sibling of --out and renamed into place at
+// the end, so an error or Ctrl-C leaves no half-written report
+// (PendingFolder). An existing report is replaced; any other existing folder
+// is refused. Returns the sibling's path.
+fs::path StagingFolderFor(const fs::path& target) {
+  std::error_code error;
+  if (fs::exists(target, error)) {
+    if (!fs::is_directory(target, error)) {
+      throw InvalidInput(target.string() +
+                         ": exists and is not a folder; --out needs a "
+                         "folder to write the report into");
     }
-    fs::rename(staging_, target_, error);
-    if (error) {
-      if (replacing) fs::rename(previous, target_);
-      throw InvalidInput(target_.string() +
-                         ": cannot write: " + error.message());
+    if (!fs::is_empty(target, error) &&
+        !fs::exists(target / "results.json", error)) {
+      throw InvalidInput(target.string() +
+                         ": a folder that holds something other than a "
+                         "Bellman report; choose another --out");
     }
-    staging_.clear();
-    if (replacing) fs::remove_all(previous, error);
   }
-
- private:
-  fs::path target_;
-  fs::path staging_;
-};
+  const fs::path parent =
+      target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, error)) {
+    throw InvalidInput(parent.string() + ": no such folder to put " +
+                       target.filename().string() + " in");
+  }
+  RemoveAbandonedStaging(parent, target.filename().string());
+  return parent / ("." + target.filename().string() + ".partial-" +
+                   std::to_string(::getpid()));
+}
 
 }  // namespace
 
@@ -717,7 +712,7 @@ int RunReport(const std::vector<std::string>& args) {
     throw InvalidInput(
         StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
   }
-  ReportFolder folder(out);
+  PendingFolder folder(StagingFolderFor(out).string());
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
   const auto stage = [&](const std::string& name, const auto& run) {
@@ -730,7 +725,7 @@ int RunReport(const std::vector<std::string>& args) {
   std::optional<LoadedModel> model;
   stage("building the model", [&] { model.emplace(LoadModel(source)); });
   const Mdp& mdp = model->mdp;
-  Report report(folder.staging(), mdp);
+  Report report(folder, mdp);
   report.Text(StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
       model->name.c_str(), mdp.num_states(), mdp.num_actions(),
@@ -743,14 +738,11 @@ int RunReport(const std::vector<std::string>& args) {
   stage("policy gradient", [&] {
     PolicyGradientSection(mdp, sample_seed, pg_iterations, progress, report);
   });
-  WriteFileAtomically((folder.staging() / "report.md").string(),
-                      report.markdown());
-  WriteFileAtomically(
-      (folder.staging() / "report.html").string(),
-      MarkdownToHtml(report.markdown(), "Bellman report: " + model->name));
-  WriteFileAtomically((folder.staging() / "results.json").string(),
-                      report.results().dump(2) + "\n");
-  folder.Commit();
+  folder.Write("report.md", report.markdown());
+  folder.Write("report.html", MarkdownToHtml(report.markdown(),
+                                             "Bellman report: " + model->name));
+  folder.Write("results.json", report.results().dump(2) + "\n");
+  folder.KeepAs(out);
   std::cout << "wrote " << (fs::path(out) / "report.html").string() << "\n";
   return kExitOk;
 }
