@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/read_file.h"
+
 // The fixture of the end-to-end tests: runs the `bellman` binary
 // (BELLMAN_BINARY, set by CMake) in a fresh folder per test.
 namespace bellman {
@@ -34,13 +36,6 @@ inline std::filesystem::path SourceDir() {
 // A model file of tests/data/json.
 inline std::string JsonDataFile(const std::string& name) {
   return (SourceDir() / "tests/data/json" / name).string();
-}
-
-inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  return contents.str();
 }
 
 class CliTest : public ::testing::Test {

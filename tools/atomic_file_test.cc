@@ -5,22 +5,15 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "mdp/error.h"
+#include "tests/read_file.h"
 
 namespace bellman {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Contents(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  return contents.str();
-}
 
 class PendingFolderTest : public ::testing::Test {
  protected:
@@ -43,7 +36,7 @@ TEST_F(PendingFolderTest, IsRemovedUnlessKept) {
     PendingFolder folder(staging.string());
     folder.Write("a.txt", "a");
     folder.Write("b.txt", "b");
-    EXPECT_EQ(Contents(staging / "a.txt"), "a");
+    EXPECT_EQ(ReadFile(staging / "a.txt"), "a");
   }
   EXPECT_FALSE(fs::exists(staging));
 }
@@ -58,7 +51,7 @@ TEST_F(PendingFolderTest, KeepAsReplacesTheTarget) {
     folder.Write("new.txt", "new");
     folder.KeepAs(target.string());
   }
-  EXPECT_EQ(Contents(target / "new.txt"), "new");
+  EXPECT_EQ(ReadFile(target / "new.txt"), "new");
   EXPECT_FALSE(fs::exists(target / "old.txt"));
   EXPECT_FALSE(fs::exists(root_ / "staging"));
   EXPECT_FALSE(fs::exists(root_ / "staging.previous"));
