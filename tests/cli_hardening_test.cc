@@ -12,6 +12,7 @@
 #include <climits>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +78,24 @@ class InterruptTest : public CliTest {
     return status;
   }
 
+  // InterruptWhileWriting until the signal lands before the output is in
+  // place: the writing takes milliseconds, and a loaded machine can delay
+  // this process for longer, so the file may be renamed into place first.
+  // Such a run is complete, not partial: its output must be the whole new
+  // file, and the previous one is put back for the next attempt.
+  int InterruptUntilCaughtWriting(int signal_number) {
+    constexpr int kAttempts = 5;
+    int status = 0;
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      Write(output_.filename().string(), previous_);
+      status = InterruptWhileWriting(signal_number);
+      if (WIFSIGNALED(status)) return status;
+      EXPECT_EQ(WEXITSTATUS(status), 0);
+      EXPECT_TRUE(nlohmann::json::parse(ReadFile(output_)).contains("values"));
+    }
+    return status;
+  }
+
   // The temporary files left next to output_.
   std::vector<std::string> Temporaries() const {
     std::vector<std::string> names;
@@ -103,7 +122,7 @@ class InterruptTest : public CliTest {
 // SIGINT while the output is being written: the handler removes the
 // temporary file and the process still dies of SIGINT, as Ctrl-C asks.
 TEST_F(InterruptTest, SigintLeavesThePreviousFileAndNoTemporary) {
-  const int status = InterruptWhileWriting(SIGINT);
+  const int status = InterruptUntilCaughtWriting(SIGINT);
   ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << WEXITSTATUS(status);
   EXPECT_EQ(WTERMSIG(status), SIGINT);
   EXPECT_EQ(ReadFile(output_), previous_);
@@ -111,7 +130,7 @@ TEST_F(InterruptTest, SigintLeavesThePreviousFileAndNoTemporary) {
 }
 
 TEST_F(InterruptTest, SigtermLeavesThePreviousFileAndNoTemporary) {
-  const int status = InterruptWhileWriting(SIGTERM);
+  const int status = InterruptUntilCaughtWriting(SIGTERM);
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_EQ(WTERMSIG(status), SIGTERM);
   EXPECT_EQ(ReadFile(output_), previous_);
@@ -121,7 +140,7 @@ TEST_F(InterruptTest, SigtermLeavesThePreviousFileAndNoTemporary) {
 // SIGKILL cannot be caught: the temporary file may stay behind (documented in
 // tools/atomic_file.h), but the previous output is untouched.
 TEST_F(InterruptTest, SigkillLeavesThePreviousFile) {
-  const int status = InterruptWhileWriting(SIGKILL);
+  const int status = InterruptUntilCaughtWriting(SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_EQ(WTERMSIG(status), SIGKILL);
   EXPECT_EQ(ReadFile(output_), previous_);
