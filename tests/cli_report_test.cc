@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 #include <regex>
 #include <string>
 
@@ -30,7 +31,7 @@ void CollectNumbers(const nlohmann::json& json, std::vector<double>* numbers) {
 // The 4x4 lake with a short policy-gradient training: every section and
 // picture, in seconds even under the sanitizers (the training's default of
 // 12000 steps is the benchmark's business).
-constexpr char kQuickReport[] = "--world frozenlake4x4 --pg-iterations 300";
+constexpr char kQuickReport[] = "--world frozenlake4x4 --pg-iterations 100";
 
 bool NoPartialFolderIn(const fs::path& folder) {
   for (const auto& entry : fs::directory_iterator(folder)) {
@@ -74,6 +75,32 @@ TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
   EXPECT_THAT(html, HasSubstr("<table>"));
   EXPECT_THAT(html, HasSubstr("<img src=\"vi_values.png\""));
   EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+// --pictures svg: the same pictures as SVG, each linked and parsing as XML,
+// the grid pictures with one cell element per state.
+TEST_F(CliTest, ReportDrawsSvgPicturesOnRequest) {
+  const fs::path out = dir_ / "report";
+  const CommandResult result = Run("report " + std::string(kQuickReport) +
+                                   " --pictures svg --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string markdown = ReadFile(out / "report.md");
+  const std::regex link(R"(!\[[^\]]*\]\(([^)]+)\))");
+  int pictures = 0;
+  for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), link);
+       it != std::sregex_iterator(); ++it, ++pictures) {
+    const fs::path file = out / (*it)[1].str();
+    EXPECT_EQ(file.extension(), ".svg");
+    pugi::xml_document svg;
+    ASSERT_TRUE(svg.load_file(file.c_str())) << file;
+    const size_t cells = svg.select_nodes("/svg/rect[@class='cell']").size();
+    EXPECT_TRUE(cells == 0 || cells == 16) << file;
+  }
+  EXPECT_GE(pictures, 5);
+  EXPECT_FALSE(fs::exists(out / "vi_values.png"));
+  pugi::xml_document values;
+  ASSERT_TRUE(values.load_file((out / "vi_values.svg").c_str()));
+  EXPECT_EQ(values.select_nodes("/svg/rect[@class='cell']").size(), 16u);
 }
 
 // The width and height of a PNG, from its IHDR chunk (bytes 16 to 23, big

@@ -9,7 +9,7 @@ void AddPlotOption(boost::program_options::options_description& group,
                    std::string& plot, const std::string& drawn) {
   group.add_options()(
       "plot", boost::program_options::value(&plot)->value_name("FILE"),
-      ("also draw " + drawn + " into FILE, a .png or .svg picture").c_str());
+      ("also write FILE, a picture (.png or .svg) of " + drawn).c_str());
 }
 
 void CheckPlotFile(const std::string& plot) {

@@ -63,15 +63,21 @@ std::string Percent(double fraction) { return Number(100.0 * fraction) + "%"; }
 // pictures that go beside it.
 class Report {
  public:
-  Report(PendingFolder& folder, const Mdp& mdp) : folder_(folder), mdp_(mdp) {}
+  Report(PendingFolder& folder, const Mdp& mdp, PictureFormat format)
+      : folder_(folder), mdp_(mdp), format_(format) {}
 
   void Text(const std::string& markdown) { markdown_ += markdown; }
   nlohmann::json& results() { return results_; }
   const std::string& markdown() const { return markdown_; }
 
-  // Writes the picture as FILE.png into the folder and links it in the text.
-  void Picture(const std::string& file, const std::string& caption,
+  // The format the pictures are drawn in.
+  PictureFormat format() const { return format_; }
+  // Writes the picture, drawn in format(), as NAME.png or NAME.svg into the
+  // folder and links it in the text.
+  void Picture(const std::string& name, const std::string& caption,
                const std::string& bytes) {
+    const std::string file =
+        name + (format_ == PictureFormat::kPng ? ".png" : ".svg");
     folder_.Write(file, bytes);
     markdown_ += "![" + caption + "](" + file + ")\n\n";
   }
@@ -112,6 +118,7 @@ class Report {
  private:
   PendingFolder& folder_;
   const Mdp& mdp_;
+  PictureFormat format_;
   std::string markdown_;
   nlohmann::json results_;
 };
@@ -177,13 +184,13 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
     values.title = "Value iteration: V and its greedy policy";
     values.values = vi.values;
     values.policy = &vi.policy;
-    report.Picture("vi_values.png", "Value iteration values and policy",
-                   DrawGridPicture(mdp, values, PictureFormat::kPng));
+    report.Picture("vi_values", "Value iteration values and policy",
+                   DrawGridPicture(mdp, values, report.format()));
     values.title = "Policy iteration: V and its policy";
     values.values = pi.values;
     values.policy = &pi.policy;
-    report.Picture("pi_values.png", "Policy iteration values and policy",
-                   DrawGridPicture(mdp, values, PictureFormat::kPng));
+    report.Picture("pi_values", "Policy iteration values and policy",
+                   DrawGridPicture(mdp, values, report.format()));
     PolicyComparisonPicture comparison;
     comparison.title = "Value iteration against policy iteration";
     comparison.first_label = "policy iteration";
@@ -191,8 +198,8 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
     comparison.first = &pi.policy;
     comparison.second = &vi.policy;
     comparison.disagreeing_states = agreement.disagreeing_states;
-    report.Picture("vi_vs_pi.png", "Value iteration against policy iteration",
-                   DrawPolicyComparison(mdp, comparison, PictureFormat::kPng));
+    report.Picture("vi_vs_pi", "Value iteration against policy iteration",
+                   DrawPolicyComparison(mdp, comparison, report.format()));
   }
   report.Text("Values by value iteration:\n\n");
   report.StateTable(vi.values);
@@ -210,8 +217,8 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
     for (size_t k = 0; k < curve.y.size(); ++k) curve.x.push_back(k + 1.0);
     curves.curves.push_back(std::move(curve));
   }
-  report.Picture("convergence.png", "Convergence of the planners",
-                 DrawCurves(curves, PictureFormat::kPng));
+  report.Picture("convergence", "Convergence of the planners",
+                 DrawCurves(curves, report.format()));
 }
 
 void IrlSection(const Mdp& mdp, double gamma, Report& report) {
@@ -239,7 +246,7 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       "|---|---:|---:|---:|---|---:|---:|\n");
   nlohmann::json runs = nlohmann::json::array();
   std::vector<std::pair<std::string, IrlResult>> solved;
-  // Pictures follow the table: (file, caption, bytes).
+  // Pictures follow the table: (name, caption, bytes).
   std::vector<std::array<std::string, 3>> pictures;
   for (const std::string& backend : backends) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
@@ -279,9 +286,9 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       const GridPicture reward = IrlRewardPicture(
           "Recovered reward R(s) and the policy re-planned on it, " + backend,
           last.reward, replanned_policy, agreement);
-      pictures.push_back({"irl_reward_" + backend + ".png",
+      pictures.push_back({"irl_reward_" + backend,
                           "Recovered reward (" + backend + ")",
-                          DrawGridPicture(mdp, reward, PictureFormat::kPng)});
+                          DrawGridPicture(mdp, reward, report.format())});
       PolicyComparisonPicture comparison;
       comparison.title =
           "Expert against the policy re-planned on R, " + backend;
@@ -291,14 +298,14 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       comparison.second = &replanned_policy;
       comparison.disagreeing_states = agreement.disagreeing_states;
       pictures.push_back(
-          {"irl_replanned_" + backend + ".png",
+          {"irl_replanned_" + backend,
            "Expert against the re-planned policy (" + backend + ")",
-           DrawPolicyComparison(mdp, comparison, PictureFormat::kPng)});
+           DrawPolicyComparison(mdp, comparison, report.format())});
     }
   }
   report.Text("\n");
-  for (const auto& [file, caption, bytes] : pictures) {
-    report.Picture(file, caption, bytes);
+  for (const auto& [name, caption, bytes] : pictures) {
+    report.Picture(name, caption, bytes);
   }
   report.Text("The recovered reward (" + solved.front().first + "):\n\n");
   report.StateTable(solved.front().second.reward);
@@ -341,10 +348,10 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
   }
   report.Text("\n");
   report.Picture(
-      "irl_path.png", "The l1 path",
+      "irl_path", "The l1 path",
       DrawCurves(IrlPathPicture("The l1 path of IRL (" + backends.front() + ")",
                                 points),
-                 PictureFormat::kPng));
+                 report.format()));
 }
 
 void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
@@ -452,8 +459,8 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
   picture.log_x = true;
   picture.log_y = true;
   picture.curves = {error, weighted};
-  report.Picture("td_error.png", "Online TD error against samples",
-                 DrawCurves(picture, PictureFormat::kPng));
+  report.Picture("td_error", "Online TD error against samples",
+                 DrawCurves(picture, report.format()));
 }
 
 // The course's three estimators, the one with the least variance last.
@@ -558,12 +565,12 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
   report.results()["policy_gradient"]["optimum"] = optimum;
   report.results()["policy_gradient"]["training"] = training;
   report.Picture(
-      "pg_learning.png", "Policy-gradient learning curves",
+      "pg_learning", "Policy-gradient learning curves",
       DrawCurves(LearningCurvePicture(
                      "Policy gradient: the start value during training, by "
                      "estimator",
                      runs, optimum),
-                 PictureFormat::kPng));
+                 report.format()));
   if (report.has_grid()) {
     const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
     GridPicture learned_policy;
@@ -572,8 +579,8 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
         "with " +
         runs.back().name;
     learned_policy.policy = &greedy;
-    report.Picture("pg_policy.png", "The learned policy",
-                   DrawGridPicture(mdp, learned_policy, PictureFormat::kPng));
+    report.Picture("pg_policy", "The learned policy",
+                   DrawGridPicture(mdp, learned_policy, report.format()));
   }
 }
 
@@ -671,6 +678,7 @@ int RunReport(const std::vector<std::string>& args) {
   double gamma = 0.9;
   uint64_t sample_seed = 1;
   int pg_iterations = PolicyGradientOptions{}.iterations;
+  std::string pictures = "png";
   bool quiet = false;
   po::options_description report_group = OptionGroup("Report");
   report_group.add_options()(
@@ -683,6 +691,8 @@ int RunReport(const std::vector<std::string>& args) {
       "seed", SeedValue(&sample_seed, "seed"),
       "seed of the samples of TD and policy gradient: the same seed gives the "
       "same report")(
+      "pictures", po::value(&pictures)->default_value(pictures),
+      "png (cairo) or svg (scales in the browser; every cell an element)")(
       "pg-iterations", po::value(&pg_iterations)->default_value(pg_iterations),
       "gradient steps of the policy-gradient training (its defaults reach "
       "within 5% of the 8x8 optimum; fewer for a quick look)");
@@ -708,6 +718,9 @@ int RunReport(const std::vector<std::string>& args) {
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     throw InvalidInput("--gamma must be in [0, 1), got " + FormatNumber(gamma));
   }
+  if (pictures != "png" && pictures != "svg") {
+    throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
+  }
   if (pg_iterations <= 0) {
     throw InvalidInput(
         StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
@@ -725,7 +738,8 @@ int RunReport(const std::vector<std::string>& args) {
   std::optional<LoadedModel> model;
   stage("building the model", [&] { model.emplace(LoadModel(source)); });
   const Mdp& mdp = model->mdp;
-  Report report(folder, mdp);
+  Report report(folder, mdp,
+                pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg);
   report.Text(StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
       model->name.c_str(), mdp.num_states(), mdp.num_actions(),
