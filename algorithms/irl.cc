@@ -538,4 +538,13 @@ IrlReplanning ReplanOnReward(const Mdp& mdp, const DeterministicPolicy& expert,
                  options.gamma, options.tolerance)};
 }
 
+std::vector<double> WithoutRoundOff(std::span<const double> reward,
+                                    const IrlOptions& options) {
+  std::vector<double> shown(reward.begin(), reward.end());
+  for (double& r : shown) {
+    if (std::abs(r) <= options.tolerance * options.rmax) r = 0.0;
+  }
+  return shown;
+}
+
 }  // namespace bellman

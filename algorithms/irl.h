@@ -179,6 +179,12 @@ IrlThreshold IrlL1Threshold(const Mdp& mdp, const DeterministicPolicy& expert,
                             const IrlOptions& options, const LpSolver& solver,
                             const LpOptions& lp_options = {});
 
+// `reward` with |R(s)| <= tolerance x rmax, the threshold `nonzeros` counts
+// by, set to 0: the simplex's round-off (1e-14), which a picture or a table
+// would show as -0.000.
+std::vector<double> WithoutRoundOff(std::span<const double> reward,
+                                    const IrlOptions& options);
+
 // The course's re-run: the world's transitions and terminal states with the
 // reward R(s') paid on arrival in s' (r(s,a,s') = R(s')), as the course
 // skeleton re-runs value iteration on a recovered reward. A terminal state's

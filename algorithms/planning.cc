@@ -65,13 +65,12 @@ std::vector<double> EvaluatePolicy(const Mdp& mdp,
   return EvaluatePolicyKrylov(mdp, policy, gamma, previous).values;
 }
 
+// Ends iteration `iteration`: its change in the summary and to the callback.
 void RecordChange(const PlanningOptions& options, int iteration, double change,
                   Summary& summary) {
   summary.iterations = iteration;
-  if (!std::isnan(change)) {
-    summary.last_change = change;
-    summary.change_history.push_back(change);
-  }
+  summary.last_change = change;
+  summary.change_history.push_back(change);
   if (options.on_iteration) options.on_iteration(iteration, change);
 }
 
@@ -125,11 +124,9 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   std::vector<double> previous;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     std::vector<double> v = EvaluatePolicy(mdp, policy, gamma, previous);
-    double change = std::numeric_limits<double>::quiet_NaN();
-    if (!previous.empty()) {
-      change = 0.0;
-      for (int s = 0; s < S; ++s)
-        change = std::max(change, std::abs(v[s] - previous[s]));
+    double change = 0.0;
+    for (size_t s = 0; s < previous.size(); ++s) {
+      change = std::max(change, std::abs(v[s] - previous[s]));
     }
     bool switched = false;
     for (int s = 0; s < S; ++s) {
@@ -143,7 +140,16 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
         }
       }
     }
-    RecordChange(options, iteration, change, summary);
+    if (previous.empty()) {
+      // The first step has no values before it to change from.
+      summary.iterations = iteration;
+      if (options.on_iteration) {
+        options.on_iteration(iteration,
+                             std::numeric_limits<double>::quiet_NaN());
+      }
+    } else {
+      RecordChange(options, iteration, change, summary);
+    }
     previous = std::move(v);
     if (!switched) {
       summary.termination = Termination::kConverged;

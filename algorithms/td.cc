@@ -100,10 +100,9 @@ void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
   const double inverse_decay = 1.0 / options.decay_updates;
   const bool constant = options.schedule == StepSchedule::kConstant;
   const bool reports = static_cast<bool>(options.on_progress);
+  const int64_t report_every = std::max<int64_t>(1, kOnlineProgressSamples / B);
   for (int64_t n = 0; n < updates; ++n) {
-    if (reports && n > 0 && n % kOnlineProgressUpdates == 0) {
-      options.on_progress(n * B);
-    }
+    if (reports && n > 0 && n % report_every == 0) options.on_progress(n * B);
     const double mu = constant
                           ? options.step_size
                           : options.step_size /

@@ -82,9 +82,9 @@ struct OnlineTdOptions {
   // kReplay: transitions collected into the buffer; 0 means `samples`.
   int64_t buffer_size = 0;
   uint64_t seed = 1;  // the samples, and the network's initial weights
-  // Called every kOnlineProgressUpdates updates and after the last, with the
-  // samples consumed so far, for a progress line (algorithms never print).
-  // Empty: not called.
+  // Called about every kOnlineProgressSamples samples and after the last,
+  // with the samples consumed so far, for a progress line (algorithms never
+  // print). Empty: not called.
   std::function<void(int64_t samples_done)> on_progress;
 
   // False, with the violated constraint in *error, for gamma outside [0, 1),
@@ -94,9 +94,11 @@ struct OnlineTdOptions {
   bool IsValid(std::string* error) const;
 };
 
-// Between two calls of OnlineTdOptions::on_progress: a few milliseconds of
-// updates, so that the call costs nothing against them.
-inline constexpr int64_t kOnlineProgressUpdates = int64_t{1} << 16;
+// Between two calls of OnlineTdOptions::on_progress: milliseconds of work
+// at the slowest (a network, about 10^6 samples a second), so that the call
+// costs nothing against it. Counted in samples, not updates, so that large
+// batches do not space the calls out.
+inline constexpr int64_t kOnlineProgressSamples = int64_t{1} << 16;
 
 // Online TD draws at most this many samples (the on-policy stream is stored:
 // 24 bytes a transition).

@@ -146,6 +146,21 @@ TEST_F(InterruptTest, SigkillLeavesThePreviousFile) {
   EXPECT_EQ(ReadFile(output_), previous_);
 }
 
+// A signal the process was started with ignored (nohup) stays ignored while
+// the output is written: the run ends normally with the whole new file.
+TEST_F(InterruptTest, IgnoredSighupStaysIgnored) {
+  struct sigaction ignore = {};
+  ignore.sa_handler = SIG_IGN;
+  struct sigaction previous = {};
+  sigaction(SIGHUP, &ignore, &previous);  // inherited through posix_spawn
+  const int status = InterruptWhileWriting(SIGHUP);
+  sigaction(SIGHUP, &previous, nullptr);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(output_)).contains("values"));
+  EXPECT_EQ(Temporaries(), std::vector<std::string>());
+}
+
 // Every subcommand with JSON output, run twice, writes the same bytes:
 // random lakes come from the seed alone, and wall-clock fields appear only
 // with --timings. Each command's subcommand is checked against the table, so

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -177,10 +178,13 @@ TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
 
-// Ctrl-C in the middle of a report (once its first picture is written, with
-// a training long enough to be cut short) ends it as SIGINT does, with the
-// previous report left as it was and no partial folder; a partial folder that
-// an earlier report left when it was killed outright is removed by the next.
+// A signal in the middle of a report (once its first picture is written,
+// with a training long enough to be cut short) ends it as the signal does,
+// with the previous report left as it was and no partial folder. SIGTERM:
+// the shell starts its background jobs with SIGINT ignored, and an ignored
+// signal stays ignored (tools/atomic_file.h); the handler is the same. A
+// staging folder that a report killed outright left, over a minute old and
+// locked by no process, is removed by the next report.
 TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
   const fs::path out = dir_ / "report";
   ASSERT_EQ(
@@ -188,8 +192,10 @@ TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
           .exit_code,
       0);
   const std::string before = ReadFile(out / "results.json");
-  // 4194304 is above any process id Linux gives (pid_max is at most 2^22).
-  fs::create_directories(dir_ / ".report.partial-4194304");
+  const fs::path abandoned = dir_ / ".report.partial-killed";
+  fs::create_directories(abandoned);
+  fs::last_write_time(
+      abandoned, fs::file_time_type::clock::now() - std::chrono::minutes(5));
   const std::string report = std::string(BELLMAN_BINARY) +
                              " report --world frozenlake4x4 "
                              "--pg-iterations 1000000 --out " +
@@ -198,8 +204,8 @@ TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
       "cd " + dir_.string() + " && (" + report +
       " & pid=$!; tries=0; until ls .report.partial-*/vi_values.png "
       ">/dev/null 2>&1 || [ $tries -ge 600 ]; do sleep 0.05; "
-      "tries=$((tries + 1)); done; kill -INT $pid; wait $pid; echo $?)");
-  EXPECT_EQ(interrupted.out, "130\n") << interrupted.err;
+      "tries=$((tries + 1)); done; kill -TERM $pid; wait $pid; echo $?)");
+  EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
   EXPECT_EQ(ReadFile(out / "results.json"), before);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }

@@ -1,13 +1,14 @@
 #include "tools/atomic_file.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -28,8 +29,9 @@ constexpr int kCleanedUpSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 // What a signal handler must remove: the temporary file, and the pending
 // folder with the files recorded in it. A signal handler may only read memory
-// that no other code changes under it: all of it is written while these
-// signals are blocked, and the handler reads nothing else.
+// that no other code changes under it: the names and counts are written while
+// these signals are blocked, the flags are sig_atomic_t, and the handler
+// reads nothing else.
 char pending_temporary[PATH_MAX];
 volatile sig_atomic_t temporary_pending = 0;
 char pending_folder[PATH_MAX];
@@ -57,12 +59,21 @@ extern "C" void RemovePending(int signal_number) {
 // object, then puts back what was there before.
 class HandlersInstalled {
  public:
+  // A signal that was ignored stays ignored (nohup, a background job of a
+  // shell): the user asked for the run to survive it. While the handler runs
+  // the other two wait, so that it is not entered twice.
   HandlersInstalled() {
     struct sigaction action = {};
     action.sa_handler = RemovePending;
     sigemptyset(&action.sa_mask);
+    for (const int signal_number : kCleanedUpSignals) {
+      sigaddset(&action.sa_mask, signal_number);
+    }
     for (int k = 0; k < kNumSignals; ++k) {
-      sigaction(kCleanedUpSignals[k], &action, &previous_[k]);
+      sigaction(kCleanedUpSignals[k], nullptr, &previous_[k]);
+      if (previous_[k].sa_handler != SIG_IGN) {
+        sigaction(kCleanedUpSignals[k], &action, nullptr);
+      }
     }
   }
   ~HandlersInstalled() {
@@ -180,24 +191,95 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   }
 }
 
-PendingFolder::PendingFolder(const std::string& path) : path_(path) {
-  if (path.size() >= sizeof(pending_folder)) {
-    throw InvalidInput(path +
+namespace {
+
+constexpr const char* kPreviousSuffix = ".previous";
+
+// A staging folder older than this that no process holds locked is
+// abandoned. The age closes the moment between another process creating its
+// folder and locking it.
+constexpr auto kAbandonedAge = std::chrono::minutes(1);
+
+bool EndsWith(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() &&
+         text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+// Cleans up after a process that was killed (SIGKILL, a crash) while it
+// filled a staging folder of `target`: an unlocked staging folder is removed,
+// and a previous target parked beside it while the two were swapped goes back
+// in place if the target is missing.
+void RemoveAbandonedStaging(const std::filesystem::path& target,
+                            const std::string& prefix) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path parent =
+      target.has_parent_path() ? target.parent_path() : fs::path(".");
+  for (const fs::directory_entry& entry :
+       fs::directory_iterator(parent, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || !entry.is_directory(error)) continue;
+    if (EndsWith(name, kPreviousSuffix) && !fs::exists(target, error)) {
+      fs::rename(entry.path(), target, error);
+      continue;
+    }
+    const auto modified = fs::last_write_time(entry.path(), error);
+    if (error || fs::file_time_type::clock::now() - modified < kAbandonedAge) {
+      continue;
+    }
+    const int fd =
+        open(entry.path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      std::error_code ignored;
+      fs::remove_all(entry.path(), ignored);
+    }
+    close(fd);
+  }
+}
+
+}  // namespace
+
+PendingFolder::PendingFolder(const std::string& target) {
+  namespace fs = std::filesystem;
+  const fs::path target_path(target);
+  if (target_path.filename().empty()) {
+    throw InvalidInput("'" + target + "' has no folder name at its end");
+  }
+  target_ = target_path.string();
+  // Appended piece by piece: the one-expression form makes GCC 12 warn,
+  // wrongly, of an overlapping copy (-Wrestrict).
+  std::string prefix = ".";
+  prefix += target_path.filename().string();
+  prefix += ".partial-";
+  RemoveAbandonedStaging(target_path, prefix);
+  std::string path = (target_path.parent_path() / (prefix + "XXXXXX")).string();
+  if (path.size() + 1 > sizeof(pending_folder)) {
+    throw InvalidInput(target +
                        ": cannot create: " + std::strerror(ENAMETOOLONG));
   }
   const SignalsBlocked blocked;
   if (folder_pending) {
-    throw InvalidInput(path + ": another folder is being written");
+    throw InvalidInput(target + ": another folder is being written");
   }
-  if (mkdir(path.c_str(), 0777) != 0) {
+  if (mkdtemp(path.data()) == nullptr) {
     throw InvalidInput(path + ": cannot create: " + std::strerror(errno));
   }
-  pending_folder_fd = open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (pending_folder_fd < 0) {
+  const int fd = open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  // The lock says the folder is in use, to other processes cleaning up.
+  if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
+    if (fd >= 0) close(fd);
     rmdir(path.c_str());
     throw InvalidInput(path + ": cannot open: " + std::strerror(error));
   }
+  // mkdtemp makes the folder 0700; a report should be as readable as any
+  // other folder the user creates.
+  const mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0777 & ~mask);
+  path_ = path;
+  pending_folder_fd = fd;
   std::memcpy(pending_folder, path.c_str(), path.size() + 1);
   pending_folder_file_count = 0;
   folder_pending = 1;
@@ -205,7 +287,7 @@ PendingFolder::PendingFolder(const std::string& path) : path_(path) {
 }
 
 PendingFolder::~PendingFolder() {
-  if (!folder_pending) return;  // kept
+  if (kept_) return;
   const SignalsBlocked blocked;
   std::error_code error;
   std::filesystem::remove_all(path_, error);
@@ -213,6 +295,7 @@ PendingFolder::~PendingFolder() {
 }
 
 void PendingFolder::Release() {
+  const SignalsBlocked blocked;
   close(pending_folder_fd);
   pending_folder_fd = -1;
   folder_pending = 0;
@@ -241,29 +324,40 @@ void PendingFolder::Write(const std::string& name, std::string_view contents) {
   WriteFileAtomically(path_ + "/" + name, contents);
 }
 
-void PendingFolder::KeepAs(const std::string& target) {
+void PendingFolder::Keep() {
   namespace fs = std::filesystem;
-  // Signals wait until the folder is in place and the previous one gone, so
-  // that no signal can leave the target missing.
+  // Signals wait until the folder is in place, so that none can leave the
+  // target missing.
   const SignalsBlocked blocked;
   std::error_code error;
-  const fs::path previous = path_ + ".previous";
-  const bool replacing = fs::exists(target, error);
-  if (replacing) {
-    fs::remove_all(previous, error);
-    fs::rename(target, previous, error);
-    if (error) {
-      throw InvalidInput(target + ": cannot replace: " + error.message());
+  if (!fs::exists(target_, error)) {
+    if (std::rename(path_.c_str(), target_.c_str()) != 0) {
+      throw InvalidInput(target_ + ": cannot write: " + std::strerror(errno));
     }
+  } else if (renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target_.c_str(),
+                       RENAME_EXCHANGE) != 0) {
+    // Filesystems without the atomic exchange: the previous target is parked
+    // beside the staging folder for the moment of the swap, where a later run
+    // puts it back should this process die in that moment.
+    const std::string previous = path_ + kPreviousSuffix;
+    if (std::rename(target_.c_str(), previous.c_str()) != 0) {
+      throw InvalidInput(target_ + ": cannot replace: " + std::strerror(errno));
+    }
+    if (std::rename(path_.c_str(), target_.c_str()) != 0) {
+      const int failure = errno;
+      if (std::rename(previous.c_str(), target_.c_str()) != 0) {
+        throw InvalidInput(target_ +
+                           ": cannot write: " + std::strerror(failure) +
+                           "; the previous one is " + previous);
+      }
+      throw InvalidInput(target_ + ": cannot write: " + std::strerror(failure));
+    }
+    fs::remove_all(previous, error);
   }
-  fs::rename(path_, target, error);
-  if (error) {
-    std::error_code ignored;
-    if (replacing) fs::rename(previous, target, ignored);
-    throw InvalidInput(target + ": cannot write: " + error.message());
-  }
+  // After an exchange the previous target is at the staging name.
+  fs::remove_all(path_, error);
+  kept_ = true;
   Release();
-  if (replacing) fs::remove_all(previous, error);
 }
 
 void WriteOutput(const std::string& path, std::string_view contents) {

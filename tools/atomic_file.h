@@ -21,19 +21,21 @@ namespace bellman {
 // temporary file.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
-// A folder being filled, which appears whole or not at all: it is created
-// under a temporary name, files are written into it with Write(), and
-// KeepAs() renames it into place. Until then it is removed with its files by
-// the destructor (an error) and by SIGINT, SIGTERM and SIGHUP, which then end
-// the process as they would have. One at a time, flat, of at most
-// kMaxPendingFolderFiles files; SIGKILL cannot be caught and leaves it.
+// A folder being filled, which appears whole or not at all: it is made
+// beside its target as ".NAME.partial-XXXXXX" (random), files are written
+// into it with Write(), and Keep() puts it in place of the target. Until then
+// it is removed with its files by the destructor (an error) and by SIGINT,
+// SIGTERM and SIGHUP (unless they are ignored), which then end the process as
+// they would have. SIGKILL cannot be caught: the next PendingFolder for the
+// same target removes such a folder once no process holds its lock (and it is
+// a minute old). One at a time, flat, of at most kMaxPendingFolderFiles files.
 inline constexpr int kMaxPendingFolderFiles = 256;
 class HandlersInstalled;
 class PendingFolder {
  public:
-  // Creates the folder `path`, which must not exist. Throws InvalidInput
-  // naming the path and the system's reason.
-  explicit PendingFolder(const std::string& path);
+  // Creates the folder beside `target`, whose parent must exist. Throws
+  // InvalidInput naming the path and the system's reason.
+  explicit PendingFolder(const std::string& target);
   ~PendingFolder();
   PendingFolder(const PendingFolder&) = delete;
   PendingFolder& operator=(const PendingFolder&) = delete;
@@ -41,14 +43,17 @@ class PendingFolder {
   const std::string& path() const { return path_; }
   // Writes the file `name` (no folders) in the folder, atomically.
   void Write(const std::string& name, std::string_view contents);
-  // Renames the folder to `target`, replacing a folder there (and what is in
-  // it), and keeps it. Signals wait until it is done.
-  void KeepAs(const std::string& target);
+  // Puts the folder in place of the target, replacing a folder there (and
+  // what is in it) by an atomic exchange where the filesystem has one, and
+  // keeps it. Signals wait until it is done.
+  void Keep();
 
  private:
   void Release();
 
+  std::string target_;
   std::string path_;
+  bool kept_ = false;
   std::unique_ptr<HandlersInstalled> handlers_;
 };
 

@@ -186,13 +186,8 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
                     result.message.c_str());
   const bool draw = mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns;
   if (draw) {
-    // LP noise of 1e-13 would print as -0.000.
-    std::vector<double> shown = result.reward;
-    for (double& r : shown) {
-      if (std::abs(r) <= setting.options.tolerance * setting.options.rmax) {
-        r = 0.0;
-      }
-    }
+    const std::vector<double> shown =
+        WithoutRoundOff(result.reward, setting.options);
     text +=
         "Recovered reward R(s)\n" + RenderValueGrid(*mdp.grid(), shown) + "\n";
     text += "Expert policy (S start, H hole, G goal)\n" +
@@ -285,20 +280,23 @@ std::string PathJsonText(const Setting& setting,
 }
 
 void WarnIfNeeded(const IrlRun& run) {
+  // Each warning on a line of its own, not after a progress line.
+  const auto warning = [&]() -> std::ostream& {
+    ClearProgressForWarning();
+    return std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
+                     << ": ";
+  };
   for (const Replanning* replanning :
        {&run.replanning.course_rerun, &run.replanning.lp_model}) {
     if (!replanning->plan.summary.converged()) {
-      std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
-                << ": re-planning " << replanning->plan.summary.message << "\n";
+      warning() << "re-planning " << replanning->plan.summary.message << "\n";
     }
   }
   if (run.result.lp.call_status != LpCallStatus::kOk) {
-    std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1) << ": "
-              << run.result.message << "\n";
+    warning() << run.result.message << "\n";
   }
   if (!run.result.expert_optimal) {
-    std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
-              << ": the expert is not optimal under the recovered reward "
+    warning() << "the expert is not optimal under the recovered reward "
                  "(least advantage "
               << FormatNumber(run.result.min_advantage)
               << "): the LP's answer is less accurate than its tolerance\n";
@@ -312,11 +310,13 @@ void Plot(const std::string& plot, const Setting& setting,
   const Mdp& mdp = setting.model.mdp;
   if (runs.size() == 1) {
     const IrlRun& run = runs.front();
+    const std::vector<double> shown =
+        WithoutRoundOff(run.result.reward, setting.options);
     const GridPicture picture = IrlRewardPicture(
         StrFormat("%s: R(s) at l1 %s (%s) and the policy re-planned on it",
                   setting.model.name.c_str(), FormatNumber(run.l1).c_str(),
                   run.result.lp_backend.c_str()),
-        run.result.reward, run.replanning.course_rerun.plan.policy,
+        shown, run.replanning.course_rerun.plan.policy,
         run.replanning.course_rerun.agreement);
     WritePicture(plot, [&](PictureFormat format) {
       return DrawGridPicture(mdp, picture, format);
@@ -435,7 +435,6 @@ int RunIrl(const std::vector<std::string>& args) {
                                    run.result.message.c_str()));
     }
     run.replanning = ReplanOnReward(mdp, expert, run.result.reward, point);
-    ClearProgressForWarning();
     WarnIfNeeded(run);
     runs.push_back(std::move(run));
   }

@@ -380,10 +380,18 @@ struct KeyEntry {
   std::string text;
 };
 
-// Width of a key entry: the icon, a gap, and the text at about 6.5 px a
-// character of 11 px DejaVu Sans.
+// About how wide `text` is in DejaVu Sans of `size` px: 0.59 em a character
+// (0.66 em in bold), counting characters rather than UTF-8 bytes.
+double TextWidth(std::string_view text, double size, bool bold) {
+  const auto characters = std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  });
+  return characters * size * (bold ? 0.66 : 0.59);
+}
+
+// Width of a key entry: the icon, a gap, and the text in 11 px.
 double KeyEntryWidth(const KeyEntry& entry) {
-  return kKeyIcon + 4.0 + 6.5 * entry.text.size() + 14.0;
+  return kKeyIcon + 4.0 + TextWidth(entry.text, 11.0, false) + 14.0;
 }
 
 int KeyRows(std::span<const KeyEntry> entries, double width) {
@@ -423,8 +431,9 @@ struct Layout {
   int height = 0;
 };
 
-Layout LayOut(const GridLayout& grid, bool has_title, bool has_legend,
+Layout LayOut(const GridLayout& grid, const std::string& title, bool has_legend,
               std::span<const KeyEntry> key) {
+  const bool has_title = !title.empty();
   Layout layout;
   layout.cell =
       std::clamp(std::floor(kGridPixels / std::max(grid.rows, grid.cols)), 1.0,
@@ -440,7 +449,10 @@ Layout LayOut(const GridLayout& grid, bool has_title, bool has_legend,
           : 0.0;
   const double body =
       std::max(grid_height + key_height, has_legend ? kMinLegendHeight : 0.0);
-  layout.width = static_cast<int>(std::ceil(2 * kMargin + grid_width + legend));
+  // As wide as the title too (15 px bold), which small grids would cut off.
+  layout.width = static_cast<int>(
+      std::ceil(2 * kMargin +
+                std::max(grid_width + legend, TextWidth(title, 15.0, true))));
   layout.height = static_cast<int>(std::ceil(layout.grid_y + body + kMargin));
   return layout;
 }
@@ -650,7 +662,7 @@ constexpr std::array<Rgb, 7> kCurveColors = {{{0.0, 0.447, 0.698},
                                               {0.0, 0.0, 0.0}}};
 
 // The distance of the ticks of [low, high]: 1, 2 or 5 times a power of ten,
-// for four to seven ticks (the axis extends to the ticks around the data, so
+// for four to eight ticks (the axis extends to the ticks around the data, so
 // a coarser step would waste up to a step's room at each end).
 double TickStep(double low, double high) {
   const double raw_step = (high - low) / 6.0;
@@ -719,8 +731,10 @@ Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
     return axis;
   }
   if (axis.high - axis.low < 1e-12 * std::max(1.0, std::abs(axis.high))) {
-    axis.low -= 0.5;
-    axis.high += 0.5;
+    // Relative to the value: 0.5 is lost to rounding beyond 2^53.
+    const double widening = std::max(0.5, 1e-9 * std::abs(axis.high));
+    axis.low -= widening;
+    axis.high += widening;
   }
   // Out to the ticks around the data, so that both ends are labelled.
   axis.step = TickStep(axis.low, axis.high);
@@ -832,7 +846,7 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
   if (!picture.framed_label.empty()) {
     key.push_back(FrameKey(kVermillion, picture.framed_label));
   }
-  const Layout layout = LayOut(grid, !picture.title.empty(), has_values, key);
+  const Layout layout = LayOut(grid, picture.title, has_values, key);
   return Render(layout, format, [&](Canvas& canvas) {
     DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
     if (has_values) {
@@ -884,7 +898,7 @@ std::string DrawPolicyComparison(const Mdp& mdp,
                  picture.second_label + " where it differs"});
   key.push_back(FrameKey(kBlue, "a tie: both actions are best"));
   key.push_back(FrameKey(kVermillion, "a real disagreement"));
-  const Layout layout = LayOut(grid, !picture.title.empty(), false, key);
+  const Layout layout = LayOut(grid, picture.title, false, key);
   return Render(layout, format, [&](Canvas& canvas) {
     DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
   });
@@ -983,13 +997,13 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
       canvas.Polyline(lines[k], color, 2.0, "curve");
       if (lines[k].size() == 1) canvas.Disc(lines[k][0], 3.0, color);
     }
-    // The legend is as wide as its longest name (about 6.5 px a character of
-    // 11 px DejaVu Sans), on a box of paper in the corner it hides least of.
-    size_t longest_name = 0;
+    // The legend is as wide as its longest name, on a box of paper in the
+    // corner it hides least of.
+    double longest_name = 0.0;
     for (const Curve& curve : picture.curves) {
-      longest_name = std::max(longest_name, curve.name.size());
+      longest_name = std::max(longest_name, TextWidth(curve.name, 11.0, false));
     }
-    const double box_width = 30.0 + 6.5 * longest_name + 12.0;
+    const double box_width = 30.0 + longest_name + 12.0;
     const double box_height = 18.0 * picture.curves.size() + 6.0;
     const Point corner =
         LeastCoveredCorner(lines, {left + 6.0, top + 6.0},

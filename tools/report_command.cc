@@ -1,12 +1,9 @@
 // `bellman report`: the course study of one world in one folder.
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm.h>
-#include <signal.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -214,7 +211,10 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
   curves.log_y = true;
   for (const PlanningResult& result : results) {
     Curve curve{result.summary.algorithm, {}, result.summary.change_history};
-    for (size_t k = 0; k < curve.y.size(); ++k) curve.x.push_back(k + 1.0);
+    // The last change is the last iteration's; policy iteration has none for
+    // its first step, which had nothing to compare with.
+    const double first = result.summary.iterations - curve.y.size() + 1.0;
+    for (size_t k = 0; k < curve.y.size(); ++k) curve.x.push_back(first + k);
     curves.curves.push_back(std::move(curve));
   }
   report.Picture("convergence", "Convergence of the planners",
@@ -254,11 +254,7 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
     if (!result.solved()) {
       throw InvalidInput("IRL on " + backend + ": " + result.message);
     }
-    // The simplex leaves round-off of 1e-14 where R is 0; the same threshold
-    // that counts the nonzeros shows it as 0.
-    for (double& r : result.reward) {
-      if (std::abs(r) <= options.tolerance * options.rmax) r = 0.0;
-    }
+    result.reward = WithoutRoundOff(result.reward, options);
     const IrlReplanning replanned =
         ReplanOnReward(mdp, expert, result.reward, options);
     const PolicyAgreement& agreement = replanned.course_rerun.agreement;
@@ -540,15 +536,17 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
   nlohmann::json training = nlohmann::json::array();
   for (const GradientEstimator estimator : kEstimators) {
     const std::string name = GradientEstimatorName(estimator);
+    const std::string stage =
+        StrFormat("report: policy gradient %zu/%zu, %s", trained.size() + 1,
+                  kEstimators.size(), name.c_str());
     PolicyGradientOptions run = options;
     run.estimator = estimator;
     if (progress.shown()) {
-      run.on_progress = [&progress, &run, name](int steps, double) {
-        progress.Update("report: policy gradient, " + name, steps,
-                        run.iterations, "steps", "");
+      run.on_progress = [&progress, &run, &stage](int steps, double) {
+        progress.Update(stage, steps, run.iterations, "steps", "");
       };
     }
-    progress.Show("report: policy gradient, " + name + "...");
+    progress.Show(stage + "...");
     trained.push_back(TrainPolicyGradient(mdp, run));
     runs.push_back({name, &trained.back()});
     const double learned = trained.back().exact_objective;
@@ -613,38 +611,19 @@ std::string MarkdownToHtml(const std::string& markdown,
   return html;
 }
 
-// Removes the staging folders of `name` in `parent` that a report which
-// ended without cleaning up (SIGKILL, a crash) left: ".NAME.partial-PID" (and
-// its ".previous") whose process is gone.
-void RemoveAbandonedStaging(const fs::path& parent, const std::string& name) {
-  const std::string prefix = "." + name + ".partial-";
-  std::error_code error;
-  for (const fs::directory_entry& entry :
-       fs::directory_iterator(parent, error)) {
-    const std::string file = entry.path().filename().string();
-    if (file.rfind(prefix, 0) != 0) continue;
-    const std::string rest = file.substr(prefix.size());
-    const size_t digits = rest.find_first_not_of("0123456789");
-    const std::string pid = rest.substr(0, digits);
-    if (pid.empty() || pid.size() > 9 ||
-        (digits != std::string::npos && rest.substr(digits) != ".previous")) {
-      continue;
-    }
-    // This process has made none yet: one with its id is an earlier
-    // process's, whose id was given again.
-    const pid_t owner = static_cast<pid_t>(std::stol(pid));
-    if (owner == ::getpid() || (::kill(owner, 0) != 0 && errno == ESRCH)) {
-      std::error_code ignored;
-      fs::remove_all(entry.path(), ignored);
-    }
+// The folder --out names, checked before any work: a Bellman report there is
+// replaced; anything else is refused. The report is made beside it and put in
+// its place at the end (PendingFolder), so an error or Ctrl-C leaves no
+// half-written report.
+fs::path CheckedReportTarget(const std::string& out) {
+  fs::path target = fs::path(out).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "rep/"
+  const std::string name = target.filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    throw InvalidInput("--out '" + out +
+                       "' names no folder of its own; give the report a "
+                       "folder name, e.g. --out bellman-report");
   }
-}
-
-// The report is made in a hidden sibling of --out and renamed into place at
-// the end, so an error or Ctrl-C leaves no half-written report
-// (PendingFolder). An existing report is replaced; any other existing folder
-// is refused. Returns the sibling's path.
-fs::path StagingFolderFor(const fs::path& target) {
   std::error_code error;
   if (fs::exists(target, error)) {
     if (!fs::is_directory(target, error)) {
@@ -662,12 +641,10 @@ fs::path StagingFolderFor(const fs::path& target) {
   const fs::path parent =
       target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, error)) {
-    throw InvalidInput(parent.string() + ": no such folder to put " +
-                       target.filename().string() + " in");
+    throw InvalidInput(parent.string() + ": no such folder to put " + name +
+                       " in");
   }
-  RemoveAbandonedStaging(parent, target.filename().string());
-  return parent / ("." + target.filename().string() + ".partial-" +
-                   std::to_string(::getpid()));
+  return target;
 }
 
 }  // namespace
@@ -691,11 +668,13 @@ int RunReport(const std::vector<std::string>& args) {
       "seed", SeedValue(&sample_seed, "seed"),
       "seed of the samples of TD and policy gradient: the same seed gives the "
       "same report")(
-      "pictures", po::value(&pictures)->default_value(pictures),
+      "pictures",
+      po::value(&pictures)->default_value(pictures)->value_name("png|svg"),
       "png (cairo) or svg (scales in the browser; every cell an element)")(
       "pg-iterations", po::value(&pg_iterations)->default_value(pg_iterations),
-      "gradient steps of the policy-gradient training (its defaults reach "
-      "within 5% of the 8x8 optimum; fewer for a quick look)");
+      "gradient steps of each estimator's policy-gradient training (with "
+      "the default the baseline estimator reaches within 5% of the 8x8 "
+      "optimum; fewer for a quick look)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(report_group)
@@ -708,9 +687,9 @@ int RunReport(const std::vector<std::string>& args) {
           "convergence), inverse RL\non every LP backend (the recovered "
           "reward, the re-planned policy, the l1 path),\nTD evaluation "
           "against the exact V^pi, and policy gradient (the estimators'\n"
-          "variances, training to the finite-horizon optimum), with pictures, "
-          "report.md, the same as report.html, and every number in\n"
-          "results.json.",
+          "variances, then training with each of them to compare with the "
+          "finite-horizon\noptimum): pictures, report.md, the same as "
+          "report.html, and every number in\nresults.json.",
           variables)) {
     return kExitOk;
   }
@@ -725,7 +704,8 @@ int RunReport(const std::vector<std::string>& args) {
     throw InvalidInput(
         StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
   }
-  PendingFolder folder(StagingFolderFor(out).string());
+  const fs::path target = CheckedReportTarget(out);
+  PendingFolder folder(target.string());
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
   const auto stage = [&](const std::string& name, const auto& run) {
@@ -756,8 +736,8 @@ int RunReport(const std::vector<std::string>& args) {
   folder.Write("report.html", MarkdownToHtml(report.markdown(),
                                              "Bellman report: " + model->name));
   folder.Write("results.json", report.results().dump(2) + "\n");
-  folder.KeepAs(out);
-  std::cout << "wrote " << (fs::path(out) / "report.html").string() << "\n";
+  folder.Keep();
+  std::cout << "wrote " << (target / "report.html").string() << "\n";
   return kExitOk;
 }
 

@@ -92,9 +92,10 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
   return text;
 }
 
-// Shows each sweep or improvement step on `progress`: value iteration and
-// modified PI toward the sweeps their geometric convergence predicts, policy
-// iteration (a few slow steps, no such estimate) by count alone.
+// Shows each sweep or improvement step on `progress`: value iteration,
+// Gauss-Seidel and modified PI toward the count their geometric convergence
+// predicts, policy iteration (a few slow steps, no such estimate) by count
+// alone.
 void ShowIterations(ProgressLine& progress, PlanningOptions& planning) {
   if (!progress.shown()) return;
   const std::string name = PlanningAlgorithmName(planning.algorithm);
