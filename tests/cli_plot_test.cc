@@ -187,9 +187,9 @@ TEST_F(CliTest, SolveEvaluateAndIrlShowProgressOnATerminal) {
   };
   for (const Run& run :
        {Run{"solve --world frozenlake4x4 --tolerance 1e-12",
-            "\rvalue-iteration: 1 sweeps"},
+            "\rvalue-iteration: 1 sweep, "},
         Run{"solve --world frozenlake4x4 --algorithm policy-iteration",
-            " improvement steps, "},
+            "\rpolicy-iteration: 1 improvement step, "},
         Run{"evaluate --world frozenlake4x4 --samples 200000",
             "\ronline TD: 65536/200k samples (33%)"},
         Run{"evaluate --world frozenlake4x4 --method fitted-td --samples 1000",
@@ -206,6 +206,23 @@ TEST_F(CliTest, SolveEvaluateAndIrlShowProgressOnATerminal) {
     ASSERT_EQ(quiet.exit_code, 0) << quiet.out;
     EXPECT_EQ(quiet.out, "");
   }
+}
+
+// A signal in the middle of a long run erases the progress line, so that the
+// shell's prompt starts on a clean line: what the terminal shows ends with
+// the erasing sequence, and no output file is left.
+TEST_F(CliTest, SigtermErasesTheProgressLine) {
+  const std::string solve =
+      std::string(BELLMAN_BINARY) +
+      " solve --random-size 700 --gamma 0.99 --tolerance 1e-14 "
+      "--max-iterations 100000 --format json --output " +
+      (dir_ / "o.json").string();
+  const CommandResult shown =
+      RunShell("script -qfec '" + solve +
+               " & pid=$!; sleep 3; kill -TERM $pid; wait $pid' /dev/null");
+  ASSERT_GE(shown.out.size(), 4u);
+  EXPECT_EQ(shown.out.substr(shown.out.size() - 4), "\r\033[K") << shown.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o.json"));
 }
 
 }  // namespace

@@ -39,9 +39,15 @@ int pending_folder_fd = -1;
 char pending_folder_files[kMaxPendingFolderFiles][NAME_MAX + 1];
 volatile sig_atomic_t pending_folder_file_count = 0;
 volatile sig_atomic_t folder_pending = 0;
+volatile sig_atomic_t terminal_line_drawn = 0;
 
 extern "C" void RemovePending(int signal_number) {
-  // unlink, unlinkat, rmdir, signal and raise are async-signal-safe.
+  // unlink, unlinkat, rmdir, write, signal and raise are async-signal-safe.
+  if (terminal_line_drawn) {
+    constexpr char kErase[] = "\r\033[K";
+    [[maybe_unused]] const ssize_t ignored =
+        write(STDERR_FILENO, kErase, sizeof(kErase) - 1);
+  }
   if (temporary_pending) unlink(pending_temporary);
   if (folder_pending) {
     for (int k = 0; k < pending_folder_file_count; ++k) {
@@ -358,6 +364,18 @@ void PendingFolder::Keep() {
   fs::remove_all(path_, error);
   kept_ = true;
   Release();
+}
+
+TerminalLineCleanup::TerminalLineCleanup()
+    : handlers_(std::make_unique<HandlersInstalled>()) {}
+
+TerminalLineCleanup::~TerminalLineCleanup() {
+  terminal_line_drawn = 0;
+  handlers_.reset();
+}
+
+void TerminalLineCleanup::MarkDrawn(bool drawn) {
+  terminal_line_drawn = drawn ? 1 : 0;
 }
 
 void WriteOutput(const std::string& path, std::string_view contents) {

@@ -57,6 +57,23 @@ class PendingFolder {
   std::unique_ptr<HandlersInstalled> handlers_;
 };
 
+// While it lives, SIGINT, SIGTERM and SIGHUP (unless ignored) also erase the
+// line a progress display has drawn on stderr, when MarkDrawn(true) says
+// there is one, before they end the process as above: the shell's prompt then
+// starts on a clean line after Ctrl-C. Objects of this class and of
+// PendingFolder end in the reverse order of their making.
+class TerminalLineCleanup {
+ public:
+  TerminalLineCleanup();
+  ~TerminalLineCleanup();
+  TerminalLineCleanup(const TerminalLineCleanup&) = delete;
+  TerminalLineCleanup& operator=(const TerminalLineCleanup&) = delete;
+  static void MarkDrawn(bool drawn);
+
+ private:
+  std::unique_ptr<HandlersInstalled> handlers_;
+};
+
 // Writes to `path` atomically, or to standard output when `path` is empty or
 // "-".
 void WriteOutput(const std::string& path, std::string_view contents);

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "mdp/strings.h"
+#include "tools/atomic_file.h"
 #include "tools/command_line.h"
 
 namespace bellman {
@@ -41,12 +42,18 @@ std::string Count(double value) {
 
 ProgressLine::ProgressLine(bool quiet)
     : shown_(!quiet && ::isatty(STDERR_FILENO) == 1) {
+  if (shown_) cleanup_.emplace();
   active_line = this;
 }
 
 ProgressLine::~ProgressLine() {
   Clear();
   if (active_line == this) active_line = nullptr;
+}
+
+void ProgressLine::SetDrawn(bool drawn) {
+  drawn_ = drawn;
+  TerminalLineCleanup::MarkDrawn(drawn);
 }
 
 void ProgressLine::BeginStage() {
@@ -92,7 +99,10 @@ void ProgressLine::Draw(const std::string& what, double done, double total,
     line += estimated ? "/~" : "/";
     line += Count(total);
   }
-  line += " " + unit;
+  // "1 sweep", not "1 sweeps"; "1/~88 sweeps" reads as a share.
+  const bool singular =
+      !known && done == 1.0 && !unit.empty() && unit.back() == 's';
+  line += " " + (singular ? unit.substr(0, unit.size() - 1) : unit);
   if (known)
     line += StrFormat(" (%.0f%%)", 100.0 * std::min(done / total, 1.0));
   if (rate > 0.0) line += ", " + Count(rate) + " " + unit + "/s";
@@ -104,7 +114,7 @@ void ProgressLine::Draw(const std::string& what, double done, double total,
   // line left.
   std::fprintf(stderr, "\r%s\033[K", line.c_str());
   std::fflush(stderr);
-  drawn_ = true;
+  SetDrawn(true);
 }
 
 void ProgressLine::Show(const std::string& text) {
@@ -112,7 +122,7 @@ void ProgressLine::Show(const std::string& text) {
   BeginStage();
   std::fprintf(stderr, "\r%s\033[K", text.c_str());
   std::fflush(stderr);
-  drawn_ = true;
+  SetDrawn(true);
 }
 
 void ProgressLine::Finish(const std::string& text) {
@@ -120,14 +130,14 @@ void ProgressLine::Finish(const std::string& text) {
   BeginStage();
   std::fprintf(stderr, "\r%s\033[K\n", text.c_str());
   std::fflush(stderr);
-  drawn_ = false;
+  SetDrawn(false);
 }
 
 void ProgressLine::Clear() {
   if (!shown_ || !drawn_) return;
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
-  drawn_ = false;
+  SetDrawn(false);
 }
 
 double GeometricEstimate::TotalIterations(int iteration, double value) {

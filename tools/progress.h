@@ -2,16 +2,19 @@
 #define BELLMAN_TOOLS_PROGRESS_H_
 
 #include <boost/program_options.hpp>
+#include <optional>
 #include <string>
 
 #include "mdp/stopwatch.h"
+#include "tools/atomic_file.h"
 
 namespace bellman {
 
 // Progress of a long run, for a person watching: one line on stderr rewritten
 // in place, shown only when stderr is a terminal and the user did not ask for
 // --quiet, so that logs, pipes and the JSON on stdout never see it. Updates
-// are drawn at most 10 times a second; the line is cleared when the run ends.
+// are drawn at most 10 times a second; the line is cleared when the run ends,
+// and by SIGINT, SIGTERM and SIGHUP (TerminalLineCleanup).
 class ProgressLine {
  public:
   explicit ProgressLine(bool quiet);
@@ -44,9 +47,12 @@ class ProgressLine {
 
   bool shown_;
   bool drawn_ = false;
+  // Ctrl-C erases the line too.
+  std::optional<TerminalLineCleanup> cleanup_;
   Stopwatch since_start_;
   double last_drawn_ = -1.0;
   void BeginStage();
+  void SetDrawn(bool drawn);
 
   // When the stage began (construction, Show or Finish); what is being
   // counted, since when, and from how many.
