@@ -9,7 +9,8 @@
 namespace bellman {
 
 // Adds the --plot FILE option of the commands that draw what they computed to
-// `group`: `drawn` ("the learning curve") says what the picture shows, for --help.
+// `group`: `drawn` ("the learning curve") says what the picture shows, for
+// --help.
 void AddPlotOption(boost::program_options::options_description& group,
                    std::string& plot, const std::string& drawn);
 
