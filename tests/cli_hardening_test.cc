@@ -147,7 +147,10 @@ TEST_F(InterruptTest, SigkillLeavesThePreviousFile) {
 }
 
 // A signal the process was started with ignored (nohup) stays ignored while
-// the output is written: the run ends normally with the whole new file.
+// the output is written: the run ends normally with the whole new file. A
+// handler that took the signal over would kill the run when the signal lands
+// during the write, as it does in the other tests here; when the write wins
+// the race, this run checks only that it ended normally.
 TEST_F(InterruptTest, IgnoredSighupStaysIgnored) {
   struct sigaction ignore = {};
   ignore.sa_handler = SIG_IGN;

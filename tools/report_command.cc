@@ -573,8 +573,7 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
     const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
     GridPicture learned_policy;
     learned_policy.title =
-        "The most likely actions of the policy learned "
-        "with " +
+        "The most likely actions of the policy learned with " +
         runs.back().name;
     learned_policy.policy = &greedy;
     report.Picture("pg_policy", "The learned policy",
