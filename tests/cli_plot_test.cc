@@ -217,9 +217,11 @@ TEST_F(CliTest, SigtermErasesTheProgressLine) {
       " solve --random-size 700 --gamma 0.99 --tolerance 1e-14 "
       "--max-iterations 100000 --format json --output " +
       (dir_ / "o.json").string();
-  const CommandResult shown =
-      RunShell("script -qfec '" + solve +
-               " & pid=$!; sleep 3; kill -TERM $pid; wait $pid' /dev/null");
+  // The shell's own report of the killed job ("Terminated", printed by dash
+  // on a terminal) is not the program's output, so it is sent away.
+  const CommandResult shown = RunShell(
+      "script -qfec '" + solve +
+      " & pid=$!; sleep 3; kill -TERM $pid; wait $pid 2>/dev/null' /dev/null");
   ASSERT_GE(shown.out.size(), 4u);
   EXPECT_EQ(shown.out.substr(shown.out.size() - 4), "\r\033[K") << shown.out;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "o.json"));
