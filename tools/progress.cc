@@ -141,11 +141,31 @@ void ProgressLine::Clear() {
 }
 
 double GeometricEstimate::TotalIterations(int iteration, double value) {
-  const double factor = previous_ > 0.0 ? value / previous_ : 0.0;
-  previous_ = value;
-  if (!(factor > 0.0 && factor < 1.0)) return 0.0;
+  if (std::isnan(value)) return 0.0;
   if (value < tolerance_) return iteration;
-  return iteration + std::ceil(std::log(tolerance_ / value) / std::log(factor));
+  const double x = iteration;
+  const double y = std::log(value);
+  const Sums& last = sums_.back();
+  sums_.push_back(Sums{.x = last.x + x,
+                       .xx = last.xx + x * x,
+                       .y = last.y + y,
+                       .xy = last.xy + x * y});
+  const size_t count = sums_.size() - 1;
+  if (count < 2) return 0.0;
+  const Sums& to = sums_.back();
+  const size_t before = (count - 1) / 2;
+  const Sums& from = sums_[before];
+  const double n = static_cast<double>(count - before);
+  const double mean_x = (to.x - from.x) / n;
+  const double mean_y = (to.y - from.y) / n;
+  const double sxx = (to.xx - from.xx) - n * mean_x * mean_x;
+  const double sxy = (to.xy - from.xy) - n * mean_x * mean_y;
+  const double slope = sxy / sxx;
+  if (!(slope < 0.0)) return 0.0;
+  // The first whole iteration past the crossing, as the stopping rule is
+  // value < tolerance; never one already done.
+  const double crossing = mean_x + (std::log(tolerance_) - mean_y) / slope;
+  return std::max(std::floor(crossing) + 1.0, x + 1.0);
 }
 
 boost::program_options::options_description ProgressDescription(bool& quiet) {

@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mdp/stopwatch.h"
 #include "tools/atomic_file.h"
@@ -68,17 +69,25 @@ void ClearProgressForWarning();
 
 // For runs that stop when a quantity shrinking about geometrically (value
 // iteration's change, fitted TD's residual) falls below a tolerance: the
-// iterations they will take in all, from the shrink factor of the last two
-// values, log(tolerance / value) / log(factor) more. 0 while unknown: before
-// two values, or when the last did not shrink.
+// iteration at which the trend of log(value) crosses log(tolerance). The trend
+// is the least-squares line through the later half of the values seen, not the
+// line through the last two: one sweep's change can sit 2x off the trend, and
+// the last two alone then swing the estimate by much of the run, while
+// the later half ages out the early transient and averages the wobble. 0 while
+// unknown: before two values, or when the trend does not fall.
 class GeometricEstimate {
  public:
   explicit GeometricEstimate(double tolerance) : tolerance_(tolerance) {}
   double TotalIterations(int iteration, double value);
 
  private:
+  // Running sums from the first value, so that any later half is a difference
+  // of two entries and each call costs O(1).
+  struct Sums {
+    double x = 0.0, xx = 0.0, y = 0.0, xy = 0.0;
+  };
   double tolerance_;
-  double previous_ = 0.0;
+  std::vector<Sums> sums_{Sums{}};
 };
 
 // The --quiet option of commands that show progress.
