@@ -915,17 +915,21 @@ Point LeastCoveredCorner(const std::vector<std::vector<Point>>& lines,
                                          {first.x, first.y},
                                          {first.x, last.y}}};
   std::array<int, 4> covered{};
+  const auto cover = [&](Point p) {
+    for (size_t c = 0; c < corners.size(); ++c) {
+      covered[c] += p.x >= corners[c].x && p.x <= corners[c].x + width &&
+                    p.y >= corners[c].y && p.y <= corners[c].y + height;
+    }
+  };
   constexpr int kSamplesPerSegment = 16;
   for (const std::vector<Point>& line : lines) {
+    // A curve of one point is drawn as a dot, which a box would hide too.
+    if (line.size() == 1) cover(line[0]);
     for (size_t i = 0; i + 1 < line.size(); ++i) {
       for (int j = 0; j < kSamplesPerSegment; ++j) {
         const double t = (j + 0.5) / kSamplesPerSegment;
-        const Point p{line[i].x + t * (line[i + 1].x - line[i].x),
-                      line[i].y + t * (line[i + 1].y - line[i].y)};
-        for (size_t c = 0; c < corners.size(); ++c) {
-          covered[c] += p.x >= corners[c].x && p.x <= corners[c].x + width &&
-                        p.y >= corners[c].y && p.y <= corners[c].y + height;
-        }
+        cover({line[i].x + t * (line[i + 1].x - line[i].x),
+               line[i].y + t * (line[i + 1].y - line[i].y)});
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <pugixml.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "algorithms/greedy.h"
 #include "algorithms/planning.h"
 #include "mdp/error.h"
+#include "mdp/random.h"
+#include "mdp/strings.h"
 #include "tests/random_mdp.h"
 #include "worlds/frozen_lake.h"
 
@@ -350,6 +353,75 @@ TEST(Curves, TheLegendAvoidsTheCurves) {
   ceiling.curves.push_back({"ceiling", {0, 3}, {2.9, 2.9}});
   ceiling.curves.push_back({"floor on the left", {0, 1}, {0.1, 0.1}});
   EXPECT_FALSE(legend_is_high(ceiling));
+}
+
+// A legend hides no curve drawn as a single dot either: with a floor along
+// the bottom and a dot in the top right, it takes the top left.
+TEST(Curves, TheLegendAvoidsASinglePoint) {
+  CurvePicture picture;
+  picture.curves.push_back({"floor", {0, 3}, {0.1, 0.1}});
+  picture.curves.push_back({"dot", {2.9}, {2.9}});
+  pugi::xml_document document;
+  ASSERT_TRUE(
+      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+  const pugi::xml_node legend =
+      document.select_node("/svg/rect[@class='legend']").node();
+  const pugi::xml_node frame =
+      document.select_node("/svg/rect[not(@class)][@fill='none']").node();
+  ASSERT_TRUE(legend && frame);
+  const double middle_x = frame.attribute("x").as_double() +
+                          frame.attribute("width").as_double() / 2;
+  const double middle_y = frame.attribute("y").as_double() +
+                          frame.attribute("height").as_double() / 2;
+  EXPECT_LT(legend.attribute("x").as_double(), middle_x);
+  EXPECT_LT(legend.attribute("y").as_double(), middle_y);
+}
+
+// The value axis of a curve, over ranges of every size and place: its labels
+// (the end-anchored texts) are evenly spaced by 1, 2 or 5 times a power of
+// ten, the first at or below the data and the last at or above it, within a
+// step of it, four to eight of them (the step is the first of those at least
+// a sixth of the range, so 2.4 to 6 steps span the data, and rounding its ends
+// out to whole steps adds less than two).
+TEST(Curves, ValueTicksAreRoundAndCoverTheData) {
+  Rng rng(1215);
+  std::uniform_real_distribution<double> exponent(-4.0, 4.0);
+  std::uniform_real_distribution<double> place(-5.0, 5.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double width = std::pow(10.0, exponent(rng));
+    const double low = place(rng) * width;
+    const double high = low + width;
+    SCOPED_TRACE(StrFormat("[%.17g, %.17g]", low, high));
+    CurvePicture picture;
+    picture.curves.push_back({"c", {0, 1}, {low, high}});
+    pugi::xml_document document;
+    ASSERT_TRUE(
+        document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+    std::vector<double> ticks;
+    for (const pugi::xpath_node& label :
+         document.select_nodes("/svg/text[@text-anchor='end']")) {
+      ticks.push_back(std::stod(label.node().child_value()));
+    }
+    ASSERT_GE(ticks.size(), 4u);
+    ASSERT_LE(ticks.size(), 8u);
+    const double step = ticks[1] - ticks[0];
+    // Nudged up, so that a step a rounding short of 10^k counts as 10^k.
+    const double mantissa =
+        step / std::pow(10.0, std::floor(std::log10(step * (1.0 + 1e-9))));
+    EXPECT_TRUE(std::abs(mantissa - 1.0) < 1e-6 ||
+                std::abs(mantissa - 2.0) < 1e-6 ||
+                std::abs(mantissa - 5.0) < 1e-6)
+        << step;
+    // Labels carry 6 significant digits.
+    const double rounding = 1e-5 * std::max(std::abs(low), std::abs(high));
+    for (size_t i = 1; i < ticks.size(); ++i) {
+      EXPECT_NEAR(ticks[i] - ticks[i - 1], step, rounding + 1e-9 * step);
+    }
+    EXPECT_LE(ticks.front(), low + rounding);
+    EXPECT_GT(ticks.front(), low - step);
+    EXPECT_GE(ticks.back(), high - rounding);
+    EXPECT_LT(ticks.back(), high + step);
+  }
 }
 
 TEST(Curves, MismatchedLengthsAreRefused) {
