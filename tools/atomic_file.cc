@@ -335,6 +335,11 @@ void PendingFolder::Keep() {
   // Signals wait until the folder is in place, so that none can leave the
   // target missing.
   const SignalsBlocked blocked;
+  // Each file was synced on its own; the folder's names must be on disk too
+  // before it replaces the target, or a power cut could leave an empty report.
+  if (fsync(pending_folder_fd) != 0) {
+    throw InvalidInput(path_ + ": cannot write: " + std::strerror(errno));
+  }
   std::error_code error;
   if (!fs::exists(target_, error)) {
     if (std::rename(path_.c_str(), target_.c_str()) != 0) {
