@@ -145,21 +145,29 @@ double GeometricEstimate::TotalIterations(int iteration, double value) {
   if (value < tolerance_) return iteration;
   const double x = iteration;
   const double y = std::log(value);
-  const Sums& last = sums_.back();
-  sums_.push_back(Sums{.x = last.x + x,
-                       .xx = last.xx + x * x,
-                       .y = last.y + y,
-                       .xy = last.xy + x * y});
-  const size_t count = sums_.size() - 1;
-  if (count < 2) return 0.0;
-  const Sums& to = sums_.back();
-  const size_t before = (count - 1) / 2;
-  const Sums& from = sums_[before];
-  const double n = static_cast<double>(count - before);
-  const double mean_x = (to.x - from.x) / n;
-  const double mean_y = (to.y - from.y) / n;
-  const double sxx = (to.xx - from.xx) - n * mean_x * mean_x;
-  const double sxy = (to.xy - from.xy) - n * mean_x * mean_y;
+  total_ = Sums{.x = total_.x + x,
+                .xx = total_.xx + x * x,
+                .y = total_.y + y,
+                .xy = total_.xy + x * y};
+  ++count_;
+  if (count_ % stride_ == 0) {
+    checkpoints_.push_back(total_);
+    if (checkpoints_.size() > kMaxCheckpoints) {
+      for (size_t k = 0; 2 * k < checkpoints_.size(); ++k) {
+        checkpoints_[k] = checkpoints_[2 * k];
+      }
+      checkpoints_.resize((checkpoints_.size() + 1) / 2);
+      stride_ *= 2;
+    }
+  }
+  if (count_ < 2) return 0.0;
+  const size_t checkpoint = (count_ - 1) / 2 / stride_;
+  const Sums& from = checkpoints_[checkpoint];
+  const double n = static_cast<double>(count_ - checkpoint * stride_);
+  const double mean_x = (total_.x - from.x) / n;
+  const double mean_y = (total_.y - from.y) / n;
+  const double sxx = (total_.xx - from.xx) - n * mean_x * mean_x;
+  const double sxy = (total_.xy - from.xy) - n * mean_x * mean_y;
   const double slope = sxy / sxx;
   if (!(slope < 0.0)) return 0.0;
   // The first whole iteration past the crossing, as the stopping rule is

@@ -81,13 +81,20 @@ class GeometricEstimate {
   double TotalIterations(int iteration, double value);
 
  private:
-  // Running sums from the first value, so that any later half is a difference
-  // of two entries and each call costs O(1).
+  // Sums from the first value on, so that the later half is a difference of
+  // two and each call costs O(1): the current ones, and those after every
+  // `stride_` values. The stride doubles whenever the checkpoints would pass
+  // kMaxCheckpoints, so a run of any length keeps a few kB, and the half
+  // starts at most 1/512 of the run from the middle.
   struct Sums {
     double x = 0.0, xx = 0.0, y = 0.0, xy = 0.0;
   };
+  static constexpr size_t kMaxCheckpoints = 1024;
   double tolerance_;
-  std::vector<Sums> sums_{Sums{}};
+  Sums total_;
+  size_t count_ = 0;
+  size_t stride_ = 1;
+  std::vector<Sums> checkpoints_{Sums{}};
 };
 
 // The --quiet option of commands that show progress.

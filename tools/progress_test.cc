@@ -43,6 +43,30 @@ TEST(GeometricEstimateTest, IsUnknownUntilTheValuesShrink) {
   EXPECT_EQ(estimate.TotalIterations(4, std::nan("")), 0.0);
 }
 
+// A run long enough that the sums are thinned three times (past 1024, 2048
+// and 4096 values) still fits its line to the later half alone: the values
+// shrink by 0.999 a step for 1000 steps, then by 0.99, and from 2100 steps on
+// (the half then starts past the kink, by more than the stride of 8) the
+// estimate is where the second rate crosses the tolerance.
+TEST(GeometricEstimateTest, FitsTheLaterHalfOfALongRun) {
+  const double tolerance = 1e-30;
+  const int kink = 1000;
+  const auto log_value = [&](int k) {
+    return k <= kink ? k * std::log(0.999)
+                     : kink * std::log(0.999) + (k - kink) * std::log(0.99);
+  };
+  const double crossing =
+      kink + (std::log(tolerance) - log_value(kink)) / std::log(0.99);
+  ASSERT_GT(crossing, 5000);
+  GeometricEstimate estimate(tolerance);
+  for (int k = 1; k <= 5000; ++k) {
+    const double total = estimate.TotalIterations(k, std::exp(log_value(k)));
+    if (k >= 2100) {
+      EXPECT_NEAR(total, std::floor(crossing) + 1, 1.0) << k;
+    }
+  }
+}
+
 // Each value off the geometric trend 0.97^k by up to a factor 2 either way,
 // as value iteration's change on a random lake can be from one sweep to the
 // next: over the second half of the run, every estimate is within 10% of
