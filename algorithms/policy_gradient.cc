@@ -605,8 +605,9 @@ PolicyGradientResult TrainPolicyGradient(
                              GradientEstimatorName(options.estimator);
   result.summary.termination = Termination::kConverged;
   result.summary.iterations = options.iterations;
-  result.summary.message = StrFormat(
-      "stopped after the %d iterations asked for", options.iterations);
+  result.summary.message =
+      StrFormat("stopped after the %s asked for",
+                Counted(options.iterations, "iteration").c_str());
   result.summary.seconds = stopwatch.Seconds();
   return result;
 }

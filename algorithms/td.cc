@@ -143,12 +143,12 @@ TdResult FinishOnline(const Mdp& mdp, const AnyValueFunction& f,
   summary.algorithm = algorithm;
   summary.termination = Termination::kConverged;
   summary.iterations = static_cast<int>(std::min<int64_t>(updates, INT32_MAX));
-  summary.message =
-      StrFormat("%lld updates of %d samples (nu %s, step %s %s)",
-                static_cast<long long>(updates), options.batch_size,
-                StateDistributionName(options.state_distribution),
-                StepScheduleName(options.schedule),
-                FormatNumber(options.step_size).c_str());
+  summary.message = StrFormat("%s of %s (nu %s, step %s %s)",
+                              Counted(updates, "update").c_str(),
+                              Counted(options.batch_size, "sample").c_str(),
+                              StateDistributionName(options.state_distribution),
+                              StepScheduleName(options.schedule),
+                              FormatNumber(options.step_size).c_str());
   summary.seconds = stopwatch.Seconds();
   return result;
 }

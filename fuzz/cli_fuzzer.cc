@@ -64,7 +64,8 @@ const Bounds kBounds[] = {
     {"solve", {"--lp-iteration-limit", "0"}},
     {"irl", {"--lp-iteration-limit", "0"}},
     {"evaluate", {"--samples", "9"}},
-    {"pg", {"--iterations", "1", "--episodes", "1", "--check-episodes", "1"}},
+    // Two: the fewest episodes a gradient's variance is taken from.
+    {"pg", {"--iterations", "1", "--episodes", "2", "--check-episodes", "2"}},
     {"backends", {}},
     {"worlds", {}},
     {"map", {}},

@@ -114,11 +114,11 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
     ++count;
   }
   if (count > 0) {
-    throw InvalidInput(
-        StrFormat("gamma = 1 needs every policy to reach a terminal state, but "
-                  "from %d states "
-                  "(first: %s) some policy never does; use gamma < 1",
-                  count, mdp.state_name(first).c_str()));
+    throw InvalidInput(StrFormat(
+        "gamma = 1 needs every policy to reach a terminal state, but "
+        "from %s "
+        "(first: %s) some policy never does; use gamma < 1",
+        Counted(count, "state").c_str(), mdp.state_name(first).c_str()));
   }
 }
 

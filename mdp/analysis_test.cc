@@ -124,8 +124,8 @@ TEST(CheckDiscountTest, GammaOneMessageCountsTheNonTerminatingStates) {
       ADD_FAILURE() << "seed " << seed << ": expected InvalidInput";
     } catch (const InvalidInput& e) {
       EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
-      EXPECT_THAT(e.what(), HasSubstr(StrFormat("from %d states (first: s%d)",
-                                                count, first)))
+      EXPECT_THAT(e.what(), HasSubstr("from " + Counted(count, "state") +
+                                      StrFormat(" (first: s%d)", first)))
           << "seed " << seed;
     }
   }
@@ -217,7 +217,7 @@ TEST(CheckDiscountTest,
     ADD_FAILURE() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
     EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
-    EXPECT_THAT(e.what(), HasSubstr("from 1 states (first: first)"));
+    EXPECT_THAT(e.what(), HasSubstr("from 1 state (first: first)"));
   }
 }
 

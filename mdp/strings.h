@@ -22,6 +22,12 @@ inline std::string FormatNumber(double value) {
   return StrFormat("%.12g", value);
 }
 
+// "1 state", "3 states": a count and its noun, which takes an s unless the
+// count is one.
+inline std::string Counted(long long count, const std::string& noun) {
+  return StrFormat("%lld %s%s", count, noun.c_str(), count == 1 ? "" : "s");
+}
+
 // "a, b, c": for messages that list the valid choices.
 inline std::string JoinNames(const std::vector<std::string>& names) {
   std::string joined;

@@ -93,6 +93,38 @@ TEST_F(CliTest, PgJsonMatchesTheLibraryAndIsDeterministic) {
   EXPECT_TRUE(timed.contains("seconds"));
 }
 
+// --exact-every 0 spares the learning curve's exact J, not the answer's: the
+// same training reports the same J of its learned policy (the exact J plays
+// no part in the steps), its curve has no exact point, and it has no picture
+// to draw. Every estimator but eq. 10's says it uses no baseline.
+TEST_F(CliTest, PgWithoutTheCurvesExactJStillReportsTheGap) {
+  const std::string args = std::string(kSmallRun) + " --format json";
+  const CommandResult every = Run(args);
+  const CommandResult never = Run(args + " --exact-every 0");
+  ASSERT_EQ(every.exit_code, 0) << every.err;
+  ASSERT_EQ(never.exit_code, 0) << never.err;
+  const nlohmann::json with_curve = nlohmann::json::parse(every.out);
+  const nlohmann::json without = nlohmann::json::parse(never.out);
+  EXPECT_EQ(without["theta"], with_curve["theta"]);
+  ASSERT_TRUE(without["exact_objective"].is_number());
+  EXPECT_EQ(without["exact_objective"], with_curve["exact_objective"]);
+  EXPECT_EQ(without["relative_gap"], with_curve["relative_gap"]);
+  for (const nlohmann::json& point : without["learning_curve"]) {
+    EXPECT_TRUE(point["exact_objective"].is_null()) << point;
+  }
+  ExpectFailure(std::string(kSmallRun) + " --exact-every 0 --plot " +
+                    (dir_ / "curve.svg").string(),
+                1, "which --exact-every 0 does not compute");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "curve.svg"));
+  EXPECT_THAT(Run(std::string(kSmallRun) + " --estimator reward-to-go").out,
+              HasSubstr("reward-to-go estimator, no baseline,"));
+  EXPECT_THAT(Run(std::string(kSmallRun) + " --baseline td").out,
+              HasSubstr("baseline estimator, td baseline,"));
+  EXPECT_EQ(nlohmann::json::parse(
+                Run(args + " --estimator full-return").out)["baseline"],
+            "none");
+}
+
 // --check: the exact gradient is the model's, and each estimate is within
 // its own error scale of it (the expected |g - grad|^2 is the variance of
 // the mean, so 5 times its square root is a loose bound); the baseline has

@@ -97,7 +97,7 @@ nlohmann::json LpJson(const std::string& backend, const LpResult& result,
 int RunBackends(const std::vector<std::string>& args) {
   OutputOptions output;
   po::options_description options = OptionGroup("");
-  options.add(OutputDescription(output));
+  options.add(ListingOutputDescription(output));
   po::variables_map variables;
   if (!ParseSubcommand(args, options, "Usage: bellman backends [options]",
                        "Lists the LP backends compiled in, which --lp-backend "

@@ -77,18 +77,33 @@ po::options_description OptionGroup(const std::string& caption) {
   return po::options_description(caption, kHelpLineLength, kHelpLineLength / 2);
 }
 
-po::options_description OutputDescription(OutputOptions& options) {
+namespace {
+
+po::options_description FormatAndFile(OutputOptions& options,
+                                      const std::string& text_is) {
   po::options_description output = OptionGroup("Output");
   output.add_options()(
       "format", po::value(&options.format)->default_value(options.format),
-      "text (grids for people) or json (stable fields for scripts, see "
-      "README)")("output,o", po::value(&options.output)->value_name("FILE"),
-                 "write the result to FILE (complete or not at all) instead of "
-                 "standard output")(
+      ("text (" + text_is + ") or json (stable fields for scripts, see README)")
+          .c_str())("output,o", po::value(&options.output)->value_name("FILE"),
+                    "write the result to FILE (complete or not at all) "
+                    "instead of standard output");
+  return output;
+}
+
+}  // namespace
+
+po::options_description OutputDescription(OutputOptions& options) {
+  po::options_description output = FormatAndFile(options, "grids for people");
+  output.add_options()(
       "timings", po::bool_switch(&options.timings),
       "add wall-clock times to JSON output (off by default, so the same "
       "command and seed give byte-identical JSON)");
   return output;
+}
+
+po::options_description ListingOutputDescription(OutputOptions& options) {
+  return FormatAndFile(options, "a line each");
 }
 
 void CheckOutputFormat(const OutputOptions& options) {

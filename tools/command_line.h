@@ -35,6 +35,10 @@ struct OutputOptions {
 };
 boost::program_options::options_description OutputDescription(
     OutputOptions& options);
+// --format and --output alone, for the commands that list what is compiled in
+// and time nothing.
+boost::program_options::options_description ListingOutputDescription(
+    OutputOptions& options);
 // Throws InvalidInput unless format is "text" or "json".
 void CheckOutputFormat(const OutputOptions& options);
 

@@ -13,7 +13,7 @@ namespace po = boost::program_options;
 int RunWorlds(const std::vector<std::string>& args) {
   OutputOptions output;
   po::options_description options = OptionGroup("");
-  options.add(OutputDescription(output));
+  options.add(ListingOutputDescription(output));
   po::variables_map variables;
   if (!ParseSubcommand(args, options, "Usage: bellman worlds [options]",
                        "Lists the built-in worlds that --world accepts.",
@@ -43,9 +43,12 @@ int RunMap(const std::vector<std::string>& args) {
   ModelSourceOptions source;
   std::string output_file;
   po::options_description options = OptionGroup("");
-  options.add(ModelSourceDescription(source));
-  options.add_options()("output,o", po::value(&output_file)->value_name("FILE"),
-                        "write the map to FILE instead of standard output");
+  options.add(LakeSourceDescription(source));
+  po::options_description file = OptionGroup("Output");
+  file.add_options()("output,o", po::value(&output_file)->value_name("FILE"),
+                     "write the map to FILE (complete or not at all) instead "
+                     "of standard output");
+  options.add(file);
   po::variables_map variables;
   if (!ParseSubcommand(
           args, options, "Usage: bellman map [options]",

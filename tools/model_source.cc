@@ -94,33 +94,49 @@ void WarnIfNoGoalReachable(const LoadedModel& model) {
 
 }  // namespace
 
-po::options_description ModelSourceDescription(ModelSourceOptions& options) {
-  po::options_description model = OptionGroup("Model (choose one source)");
-  model.add_options()(
+namespace {
+
+// The lake sources: what `bellman map` takes, and the first part of a model.
+void AddLakeSources(po::options_description& group,
+                    ModelSourceOptions& options) {
+  group.add_options()(
       "world", po::value(&options.world)->default_value(options.world),
       ("a built-in world: " + JoinNames(BuiltinWorldNames()) +
        " (see `bellman worlds`)")
           .c_str())("map", po::value(&options.map_file)->value_name("FILE"),
                     "a lake map file: rows of S F H G, '#' starts a comment")(
+      "random-size", po::value(&options.random_size)->value_name("N"),
+      "a random N x N lake, S top-left, G bottom-right, redrawn until "
+      "solvable")("hole-probability",
+                  po::value(&options.hole_probability)
+                      ->default_value(options.hole_probability,
+                                      FormatNumber(options.hole_probability)),
+                  "random lakes: probability that a cell is a hole")(
+      "map-seed", SeedValue(&options.seed, "map-seed"),
+      "random lakes: seed of the map");
+}
+
+}  // namespace
+
+po::options_description LakeSourceDescription(ModelSourceOptions& options) {
+  po::options_description lake = OptionGroup("Lake (choose one source)");
+  AddLakeSources(lake, options);
+  return lake;
+}
+
+po::options_description ModelSourceDescription(ModelSourceOptions& options) {
+  po::options_description model = OptionGroup("Model (choose one source)");
+  AddLakeSources(model, options);
+  model.add_options()(
       "mdp", po::value(&options.mdp_file)->value_name("FILE.json"),
       "any finite MDP in Bellman's JSON format (README: 'MDP files')")(
       "gym", po::value(&options.gym_file)->value_name("FILE.json"),
       "a Gymnasium P table dumped to JSON: {\"s\": {\"a\": [[p, s', r, done], "
-      "...]}}")("random-size", po::value(&options.random_size)->value_name("N"),
-                "a random N x N lake, S top-left, G bottom-right, redrawn "
-                "until solvable")(
-      "hole-probability",
-      po::value(&options.hole_probability)
-          ->default_value(options.hole_probability,
-                          FormatNumber(options.hole_probability)),
-      "random lakes: probability that a cell is a hole")(
-      "map-seed", SeedValue(&options.seed, "map-seed"),
-      "random lakes: seed of the map")(
-      "row-sum-tolerance",
-      po::value(&options.row_sum_tolerance)
-          ->default_value(options.row_sum_tolerance,
-                          FormatNumber(options.row_sum_tolerance)),
-      "MDP and Gym files: accepted |sum of a row - 1|");
+      "...]}}")("row-sum-tolerance",
+                po::value(&options.row_sum_tolerance)
+                    ->default_value(options.row_sum_tolerance,
+                                    FormatNumber(options.row_sum_tolerance)),
+                "MDP and Gym files: accepted |sum of a row - 1|");
   po::options_description lake =
       OptionGroup("Lake dynamics (built-in lakes, maps, random lakes)");
   lake.add_options()(

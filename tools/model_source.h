@@ -28,6 +28,10 @@ struct ModelSourceOptions {
 // The options above as a Boost.Program_options group, writing into `options`.
 boost::program_options::options_description ModelSourceDescription(
     ModelSourceOptions& options);
+// Only the options that choose a lake's map (--world, --map, --random-size and
+// its two), for commands that read the map and not the dynamics.
+boost::program_options::options_description LakeSourceDescription(
+    ModelSourceOptions& options);
 
 // Checks the choices made on the command line (one source only; lake options
 // only for lakes). Throws InvalidInput naming the conflicting options.

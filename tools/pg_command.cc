@@ -60,6 +60,18 @@ BaselineSource ParseBaselineSource(const std::string& name) {
                      "'; available: exact, none, td");
 }
 
+// Only eq. 10 subtracts a baseline; the others ignore --baseline.
+bool UsesBaseline(const PolicyGradientOptions& options) {
+  return options.estimator == GradientEstimator::kBaseline &&
+         options.baseline != BaselineSource::kNone;
+}
+
+std::string BaselineText(const PolicyGradientOptions& options) {
+  return UsesBaseline(options)
+             ? std::string(BaselineSourceName(options.baseline)) + " baseline"
+             : "no baseline";
+}
+
 std::string TrainText(const LoadedModel& model,
                       const PolicyGradientOptions& options,
                       const PolicyGradientResult& result, double optimum,
@@ -67,13 +79,13 @@ std::string TrainText(const LoadedModel& model,
   const Mdp& mdp = model.mdp;
   std::string text = StrFormat(
       "%s: %d states, %d actions, horizon %d, gamma %s\n"
-      "policy gradient: %s estimator, %s baseline, %s ascent, %d episodes "
+      "policy gradient: %s estimator, %s, %s ascent, %d episodes "
       "per step, step size %s\n\n",
       model.name.c_str(), mdp.num_states(), mdp.num_actions(), options.horizon,
       FormatNumber(options.gamma).c_str(),
-      GradientEstimatorName(options.estimator),
-      BaselineSourceName(options.baseline), AscentName(options.ascent),
-      options.episodes_per_step, FormatNumber(options.step_size).c_str());
+      GradientEstimatorName(options.estimator), BaselineText(options).c_str(),
+      AscentName(options.ascent), options.episodes_per_step,
+      FormatNumber(options.step_size).c_str());
   text += "Learning curve\n  iteration  estimated J      exact J\n";
   const int every = std::max(1, options.iterations / kCurveLines);
   for (const LearningCurvePoint& point : result.learning_curve) {
@@ -121,7 +133,8 @@ nlohmann::json TrainJson(const LoadedModel& model,
       {"horizon", options.horizon},
       {"gamma", options.gamma},
       {"estimator", GradientEstimatorName(options.estimator)},
-      {"baseline", BaselineSourceName(options.baseline)},
+      {"baseline",
+       UsesBaseline(options) ? BaselineSourceName(options.baseline) : "none"},
       {"ascent", AscentName(options.ascent)},
       {"episodes_per_step", options.episodes_per_step},
       {"iterations", options.iterations},
@@ -290,9 +303,9 @@ int RunPg(const std::vector<std::string>& args) {
       po::value(&pg.exact_objective_every)
           ->default_value(pg.exact_objective_every),
       "the learning curve's exact J every this many steps (and at the last; "
-      "0: never): one evaluation of the model each, so 1 doubles the run "
-      "time")("seed", SeedValue(&pg.seed, "seed"),
-              "seed of the sampled episodes")(
+      "0: never, though the learned policy's J is still computed): one "
+      "evaluation of the model each, so 1 doubles the run time")(
+      "seed", SeedValue(&pg.seed, "seed"), "seed of the sampled episodes")(
       "check", po::bool_switch(&check),
       "instead of training: each estimator at theta = 0 against the exact "
       "gradient, on the same episodes")(
@@ -346,6 +359,11 @@ int RunPg(const std::vector<std::string>& args) {
     throw InvalidInput(
         "--plot draws the learning curve, which --check has not");
   }
+  if (!plot.empty() && pg.exact_objective_every == 0) {
+    throw InvalidInput(
+        "--plot draws the learning curve's exact J, which --exact-every 0 "
+        "does not compute");
+  }
 
   const LoadedModel model = LoadModel(source);
   if (check) {
@@ -364,8 +382,15 @@ int RunPg(const std::vector<std::string>& args) {
           "J of the last step's episodes " + FormatNumber(estimated_objective));
     };
   }
-  const PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
+  PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
+  // The gap is the command's answer, and it costs one evaluation, as the
+  // optimum did: --exact-every 0 spares the curve's points, not this.
+  if (std::isnan(result.exact_objective)) {
+    result.exact_objective = ComputeExactPolicyGradient(
+                                 model.mdp, result.policy, pg.horizon, pg.gamma)
+                                 .objective;
+  }
   if (!plot.empty()) {
     const LearningRun run{"exact J of the policy", &result};
     const CurvePicture picture = LearningCurvePicture(
