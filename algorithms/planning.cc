@@ -23,7 +23,7 @@ constexpr PlanningAlgorithm kAllAlgorithms[] = {
 
 // Fills the summary fields every planner shares, from the final values.
 void Finish(const Mdp& mdp, const PlanningOptions& options,
-            const Stopwatch& stopwatch, const char* unit,
+            const Stopwatch& stopwatch, const char* unit_noun,
             PlanningResult& result) {
   GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
       mdp, result.values, options.gamma, options.tie_tolerance);
@@ -38,10 +38,10 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
     summary.policy_loss_bound = 2.0 * greedy.residual / (1.0 - options.gamma);
   }
   if (summary.converged()) {
-    summary.message = StrFormat("converged in %d %s", summary.iterations, unit);
+    summary.message = "converged in " + Counted(summary.iterations, unit_noun);
   } else {
-    summary.message = StrFormat("NOT CONVERGED: stopped at the limit of %d %s",
-                                summary.iterations, unit);
+    summary.message = "NOT CONVERGED: stopped at the limit of " +
+                      Counted(summary.iterations, unit_noun);
   }
   if (!std::isnan(summary.last_change)) {
     summary.message += StrFormat(" (last change %.3g)", summary.last_change);
@@ -107,7 +107,7 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
     }
   }
   result.values = std::move(v);
-  Finish(mdp, options, stopwatch, "sweeps", result);
+  Finish(mdp, options, stopwatch, "sweep", result);
   return result;
 }
 
@@ -162,7 +162,7 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
                       ? std::move(previous)
                       : EvaluatePolicy(mdp, policy, gamma, previous);
   result.policy = std::move(policy);
-  Finish(mdp, options, stopwatch, "improvement steps", result);
+  Finish(mdp, options, stopwatch, "improvement step", result);
   return result;
 }
 
@@ -208,7 +208,7 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
     }
   }
   result.values = std::move(v);
-  Finish(mdp, options, stopwatch, "improvement steps", result);
+  Finish(mdp, options, stopwatch, "improvement step", result);
   return result;
 }
 

@@ -144,10 +144,10 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
     v = solver.solve(system.rewards);
   }
   if (solver.info() == Eigen::Success) {
-    return Finish(system, v, gamma, "krylov-evaluation",
-                  StrFormat("solved by BiCGSTAB in %d iterations",
-                            static_cast<int>(solver.iterations())),
-                  static_cast<int>(solver.iterations()), stopwatch);
+    return Finish(
+        system, v, gamma, "krylov-evaluation",
+        "solved by BiCGSTAB in " + Counted(solver.iterations(), "iteration"),
+        static_cast<int>(solver.iterations()), stopwatch);
   }
   return Finish(system, SolveByLu(system), gamma, "krylov-evaluation",
                 "BiCGSTAB did not converge; solved by sparse LU", 1, stopwatch);
@@ -190,13 +190,14 @@ EvaluationResult EvaluatePolicyIterative(
   }
   summary.message =
       summary.converged()
-          ? StrFormat("converged in %d sweeps (last change %.3g < %.3g)",
-                      summary.iterations, summary.last_change,
-                      options.tolerance)
+          ? StrFormat("converged in %s (last change %.3g < %.3g)",
+                      Counted(summary.iterations, "sweep").c_str(),
+                      summary.last_change, options.tolerance)
           : StrFormat(
-                "NOT CONVERGED: stopped at the limit of %d sweeps (last change "
+                "NOT CONVERGED: stopped at the limit of %s (last change "
                 "%.3g >= %.3g)",
-                summary.iterations, summary.last_change, options.tolerance);
+                Counted(summary.iterations, "sweep").c_str(),
+                summary.last_change, options.tolerance);
   summary.bellman_residual =
       PolicyBellmanResidual(mdp, policy, v, options.gamma);
   if (options.gamma < 1.0) {

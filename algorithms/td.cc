@@ -390,9 +390,9 @@ void FitByCeres(const F& f, const TransitionTable& table,
     if (residual < options.tolerance) {
       summary.termination = Termination::kConverged;
       summary.message = StrFormat(
-          "converged in %d outer steps (%d Ceres iterations): "
-          "projected Bellman residual %.3g < %s",
-          k, result.inner_iterations, residual,
+          "converged in %s (%s): projected Bellman residual %.3g < %s",
+          Counted(k, "outer step").c_str(),
+          Counted(result.inner_iterations, "Ceres iteration").c_str(), residual,
           FormatNumber(options.tolerance).c_str());
       return;
     }
@@ -402,18 +402,20 @@ void FitByCeres(const F& f, const TransitionTable& table,
         residual >= result.residual_history[k - kStallSteps]) {
       summary.termination = Termination::kIterationLimit;
       summary.message = StrFormat(
-          "stalled after %d outer steps at projected Bellman residual %.3g, "
+          "stalled after %s at projected Bellman residual %.3g, "
           "above the tolerance %s: the outer steps no longer reduce it (the "
           "rounding of Ceres's cost, or a network's oscillation)",
-          k, residual, FormatNumber(options.tolerance).c_str());
+          Counted(k, "outer step").c_str(), residual,
+          FormatNumber(options.tolerance).c_str());
       return;
     }
     if (k == options.max_outer_iterations) {
       summary.termination = Termination::kIterationLimit;
       summary.message = StrFormat(
-          "stopped after %d outer steps: projected Bellman residual %.3g, "
+          "stopped after %s: projected Bellman residual %.3g, "
           "tolerance %s",
-          k, residual, FormatNumber(options.tolerance).c_str());
+          Counted(k, "outer step").c_str(), residual,
+          FormatNumber(options.tolerance).c_str());
       return;
     }
     ceres::Solver::Summary ceres_summary;

@@ -337,7 +337,8 @@ void PendingFolder::Keep() {
   const SignalsBlocked blocked;
   // Each file was synced on its own; the folder's names must be on disk too
   // before it replaces the target, or a power cut could leave an empty report.
-  if (fsync(pending_folder_fd) != 0) {
+  // EINVAL: a filesystem that cannot sync a folder, which leaves nothing to do.
+  if (fsync(pending_folder_fd) != 0 && errno != EINVAL) {
     throw InvalidInput(path_ + ": cannot write: " + std::strerror(errno));
   }
   std::error_code error;

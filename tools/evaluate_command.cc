@@ -233,10 +233,9 @@ std::string EvaluateText(const LoadedModel& model,
     text += StrFormat(", features %s (%zu parameters), ",
                       evaluation.features.ToString().c_str(),
                       result.parameters.size());
-    text +=
-        result.samples > 0
-            ? StrFormat("%lld samples", static_cast<long long>(result.samples))
-            : std::string("the model's expected transitions");
+    text += result.samples > 0
+                ? Counted(result.samples, "sample")
+                : std::string("the model's expected transitions");
   }
   text += "\n\n";
   if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {

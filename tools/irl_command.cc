@@ -202,10 +202,10 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
   }
   text += StrFormat(
       "Under R the expert is %s: its least advantage over another action is "
-      "%.3g (tolerance %s).\n||R||_1 = %.6g, %d states with R != 0.\n\n",
+      "%.3g (tolerance %s).\n||R||_1 = %.6g, %s with R != 0.\n\n",
       result.expert_optimal ? "optimal" : "NOT optimal", result.min_advantage,
       FormatNumber(setting.options.tolerance).c_str(), result.reward_l1_norm,
-      result.nonzeros);
+      Counted(result.nonzeros, "state").c_str());
   text += StrFormat(
       "Re-planned on R by value iteration, agreement with the expert "
       "(exact / within ties):\n"

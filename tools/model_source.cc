@@ -183,6 +183,11 @@ void CheckModelSource(const po::variables_map& variables) {
     throw InvalidInput("choose one model source, not " + chosen[0] + " and " +
                        chosen[1]);
   }
+  // 0 is how the options say "no random lake", so a 0 given must be refused
+  // here, or it would quietly mean the default world.
+  if (Given(variables, "random-size")) {
+    CheckRandomSize(variables["random-size"].as<int>());
+  }
   const bool file_model = Given(variables, "mdp") || Given(variables, "gym");
   for (const char* name : kLakeOptions) {
     if (file_model && Given(variables, name)) {

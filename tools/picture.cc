@@ -923,8 +923,11 @@ Point LeastCoveredCorner(const std::vector<std::vector<Point>>& lines,
   };
   constexpr int kSamplesPerSegment = 16;
   for (const std::vector<Point>& line : lines) {
-    // A curve of one point is drawn as a dot, which a box would hide too.
-    if (line.size() == 1) cover(line[0]);
+    // A curve of one point is drawn as a dot, which a box would hide whole:
+    // it weighs as much as a segment.
+    if (line.size() == 1) {
+      for (int j = 0; j < kSamplesPerSegment; ++j) cover(line[0]);
+    }
     for (size_t i = 0; i + 1 < line.size(); ++i) {
       for (int j = 0; j < kSamplesPerSegment; ++j) {
         const double t = (j + 0.5) / kSamplesPerSegment;

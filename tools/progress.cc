@@ -140,11 +140,20 @@ void ProgressLine::Clear() {
   SetDrawn(false);
 }
 
+GeometricEstimate::GeometricEstimate(double tolerance) : tolerance_(tolerance) {
+  checkpoints_.reserve(kMaxCheckpoints + 1);
+  checkpoints_.push_back(Sums{});
+}
+
 double GeometricEstimate::TotalIterations(int iteration, double value) {
-  if (std::isnan(value)) return 0.0;
+  if (!std::isfinite(value)) return 0.0;
   if (value < tolerance_) return iteration;
-  const double x = iteration;
-  const double y = std::log(value);
+  if (count_ == 0) {
+    first_iteration_ = iteration;
+    first_log_value_ = std::log(value);
+  }
+  const double x = iteration - first_iteration_;
+  const double y = std::log(value) - first_log_value_;
   total_ = Sums{.x = total_.x + x,
                 .xx = total_.xx + x * x,
                 .y = total_.y + y,
@@ -161,7 +170,9 @@ double GeometricEstimate::TotalIterations(int iteration, double value) {
     }
   }
   if (count_ < 2) return 0.0;
-  const size_t checkpoint = (count_ - 1) / 2 / stride_;
+  constexpr size_t kLeastWindow = 8;
+  const size_t window = std::max(std::min(kLeastWindow, count_), count_ / 10);
+  const size_t checkpoint = (count_ - window) / stride_;
   const Sums& from = checkpoints_[checkpoint];
   const double n = static_cast<double>(count_ - checkpoint * stride_);
   const double mean_x = (total_.x - from.x) / n;
@@ -169,11 +180,16 @@ double GeometricEstimate::TotalIterations(int iteration, double value) {
   const double sxx = (total_.xx - from.xx) - n * mean_x * mean_x;
   const double sxy = (total_.xy - from.xy) - n * mean_x * mean_y;
   const double slope = sxy / sxx;
-  if (!(slope < 0.0)) return 0.0;
+  // A fall of less than 1e-9 (in log) over the window is flat, whatever
+  // rounding in the sums says: a real rate that slow would take beyond 10^9
+  // iterations anyway.
+  const double fall = slope * 2.0 * (x - mean_x);
+  if (!(fall < -1e-9)) return 0.0;
   // The first whole iteration past the crossing, as the stopping rule is
   // value < tolerance; never one already done.
-  const double crossing = mean_x + (std::log(tolerance_) - mean_y) / slope;
-  return std::max(std::floor(crossing) + 1.0, x + 1.0);
+  const double crossing =
+      mean_x + (std::log(tolerance_) - first_log_value_ - mean_y) / slope;
+  return std::max(std::floor(crossing) + 1.0, x + 1.0) + first_iteration_;
 }
 
 boost::program_options::options_description ProgressDescription(bool& quiet) {

@@ -70,31 +70,36 @@ void ClearProgressForWarning();
 // For runs that stop when a quantity shrinking about geometrically (value
 // iteration's change, fitted TD's residual) falls below a tolerance: the
 // iteration at which the trend of log(value) crosses log(tolerance). The trend
-// is the least-squares line through the later half of the values seen, not the
-// line through the last two: one sweep's change can sit 2x off the trend, and
-// the last two alone then swing the estimate by much of the run, while
-// the later half ages out the early transient and averages the wobble. 0 while
-// unknown: before two values, or when the trend does not fall.
+// is the least-squares line through the last tenth of the values seen (at
+// least 8), not the line through the last two: one sweep's change can sit 2x
+// off the trend, which swings a two-point estimate by most of the run from
+// one sweep to the next, while a tenth averages the wobble and, unlike a
+// longer window, still follows the contraction rate as it drifts. 0 while
+// unknown: before two values, or while the trend does not fall. Infinite and
+// NaN values are skipped.
 class GeometricEstimate {
  public:
-  explicit GeometricEstimate(double tolerance) : tolerance_(tolerance) {}
+  explicit GeometricEstimate(double tolerance);
   double TotalIterations(int iteration, double value);
 
  private:
-  // Sums from the first value on, so that the later half is a difference of
+  // Sums from the first value on, so that the last tenth is a difference of
   // two and each call costs O(1): the current ones, and those after every
   // `stride_` values. The stride doubles whenever the checkpoints would pass
-  // kMaxCheckpoints, so a run of any length keeps a few kB, and the half
-  // starts at most 1/512 of the run from the middle.
+  // kMaxCheckpoints, so a run of any length keeps 33 kB, and the window starts
+  // at most 1/512 of the run early. x and y count from the first value seen,
+  // so that the sums stay small and a flat run sums to exactly 0.
   struct Sums {
     double x = 0.0, xx = 0.0, y = 0.0, xy = 0.0;
   };
   static constexpr size_t kMaxCheckpoints = 1024;
   double tolerance_;
+  int first_iteration_ = 0;
+  double first_log_value_ = 0.0;
   Sums total_;
   size_t count_ = 0;
   size_t stride_ = 1;
-  std::vector<Sums> checkpoints_{Sums{}};
+  std::vector<Sums> checkpoints_;
 };
 
 // The --quiet option of commands that show progress.
