@@ -92,10 +92,6 @@ void WarnIfNoGoalReachable(const LoadedModel& model) {
             << "; the values count only the rewards on the way\n";
 }
 
-}  // namespace
-
-namespace {
-
 // The lake sources: what `bellman map` takes, and the first part of a model.
 void AddLakeSources(po::options_description& group,
                     ModelSourceOptions& options) {
