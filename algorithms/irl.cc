@@ -17,6 +17,12 @@
 namespace bellman {
 namespace {
 
+// |R(s)| at or below tolerance x rmax is the simplex's round-off, not a
+// reward: `nonzeros` does not count it, and WithoutRoundOff shows it as 0.
+bool IsRoundOff(double r, const IrlOptions& options) {
+  return std::abs(r) <= options.tolerance * options.rmax;
+}
+
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 constexpr IrlFormulation kAllFormulations[] = {IrlFormulation::kAutomatic,
@@ -460,7 +466,7 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
     result.nonzeros = 0;
     for (const double r : result.reward) {
       result.reward_l1_norm += std::abs(r);
-      result.nonzeros += std::abs(r) > options.tolerance * options.rmax;
+      result.nonzeros += !IsRoundOff(r, options);
     }
     result.min_advantage =
         MinAdvantage(mdp, expert, result.reward, options.gamma);
@@ -542,7 +548,7 @@ std::vector<double> WithoutRoundOff(std::span<const double> reward,
                                     const IrlOptions& options) {
   std::vector<double> shown(reward.begin(), reward.end());
   for (double& r : shown) {
-    if (std::abs(r) <= options.tolerance * options.rmax) r = 0.0;
+    if (IsRoundOff(r, options)) r = 0.0;
   }
   return shown;
 }

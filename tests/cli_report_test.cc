@@ -44,10 +44,18 @@ bool NoPartialFolderIn(const fs::path& folder) {
   return true;
 }
 
-TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
+class ReportTest : public CliTest {
+ protected:
+  CommandResult RunQuickReport(const fs::path& out,
+                               const std::string& more_options = "") {
+    return Run("report " + std::string(kQuickReport) + more_options +
+               " --out " + out.string());
+  }
+};
+
+TEST_F(ReportTest, HoldsEveryNumberOfItsResults) {
   const fs::path out = dir_ / "report";
-  const CommandResult result =
-      Run("report " + std::string(kQuickReport) + " --out " + out.string());
+  const CommandResult result = RunQuickReport(out);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string markdown = ReadFile(out / "report.md");
   const nlohmann::json results =
@@ -80,10 +88,9 @@ TEST_F(CliTest, ReportHoldsEveryNumberOfItsResults) {
 
 // --pictures svg: the same pictures as SVG, each linked and parsing as XML,
 // the grid pictures with one cell element per state.
-TEST_F(CliTest, ReportDrawsSvgPicturesOnRequest) {
+TEST_F(ReportTest, DrawsSvgPicturesOnRequest) {
   const fs::path out = dir_ / "report";
-  const CommandResult result = Run("report " + std::string(kQuickReport) +
-                                   " --pictures svg --out " + out.string());
+  const CommandResult result = RunQuickReport(out, " --pictures svg");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string markdown = ReadFile(out / "report.md");
   const std::regex link(R"(!\[[^\]]*\]\(([^)]+)\))");
@@ -119,14 +126,11 @@ std::pair<int, int> PngSize(const std::string& png) {
 // The page opens in a real browser: headless Chromium (Debian's, installed by
 // scripts/setup.sh) loads report.html, its DOM has every table and picture,
 // and it takes a screenshot of it, kept beside the report.
-TEST_F(CliTest, ReportOpensInHeadlessChromium) {
+TEST_F(ReportTest, OpensInHeadlessChromium) {
   const char* kChromium = "/usr/bin/chromium";
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(
-      Run("report " + std::string(kQuickReport) + " --out " + out.string())
-          .exit_code,
-      0);
+  ASSERT_EQ(RunQuickReport(out).exit_code, 0);
   // The flags a sandboxed machine without a network and a display needs
   // (no D-Bus, no GPU, no background requests), and a fresh profile.
   const std::string flags =
@@ -163,17 +167,11 @@ TEST_F(CliTest, ReportOpensInHeadlessChromium) {
   EXPECT_EQ(PngSize(ReadFile(screenshot)), (std::pair{1000, 3000}));
 }
 
-TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
+TEST_F(ReportTest, RerunReproducesItsNumbersAndReplacesTheFolder) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(
-      Run("report " + std::string(kQuickReport) + " --out " + out.string())
-          .exit_code,
-      0);
+  ASSERT_EQ(RunQuickReport(out).exit_code, 0);
   const std::string first = ReadFile(out / "results.json");
-  ASSERT_EQ(
-      Run("report " + std::string(kQuickReport) + " --out " + out.string())
-          .exit_code,
-      0);
+  ASSERT_EQ(RunQuickReport(out).exit_code, 0);
   EXPECT_EQ(ReadFile(out / "results.json"), first);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
@@ -185,12 +183,9 @@ TEST_F(CliTest, ReportRerunReproducesItsNumbersAndReplacesTheFolder) {
 // signal stays ignored (tools/atomic_file.h); the handler is the same. A
 // staging folder that a report killed outright left, over a minute old and
 // locked by no process, is removed by the next report.
-TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
+TEST_F(ReportTest, InterruptedLeavesThePreviousReport) {
   const fs::path out = dir_ / "report";
-  ASSERT_EQ(
-      Run("report " + std::string(kQuickReport) + " --out " + out.string())
-          .exit_code,
-      0);
+  ASSERT_EQ(RunQuickReport(out).exit_code, 0);
   const std::string before = ReadFile(out / "results.json");
   const fs::path abandoned = dir_ / ".report.partial-killed";
   fs::create_directories(abandoned);
@@ -210,7 +205,7 @@ TEST_F(CliTest, ReportInterruptedLeavesThePreviousReport) {
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
 
-TEST_F(CliTest, ReportRefusesOutputsItCannotOwn) {
+TEST_F(ReportTest, RefusesOutputsItCannotOwn) {
   const fs::path file = Write("a_file", "keep me\n");
   ExpectFailure("report --out " + file.string(), 1, "is not a folder");
   EXPECT_EQ(ReadFile(file), "keep me\n");
