@@ -98,6 +98,17 @@ class Mdp {
     return expected_rewards_[row(s, a)];
   }
 
+  // The world's own states are 0 .. num_shown_states() - 1 (all of them
+  // unless the builder was told otherwise). Any states after them belong to
+  // the model alone: the import of a Gymnasium table adds one, where its
+  // terminated transitions end (worlds/mdp_json.h). Such a state is terminal,
+  // has no start mass, no grid cell, and no name of the world's. To the
+  // algorithms it is an ordinary terminal state; the tools show only the
+  // world's states (values, policies, tables, pictures, counts) and read
+  // per-state inputs (policy and feature files) with one entry per shown
+  // state.
+  int num_shown_states() const { return num_shown_states_; }
+
   bool is_terminal(int s) const { return terminal_[s] != 0; }
   std::span<const uint8_t> terminal_flags() const { return terminal_; }
   int num_terminal_states() const;
@@ -127,6 +138,7 @@ class Mdp {
   Mdp() = default;
 
   int num_states_ = 0;
+  int num_shown_states_ = 0;
   int num_actions_ = 0;
   std::vector<int32_t> row_offsets_;
   std::vector<int32_t> next_states_;

@@ -12,7 +12,9 @@
 namespace bellman {
 
 MdpBuilder::MdpBuilder(int num_states, int num_actions)
-    : num_states_(num_states), num_actions_(num_actions) {
+    : num_states_(num_states),
+      num_shown_states_(num_states),
+      num_actions_(num_actions) {
   if (num_states <= 0 || num_actions <= 0) {
     Fail(StrFormat(
         "an MDP needs at least one state and one action (got %d states, "
@@ -95,6 +97,14 @@ void MdpBuilder::SetStartState(int s) {
   }
   start_.assign(num_states_, 0.0);
   start_[s] = 1.0;
+}
+
+void MdpBuilder::SetNumShownStates(int count) {
+  if (count < 1 || count > num_states_) {
+    Fail(StrFormat("%d shown states for a model of %d states", count,
+                   num_states_));
+  }
+  num_shown_states_ = count;
 }
 
 void MdpBuilder::SetStateNames(std::vector<std::string> names) {
@@ -218,13 +228,7 @@ void MdpBuilder::CompactRows() {
       p.push_back(probability);
       pr.push_back(weighted_reward);
     }
-    if (!(std::abs(sum - 1.0) <= row_sum_tolerance_)) {
-      Fail(StrFormat(
-          "state %d, action %d: probabilities sum to %s, not 1 (tolerance "
-          "%s)",
-          s, a, FormatNumber(sum).c_str(),
-          FormatNumber(row_sum_tolerance_).c_str()));
-    }
+    CheckRowSum(s, a, sum);
     for (size_t i = 0; i < next.size(); ++i) {
       next_states_[write] = next[i];
       probabilities_[write] = p[i] / sum;
@@ -238,6 +242,15 @@ void MdpBuilder::CompactRows() {
   next_states_.resize(write);
   probabilities_.resize(write);
   rewards_.resize(write);
+}
+
+void MdpBuilder::CheckRowSum(int s, int a, double sum) const {
+  if (!(std::abs(sum - 1.0) <= row_sum_tolerance_)) {
+    Fail(StrFormat(
+        "state %d, action %d: probabilities sum to %s, not 1 (tolerance %s)", s,
+        a, FormatNumber(sum).c_str(),
+        FormatNumber(row_sum_tolerance_).c_str()));
+  }
 }
 
 Mdp MdpBuilder::Build() && {
@@ -273,11 +286,20 @@ Mdp MdpBuilder::Build() && {
     Fail(StrFormat("%zu action names for %d actions", action_names_.size(),
                    num_actions_));
   }
+  const int shown = num_shown_states_;
   if (grid_ && (grid_->rows <= 0 || grid_->cols <= 0 ||
-                static_cast<int64_t>(grid_->rows) * grid_->cols != S ||
-                static_cast<int64_t>(grid_->cells.size()) != S)) {
+                static_cast<int64_t>(grid_->rows) * grid_->cols != shown ||
+                static_cast<int64_t>(grid_->cells.size()) != shown)) {
     Fail(StrFormat("grid layout %dx%d does not match %d states", grid_->rows,
-                   grid_->cols, S));
+                   grid_->cols, shown));
+  }
+  for (int s = shown; s < S; ++s) {
+    if (!terminal_[s] || start_[s] != 0.0) {
+      Fail(
+          StrFormat("state %d is not shown, so it must be terminal and have "
+                    "no start probability",
+                    s));
+    }
   }
 
   if (!in_row_order_) SortIntoRowOrder();
@@ -286,6 +308,7 @@ Mdp MdpBuilder::Build() && {
   mdp.row_offsets_ = std::move(row_offsets_);
 
   mdp.num_states_ = S;
+  mdp.num_shown_states_ = shown;
   mdp.num_actions_ = num_actions_;
   mdp.next_states_ = std::move(next_states_);
   mdp.probabilities_ = std::move(probabilities_);

@@ -45,6 +45,11 @@ class MdpBuilder {
   void SetStartDistribution(std::vector<double> start);
   void SetStartState(int s);
 
+  // Only states 0 .. count - 1 are the world's (Mdp::num_shown_states); Build()
+  // checks that every later one is terminal with no start mass, and that the
+  // grid, if any, covers the shown states. Default: all states are shown.
+  void SetNumShownStates(int count);
+
   void SetStateNames(std::vector<std::string> names);
   void SetActionNames(std::vector<std::string> names);
   void SetGrid(GridLayout grid);
@@ -58,6 +63,11 @@ class MdpBuilder {
 
   Mdp Build() &&;
 
+  // Throws the error Build() gives unless `sum`, the probabilities of the
+  // outcomes of (s, a), is 1 within the row-sum tolerance: for rows a reader
+  // checks but does not add (a terminal state's listed self-loops).
+  void CheckRowSum(int s, int a, double sum) const;
+
  private:
   [[noreturn]] void Fail(const std::string& message) const;
   void RecordRowsOfOutcomes();
@@ -65,6 +75,7 @@ class MdpBuilder {
   void CompactRows();
 
   int num_states_;
+  int num_shown_states_;
   int num_actions_;
   double row_sum_tolerance_ = 1e-9;
   std::string context_;

@@ -426,6 +426,38 @@ std::vector<BuildErrorCase> BuildErrorCases() {
          std::move(b).Build();
        },
        {"grid layout 2x2 does not match 5 states"}},
+      {"HiddenStateNotTerminal",
+       [] {
+         MdpBuilder b(5, 2);
+         AddValidRows(b);
+         b.SetNumShownStates(3);
+         std::move(b).Build();
+       },
+       {"state 3 is not shown, so it must be terminal"}},
+      {"HiddenStateWithStartMass",
+       [] {
+         MdpBuilder b(5, 2);
+         AddValidRows(b);
+         b.SetNumShownStates(4);
+         b.SetStartDistribution({0.5, 0, 0, 0, 0.5});
+         std::move(b).Build();
+       },
+       {"state 4 is not shown", "no start probability"}},
+      {"NoShownStates",
+       [] { MdpBuilder(5, 2).SetNumShownStates(0); },
+       {"0 shown states for a model of 5 states"}},
+      {"MoreShownStatesThanStates",
+       [] { MdpBuilder(5, 2).SetNumShownStates(6); },
+       {"6 shown states for a model of 5 states"}},
+      {"GridMustCoverTheShownStates",
+       [] {
+         MdpBuilder b(5, 2);
+         AddValidRows(b);
+         b.SetNumShownStates(4);
+         b.SetGrid(GridLayout{1, 5, {'S', 'F', 'F', 'F', 'G'}});
+         std::move(b).Build();
+       },
+       {"grid layout 1x5 does not match 4 states"}},
       {"NegativeTolerance",
        [] { MdpBuilder(5, 2).SetRowSumTolerance(-1e-9); },
        {"row-sum tolerance"}},
@@ -501,6 +533,28 @@ TEST(MdpBuilderToleranceTest, DefaultToleranceAcceptsTenDigitProbabilities) {
   for (const StoredOutcome& o : RowOf(mdp, 0, 0)) {
     EXPECT_NEAR(o.probability, 1.0 / 3.0, 2 * kEps);
   }
+}
+
+// ---------------------------------------------------------------------------------
+// Shown states.
+
+TEST(MdpBuilderShownStatesTest, AllStatesAreShownUnlessToldOtherwise) {
+  MdpBuilder builder(5, 2);
+  AddValidRows(builder);
+  EXPECT_EQ(std::move(builder).Build().num_shown_states(), 5);
+}
+
+TEST(MdpBuilderShownStatesTest, AHiddenTerminalStateIsKeptAsAnyTerminal) {
+  MdpBuilder builder(5, 2);
+  AddValidRows(builder);
+  builder.SetNumShownStates(4);
+  builder.SetGrid(GridLayout{2, 2, {'S', 'F', 'F', 'G'}});
+  const Mdp mdp = std::move(builder).Build();
+  EXPECT_EQ(mdp.num_states(), 5);
+  EXPECT_EQ(mdp.num_shown_states(), 4);
+  EXPECT_TRUE(mdp.is_terminal(4));
+  EXPECT_THAT(RowOf(mdp, 3, 1), ElementsAre(StoredOutcome{3, 0.5, 0.0},
+                                            StoredOutcome{4, 0.5, 1.0}));
 }
 
 // ---------------------------------------------------------------------------------
