@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
@@ -382,6 +383,12 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
     }
   }
 
+  // The probabilities of each listed action of a terminal state, by row
+  // a * S + s: few, so a map.
+  std::map<int64_t, double> terminal_loop_sums;
+  const auto builder_row = [num_states](int s, int a) {
+    return static_cast<int64_t>(a) * num_states + s;
+  };
   builder.Reserve(static_cast<int64_t>(transitions->size()));
   for (size_t k = 0; k < transitions->size(); ++k) {
     const Json& transition = (*transitions)[k];
@@ -398,12 +405,25 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
     const double p = check.Probability(transition[3], place);
     const double r = check.Number(transition[4], place, "reward");
     if (is_terminal[s]) {
-      check.Fail(
-          StrFormat("%s: state %d is terminal; terminal states are absorbing "
-                    "and take no transitions",
-                    place.c_str(), s));
+      // Tools without a terminal flag write the absorbing loop out; it says
+      // what "terminal" says, so it is checked and left out.
+      if (next_state != s || r != 0.0) {
+        check.Fail(StrFormat(
+            "%s: state %d is terminal; a terminal state is absorbing and may "
+            "list only its self-loop with reward 0, not %s",
+            place.c_str(), s,
+            next_state != s
+                ? StrFormat("a move to state %d", next_state).c_str()
+                : ("reward " + FormatNumber(r)).c_str()));
+      }
+      terminal_loop_sums[builder_row(s, a)] += p;
+      continue;
     }
     builder.AddTransition(s, a, next_state, p, r);
+  }
+  for (const auto& [row, sum] : terminal_loop_sums) {
+    builder.CheckRowSum(static_cast<int>(row % num_states),
+                        static_cast<int>(row / num_states), sum);
   }
 
   const auto start = document.find("start");
@@ -487,15 +507,19 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
     }
   }
 
-  struct Transition {
+  struct Outcome {
     int s;
     int a;
     int next_state;
     double p;
     double r;
+    bool terminated;
   };
-  std::vector<Transition> transitions;
-  std::vector<uint8_t> is_terminal(num_states, 0);
+  std::vector<Outcome> outcomes_in_row_order;
+  // A state ends the episode when each of its actions has an outcome, and each
+  // of its outcomes that can happen (p > 0) is terminated with reward 0: its
+  // value is 0 under Gymnasium's backup, as a terminal state's is.
+  std::vector<uint8_t> ends_episode(num_states, 1);
   for (int a = 0; a < num_actions; ++a) {
     for (int s = 0; s < num_states; ++s) {
       const Json& outcomes =
@@ -506,6 +530,7 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
             "got %s",
             s, a, Quote(outcomes).c_str()));
       }
+      bool can_happen = false;
       for (size_t k = 0; k < outcomes.size(); ++k) {
         const Json& outcome = outcomes[k];
         const std::string place = StrFormat("P[%d][%d][%zu]", s, a, k);
@@ -521,26 +546,58 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
           check.Fail(StrFormat("%s: done must be true or false, got %s",
                                place.c_str(), Quote(outcome[3]).c_str()));
         }
-        // Terminal wins over a done = false arrival elsewhere (see the header).
-        if (outcome[3].get<bool>()) is_terminal[next_state] = 1;
-        transitions.push_back({s, a, next_state, p, r});
+        const bool terminated = outcome[3].get<bool>();
+        if (p > 0.0) {
+          can_happen = true;
+          if (!terminated || r != 0.0) ends_episode[s] = 0;
+        }
+        outcomes_in_row_order.push_back({s, a, next_state, p, r, terminated});
       }
+      if (!can_happen) ends_episode[s] = 0;
     }
   }
 
-  MdpBuilder builder = NewBuilder(num_states, num_actions, source);
+  // Gymnasium backs up r + gamma (1 - terminated) V(s2). A terminated outcome
+  // into a state that ends the episode is that backup as it stands (V(s2) =
+  // 0); one into any other state, whose own value is not 0, goes to the sink.
+  const auto to_sink = [&](const Outcome& outcome) {
+    return outcome.terminated && outcome.p > 0.0 && !ends_episode[outcome.s] &&
+           !ends_episode[outcome.next_state];
+  };
+  const bool needs_sink = std::any_of(outcomes_in_row_order.begin(),
+                                      outcomes_in_row_order.end(), to_sink);
+  const int sink = num_states;
+  MdpBuilder builder =
+      NewBuilder(num_states + (needs_sink ? 1 : 0), num_actions, source);
   builder.SetContext(source);
   builder.SetRowSumTolerance(row_sum_tolerance);
-  for (int s = 0; s < num_states; ++s) {
-    if (is_terminal[s]) builder.SetTerminal(s);
+  if (needs_sink) {
+    builder.SetTerminal(sink);
+    builder.SetNumShownStates(num_states);
   }
-  // Gymnasium ends the episode on arrival in a terminal state, so what its
-  // table lists for that state's actions (self-loops with done = true) never
-  // happens.
-  builder.Reserve(static_cast<int64_t>(transitions.size()));
-  for (const Transition& t : transitions) {
-    if (!is_terminal[t.s])
-      builder.AddTransition(t.s, t.a, t.next_state, t.p, t.r);
+  for (int s = 0; s < num_states; ++s) {
+    if (ends_episode[s]) builder.SetTerminal(s);
+  }
+  builder.Reserve(static_cast<int64_t>(outcomes_in_row_order.size()));
+  for (size_t k = 0; k < outcomes_in_row_order.size();) {
+    const Outcome& first = outcomes_in_row_order[k];
+    if (!ends_episode[first.s]) {
+      builder.AddTransition(first.s, first.a,
+                            to_sink(first) ? sink : first.next_state, first.p,
+                            first.r);
+      ++k;
+      continue;
+    }
+    // A state that ends the episode is terminal, with no rows of its own;
+    // what it lists must still be a distribution.
+    double sum = 0.0;
+    for (; k < outcomes_in_row_order.size() &&
+           outcomes_in_row_order[k].s == first.s &&
+           outcomes_in_row_order[k].a == first.a;
+         ++k) {
+      sum += outcomes_in_row_order[k].p;
+    }
+    builder.CheckRowSum(first.s, first.a, sum);
   }
   return std::move(builder).Build();
 }

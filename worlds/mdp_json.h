@@ -46,9 +46,13 @@ namespace bellman {
 //                   tolerance (1e-9 unless the caller says otherwise); the row
 //                   is then rescaled to sum to 1 exactly.
 //   "terminal"      optional, array of state indices (default: none).
-//                   Terminal states are absorbing with value 0 and take no
-//                   transitions: one as the s of a transition is an error.
-//                   Repeats are allowed.
+//                   Terminal states are absorbing with value 0. Repeats are
+//                   allowed. A terminal state needs no transitions; it may
+//                   list its absorbing self-loop [s, a, s, p, 0] (as tools
+//                   with no terminal flag write it), for some or all actions,
+//                   each listed action's p summing to 1 within the
+//                   tolerance. Any other transition from a terminal state (to
+//                   another state, or paying a reward) is an error.
 //   "start"         optional, array of S probabilities: the start
 //                   distribution rho (default: all mass on state 0). It must
 //                   sum to 1 within the tolerance.
@@ -89,15 +93,29 @@ Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance = 1e-9);
 // "0" .. "S-1" for the states (in any order) and "0" .. "A-1" for the actions
 // of every state.
 //
-// Semantics:
-// - Outcomes with the same s2 are merged as in the Bellman format (FrozenLake
-//   lists the same s2 once per slip direction that bumps into a wall).
-// - Every s2 reached with done = true becomes terminal (absorbing, value 0).
-//   If a state is reached with done = true somewhere and done = false
-//   elsewhere, the table is ambiguous and terminal wins.
-// - The rows of terminal states are checked for form but not used: Gymnasium
-//   lists them as self-loops with done = true, and since its episode ends on
-//   arrival they never matter.
+// `done` is Gymnasium's `terminated`, a property of the transition: Gymnasium
+// backs up r + gamma (1 - terminated) V(s2), and s2 keeps its own rows and
+// value (Taxi's drop-off states are reached both ways; CliffWalking's goal
+// has rows of its own that lead away). The model reproduces that backup
+// exactly:
+// - A state ends the episode when every outcome of every action that can
+//   happen (p > 0) has done = true and reward 0 (FrozenLake's H and G, which
+//   Gymnasium lists as such self-loops). Its value is 0 either way, so it
+//   becomes a terminal state of the model (drawn as a goal), and every
+//   outcome into it goes to it, done or not.
+// - A done = true outcome into any other state goes instead to one extra
+//   terminal state, the sink, after the table's own states: state S of a
+//   table of S states, not shown (Mdp::num_shown_states() is S). Values,
+//   policies, tables and counts show the S states of the table; policy and
+//   feature files give one entry per table state. The sink is added only
+//   when such an outcome exists, so FrozenLake's tables have S states.
+// - Outcomes with p = 0 have no effect at all: neither their done flag nor
+//   their reward counts.
+// - Outcomes of one action that lead to the same state of the model (the
+//   same s2, or the sink) are merged as in the Bellman format, which keeps
+//   r(s,a) (FrozenLake lists the same s2 once per slip direction that bumps
+//   into a wall).
+// - Every action of a state that ends the episode must still sum to 1.
 // - The table holds no start distribution; the model starts in state 0,
 //   where FrozenLake's S is on Gymnasium's maps.
 //

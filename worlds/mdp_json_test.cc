@@ -337,9 +337,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"RewardNull",
                  Chain("[[0, 0, 1, 1, null]]"),
                  {"transitions[0]: reward must be a number, got null"}},
-        BadInput{"TerminalTakesTransitions",
-                 Chain("[[0, 0, 1, 1, 0], [1, 0, 1, 1, 0]]"),
-                 {"transitions[1]: state 1 is terminal"}},
+        BadInput{"TerminalMovesAway",
+                 Chain("[[0, 0, 1, 1, 0], [1, 0, 0, 1, 0]]"),
+                 {"transitions[1]: state 1 is terminal; a terminal state is "
+                  "absorbing and may list only its self-loop with reward 0, "
+                  "not a move to state 0"}},
+        BadInput{"TerminalLoopPays",
+                 Chain("[[0, 0, 1, 1, 0], [1, 0, 1, 1, 2.5]]"),
+                 {"transitions[1]: state 1 is terminal", "not reward 2.5"}},
+        BadInput{"TerminalLoopNotWhole",
+                 Chain("[[0, 0, 1, 1, 0], [1, 0, 1, 0.5, 0]]"),
+                 {"lake.json: state 1, action 0: probabilities sum to 0.5, "
+                  "not 1"}},
         BadInput{
             "TerminalNotArray",
             R"({"states": 2, "actions": 1, "terminal": 1, "transitions": []})",
@@ -398,6 +407,28 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return info.param.name;
     });
+
+// What tools without a terminal flag write: the absorbing self-loop, paying 0,
+// for every action or only some, split or whole. It is the model of the same
+// file without those lines.
+TEST(MdpJsonTest, TerminalSelfLoopsWithRewardZeroAreAccepted) {
+  const Mdp expected = ParseMdpJson(R"({"states": 2, "actions": 2,
+      "transitions": [[0, 0, 1, 1, 3], [0, 1, 0, 1, 0]], "terminal": [1]})",
+                                    "lake.json");
+  for (const std::string loops :
+       {"[1, 0, 1, 1, 0], [1, 1, 1, 1.0, -0.0]", "[1, 1, 1, 1, 0]",
+        "[1, 0, 1, 0.25, 0], [1, 0, 1, 0.75, 0], [1, 1, 1, 0, 0], "
+        "[1, 1, 1, 1, 0]"}) {
+    SCOPED_TRACE(loops);
+    const Mdp mdp = ParseMdpJson(R"({"states": 2, "actions": 2,
+        "transitions": [)" + loops + R"(, [0, 0, 1, 1, 3], [0, 1, 0, 1, 0]],
+        "terminal": [1]})",
+                                 "lake.json");
+    EXPECT_EQ(EntriesOf(mdp), EntriesOf(expected));
+    EXPECT_THAT(ToVector(mdp.terminal_flags()), ElementsAre(0, 1));
+    EXPECT_EQ(mdp.num_shown_states(), 2);
+  }
+}
 
 TEST(MdpJsonTest, RepeatedTerminalEntriesAreFine) {
   const Mdp mdp = ParseMdpJson(
@@ -553,11 +584,12 @@ TEST(GymJsonTest, SampleFileIsTheCourseTableOf4x4) {
   ExpectSameModel(ReadGymJson(path), BuildFrozenLake(LakeMap::FromRows(k4x4)));
 }
 
-TEST(GymJsonTest, KeysInAnyOrderDuplicatesSummedAndTerminalWins) {
-  // State 2 is reached with done = true from state 0 and with done = false from
-  // state 1: terminal wins. Its own rows, self-loops, are not used.
+TEST(GymJsonTest, KeysInAnyOrderDuplicatesSummedAndZeroRewardEndsTerminal) {
+  // Every outcome of state 2 is done with reward 0 (Gymnasium's H and G): it
+  // ends the episode, so it is terminal, reached done from state 0 and not
+  // done from state 1 alike, and no sink is needed.
   const Mdp mdp = ParseGymJson(R"({
-    "2": {"1": [[1.0, 2, 0.0, true]], "0": [[1.0, 2, 0.0, true]]},
+    "2": {"1": [[1.0, 2, 0.0, true]], "0": [[1.0, 0, 0.0, true]]},
     "0": {"1": [[0.25, 0, 0.0, false], [0.25, 0, 2.0, false],
                 [0.5, 1, 0.0, false]],
           "0": [[0.5, 2, 1.0, true], [0.5, 1, 0.0, false]]},
@@ -570,7 +602,49 @@ TEST(GymJsonTest, KeysInAnyOrderDuplicatesSummedAndTerminalWins) {
                       {{1, 0, 2}, {1.0, 3.0}},
                       {{1, 1, 1}, {1.0, -1.0}}});
   EXPECT_THAT(ToVector(mdp.terminal_flags()), ElementsAre(0, 0, 1));
+  EXPECT_EQ(mdp.num_shown_states(), 3);
   EXPECT_THAT(ToVector(mdp.start_distribution()), ElementsAre(1, 0, 0));
+}
+
+// State 1 is reached with done = true from state 0 and with done = false from
+// state 2, and has rows of its own: it stays an ordinary state, and the done
+// outcomes (both of state 0's, merged, and state 1's own) go to the sink,
+// state 3, which is terminal and not shown.
+TEST(GymJsonTest, DoneIntoAStateWithRowsOfItsOwnGoesToTheSink) {
+  const Mdp mdp = ParseGymJson(R"({
+    "0": {"0": [[0.5, 1, 2.0, true], [0.25, 2, 4.0, true],
+                [0.25, 0, 0.0, false]]},
+    "1": {"0": [[1.0, 1, -1.0, true]]},
+    "2": {"0": [[1.0, 1, 0.0, false]]}})",
+                               "gym.json");
+  EXPECT_EQ(mdp.num_states(), 4);
+  EXPECT_EQ(mdp.num_shown_states(), 3);
+  EXPECT_THAT(ToVector(mdp.terminal_flags()), ElementsAre(0, 0, 0, 1));
+  EXPECT_THAT(ToVector(mdp.start_distribution()), ElementsAre(1, 0, 0, 0));
+  ExpectEntries(mdp, {{{0, 0, 0}, {0.25, 0.0}},
+                      {{0, 0, 3}, {0.75, (0.5 * 2.0 + 0.25 * 4.0) / 0.75}},
+                      {{1, 0, 3}, {1.0, -1.0}},
+                      {{2, 0, 1}, {1.0, 0.0}}});
+}
+
+// An outcome that cannot happen changes nothing: state 1 is reached done only
+// with p = 0, so it is neither terminal nor a reason for a sink, and state 2's
+// p = 0 outcome that is not done does not keep it from ending the episode.
+TEST(GymJsonTest, OutcomesWithProbabilityZeroHaveNoEffect) {
+  const Mdp mdp = ParseGymJson(R"({
+    "0": {"0": [[1.0, 1, 0.0, false], [0.0, 1, 7.0, true]],
+          "1": [[1.0, 2, 1.0, true]]},
+    "1": {"0": [[1.0, 0, 1.0, false]], "1": [[1.0, 1, 0.0, false]]},
+    "2": {"0": [[1.0, 2, 0.0, true], [0.0, 0, 5.0, false]],
+          "1": [[1.0, 2, 0.0, true]]}})",
+                               "gym.json");
+  EXPECT_EQ(mdp.num_states(), 3);
+  EXPECT_EQ(mdp.num_shown_states(), 3);
+  EXPECT_THAT(ToVector(mdp.terminal_flags()), ElementsAre(0, 0, 1));
+  ExpectEntries(mdp, {{{0, 0, 1}, {1.0, 0.0}},
+                      {{0, 1, 2}, {1.0, 1.0}},
+                      {{1, 0, 0}, {1.0, 1.0}},
+                      {{1, 1, 1}, {1.0, 0.0}}});
 }
 
 class GymJsonBadInputTest : public ::testing::TestWithParam<BadInput> {};
@@ -669,7 +743,12 @@ INSTANTIATE_TEST_SUITE_P(
             {"gym.json: state 0, action 0: probabilities sum to 0.5, not 1"}},
         BadInput{"NoOutcomes",
                  Table("[]"),
-                 {"gym.json: state 0, action 0: no outcomes"}}),
+                 {"gym.json: state 0, action 0: no outcomes"}},
+        // State 1 ends the episode (done, reward 0) but its row is not whole.
+        BadInput{
+            "RowSumOfAStateThatEndsTheEpisode",
+            Table("[[1.0, 1, 0.0, true]]", R"({"0": [[0.5, 1, 0.0, true]]})"),
+            {"gym.json: state 1, action 0: probabilities sum to 0.5, not 1"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return info.param.name;
     });
