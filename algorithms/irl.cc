@@ -394,6 +394,11 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
   IrlLp irl{LpProblem(LpSense::kMaximize), S};
   LpProblem& lp = irl.problem;
   std::vector<LpTerm> l1_norm;
+  // The model's own states (Mdp::num_shown_states; the sink where an episode
+  // has ended) are no place of the world to reward: R = 0 there.
+  const auto reward_bound = [&](int s) {
+    return s < mdp.num_shown_states() ? bound : 0.0;
+  };
 
   if (formulation == IrlFormulation::kDense) {
     int64_t non_terminal = 0;
@@ -408,7 +413,9 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
     // R(s) with t(s) >= |R(s)|: splitting R instead would double the dense
     // rows.
     irl.reward_plus = lp.num_cols();
-    for (int s = 0; s < S; ++s) lp.AddColumn(-bound, bound, 0.0);
+    for (int s = 0; s < S; ++s) {
+      lp.AddColumn(-reward_bound(s), reward_bound(s), 0.0);
+    }
     const std::vector<int> min_term = AddMinTermColumns(mdp, bound, gamma, lp);
     if (normalised || options.l1 > 0.0) {
       const int abs = lp.num_cols();
@@ -428,9 +435,9 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
     const double value_bound = bound / (1.0 - gamma);
     for (int s = 0; s < S; ++s) lp.AddColumn(-value_bound, value_bound, 0.0);
     irl.reward_plus = lp.num_cols();
-    for (int s = 0; s < S; ++s) lp.AddColumn(0.0, bound, l1_cost);
+    for (int s = 0; s < S; ++s) lp.AddColumn(0.0, reward_bound(s), l1_cost);
     irl.reward_minus = lp.num_cols();
-    for (int s = 0; s < S; ++s) lp.AddColumn(0.0, bound, l1_cost);
+    for (int s = 0; s < S; ++s) lp.AddColumn(0.0, reward_bound(s), l1_cost);
     for (int s = 0; s < S; ++s) {
       l1_norm.push_back({irl.reward_plus + s, 1.0});
       l1_norm.push_back({irl.reward_minus + s, 1.0});

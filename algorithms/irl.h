@@ -39,7 +39,8 @@ namespace bellman {
 // constraint (all its rows are equal). docs/irl.md says why this model and
 // what it means for re-planning.
 //
-// Standard form. Columns: R(s) in [-rmax, rmax]; m(s) in
+// Standard form. Columns: R(s) in [-rmax, rmax] (0 on the model's own states
+// beyond Mdp::num_shown_states, where nothing of the world is left); m(s) in
 // [0, 2 rmax / (1 - gamma)] for every non-terminal s (the inner min). Rows:
 // D_a(s) R - m(s) >= 0 for every non-terminal s and a != pi(s), which with m >=
 // 0 are also the optimality constraints. Objective: maximise sum m - l1

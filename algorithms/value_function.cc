@@ -1,6 +1,8 @@
 #include "algorithms/value_function.h"
 
+#include <algorithm>
 #include <charconv>
+#include <numeric>
 #include <sstream>
 
 #include "mdp/error.h"
@@ -91,7 +93,11 @@ FeatureMatrix RadialBasisFeatures(int k, double width, const GridLayout& grid) {
   return FeatureMatrix::FromDense(S, d, phi_s_j);
 }
 
-FeatureMatrix FileFeatures(const std::string& path, int num_states) {
+// One row per state the model shows (Mdp::num_shown_states), as the user
+// writes it; the model's own states are terminal, valued 0 whatever their
+// features, and get a row of zeros.
+FeatureMatrix FileFeatures(const std::string& path, const Mdp& mdp) {
+  const int num_states = mdp.num_shown_states();
   const std::string text = ReadWholeFile(path, "feature");
   std::istringstream lines(text);
   std::string line;
@@ -126,7 +132,22 @@ FeatureMatrix FileFeatures(const std::string& path, int num_states) {
         "%s: %d rows of features for a model of %d states (one row per state)",
         path.c_str(), rows, num_states));
   }
-  return FeatureMatrix::FromDense(num_states, num_features, phi_s_j);
+  phi_s_j.resize(static_cast<size_t>(mdp.num_states()) * num_features, 0.0);
+  return FeatureMatrix::FromDense(mdp.num_states(), num_features, phi_s_j);
+}
+
+// One-hot features of the states the model shows; its own states (terminal)
+// get none, so that there is one parameter per shown state.
+FeatureMatrix TabularFeatures(const Mdp& mdp) {
+  const int shown = mdp.num_shown_states();
+  std::vector<int32_t> row_offsets(mdp.num_states() + 1);
+  for (int s = 0; s <= mdp.num_states(); ++s) {
+    row_offsets[s] = std::min(s, shown);
+  }
+  std::vector<int32_t> columns(shown);
+  std::iota(columns.begin(), columns.end(), 0);
+  return FeatureMatrix(mdp.num_states(), shown, std::move(row_offsets),
+                       std::move(columns), std::vector<double>(shown, 1.0));
 }
 
 // Inputs of the network: (row, col) scaled to [-1, 1] on a grid.
@@ -302,7 +323,7 @@ FeatureSpec ParseFeatureSpec(const std::string& text) {
 FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp) {
   switch (spec.family) {
     case FeatureFamily::kTabular:
-      return FeatureMatrix::Identity(mdp.num_states());
+      return TabularFeatures(mdp);
     case FeatureFamily::kPolynomial:
       return PolynomialFeatures(spec.degree, RequireGrid(spec, mdp));
     case FeatureFamily::kRadialBasis: {
@@ -312,7 +333,7 @@ FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp) {
       return RadialBasisFeatures(k, width, RequireGrid(spec, mdp));
     }
     case FeatureFamily::kFile:
-      return FileFeatures(spec.path, mdp.num_states());
+      return FileFeatures(spec.path, mdp);
     case FeatureFamily::kNeural:
       break;
   }
@@ -322,10 +343,9 @@ FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp) {
 
 AnyValueFunction BuildValueFunction(const FeatureSpec& spec, const Mdp& mdp) {
   if (spec.linear()) return LinearValueFunction(BuildFeatures(spec, mdp));
-  return NeuralValueFunction(mdp.grid()
-                                 ? GridCoordinates(*mdp.grid())
-                                 : FeatureMatrix::Identity(mdp.num_states()),
-                             spec.hidden_units);
+  return NeuralValueFunction(
+      mdp.grid() ? GridCoordinates(*mdp.grid()) : TabularFeatures(mdp),
+      spec.hidden_units);
 }
 
 std::vector<double> InitialParameters(const AnyValueFunction& f,

@@ -195,7 +195,8 @@ using AnyValueFunction = std::variant<LinearValueFunction, NeuralValueFunction>;
 //   file:PATH      S rows of d numbers, row s the features of state s
 //   nn:H           a network with H tanh units over the cell's (row, col)
 //                  scaled to [-1, 1] on a grid, one-hot states otherwise
-// poly and rbf need a grid world.
+// poly and rbf need a grid world. S counts the states the model shows
+// (Mdp::num_shown_states): its own states, terminal, have all features 0.
 enum class FeatureFamily {
   kTabular,
   kPolynomial,
@@ -223,8 +224,9 @@ FeatureSpec ParseFeatureSpec(const std::string& text);
 
 // The feature matrix of a linear family on `mdp`. Throws InvalidInput for
 // features that do not fit the world: a grid family on a model without a grid,
-// a file whose row count is not S or whose rows differ in length, a number in
-// a file that is not finite (the message gives file:line).
+// a file whose row count is not S (shown states) or whose rows differ in
+// length, a number in a file that is not finite (the message gives
+// file:line).
 FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp);
 
 // The value function of any family; the network's input features are the

@@ -168,15 +168,15 @@ std::string EvaluateJson(const LoadedModel& model,
       {"message", summary.message},
       {"iterations", summary.iterations},
       {"num_parameters", result.parameters.size()},
-      {"values", result.values},
-      {"exact_values", assessment.exact_values},
+      {"values", ShownStates(model.mdp, result.values)},
+      {"exact_values", ShownStates(model.mdp, assessment.exact_values)},
       {"errors",
        {{"sup", assessment.sup_error},
         {"nu_weighted", assessment.nu_weighted_error}}},
       {"bellman_error", assessment.bellman_error},
       {"bound", assessment.bound},
       {"bound_holds", assessment.bound_holds},
-      {"state_weights", result.state_weights},
+      {"state_weights", ShownStates(model.mdp, result.state_weights)},
   });
   if (settings.method == "td") {
     json.update({{"batch_size", online.batch_size},
@@ -226,7 +226,7 @@ std::string EvaluateText(const LoadedModel& model,
   const PredictionAssessment& assessment = evaluation.assessment;
   std::string text =
       StrFormat("%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
-                model.name.c_str(), mdp.num_states(), mdp.num_actions(),
+                model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
                 FormatNumber(online.gamma).c_str(),
                 evaluation.policy_source.c_str(), settings.method.c_str());
   if (settings.method != "exact") {
@@ -250,7 +250,7 @@ std::string EvaluateText(const LoadedModel& model,
         mdp.grid()->rows, mdp.grid()->cols);
   } else {
     text += "state            f(s)       V^pi(s)\n";
-    for (int s = 0; s < mdp.num_states(); ++s) {
+    for (int s = 0; s < mdp.num_shown_states(); ++s) {
       text += StrFormat("%-12s %10.4f %10.4f\n", mdp.state_name(s).c_str(),
                         result.values[s], assessment.exact_values[s]);
     }

@@ -104,12 +104,12 @@ nlohmann::json AgreementJson(const IrlReplanning& replanning) {
 
 // The fields of one solve, shared by the single run and each point of a path;
 // the wall-clock ones only when `timings`.
-nlohmann::json RunJson(const IrlRun& run, bool timings) {
+nlohmann::json RunJson(const Mdp& mdp, const IrlRun& run, bool timings) {
   const IrlResult& result = run.result;
   nlohmann::json json = {
       {"l1", run.l1},
       {"objective", result.objective},
-      {"reward", result.reward},
+      {"reward", ShownStates(mdp, result.reward)},
       {"reward_l1_norm", result.reward_l1_norm},
       {"nonzeros", result.nonzeros},
       {"min_advantage", NumberOrNull(result.min_advantage)},
@@ -137,7 +137,7 @@ nlohmann::json HeaderJson(const Setting& setting, IrlFormulation formulation) {
       {"formulation", IrlFormulationName(formulation)},
       {"tolerance", setting.options.tolerance},
       {"expert_source", setting.expert_source},
-      {"expert_policy", setting.expert},
+      {"expert_policy", ShownStates(setting.model.mdp, setting.expert)},
   });
   return json;
 }
@@ -152,7 +152,7 @@ std::string HeaderText(const Setting& setting, IrlFormulation formulation) {
       "%s: %d states, %d actions, gamma %s\n"
       "Expert: %s\n"
       "IRL (Ng & Russell 2000): rmax %s, %s formulation\n",
-      setting.model.name.c_str(), mdp.num_states(), mdp.num_actions(),
+      setting.model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
       FormatNumber(setting.options.gamma).c_str(),
       setting.expert_source.c_str(), FormatNumber(setting.options.rmax).c_str(),
       IrlFormulationName(formulation));
@@ -167,7 +167,7 @@ std::string PolicyTable(const Mdp& mdp, const IrlRun& run,
     return mdp.is_terminal(s) ? std::string("(terminal)")
                               : mdp.action_name(policy[s]);
   };
-  for (int s = 0; s < mdp.num_states(); ++s) {
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
     text +=
         StrFormat("%-12s %10.4f  %-10s %-12s %s\n", mdp.state_name(s).c_str(),
                   run.result.reward[s], action(expert, s).c_str(),
@@ -227,10 +227,13 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
 }
 
 std::string RunJsonText(const Setting& setting, const IrlRun& run) {
+  const Mdp& mdp = setting.model.mdp;
   nlohmann::json json = HeaderJson(setting, run.result.formulation);
-  json.update(RunJson(run, setting.timings));
-  json["replanned_policy"] = run.replanning.course_rerun.plan.policy;
-  json["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
+  json.update(RunJson(mdp, run, setting.timings));
+  json["replanned_policy"] =
+      ShownStates(mdp, run.replanning.course_rerun.plan.policy);
+  json["replanned_policy_lp_model"] =
+      ShownStates(mdp, run.replanning.lp_model.plan.policy);
   if (setting.timings) json["build_seconds"] = setting.model.build_seconds;
   return json.dump(2) + "\n";
 }
@@ -265,10 +268,13 @@ std::string PathJsonText(const Setting& setting,
   nlohmann::json json = HeaderJson(setting, runs.front().result.formulation);
   json["lp_backend"] = runs.front().result.lp_backend;
   nlohmann::json path = nlohmann::json::array();
+  const Mdp& mdp = setting.model.mdp;
   for (const IrlRun& run : runs) {
-    nlohmann::json point = RunJson(run, setting.timings);
-    point["replanned_policy"] = run.replanning.course_rerun.plan.policy;
-    point["replanned_policy_lp_model"] = run.replanning.lp_model.plan.policy;
+    nlohmann::json point = RunJson(mdp, run, setting.timings);
+    point["replanned_policy"] =
+        ShownStates(mdp, run.replanning.course_rerun.plan.policy);
+    point["replanned_policy_lp_model"] =
+        ShownStates(mdp, run.replanning.lp_model.plan.policy);
     path.push_back(std::move(point));
   }
   json["path"] = std::move(path);

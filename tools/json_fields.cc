@@ -17,7 +17,7 @@ nlohmann::json ModelJson(const LoadedModel& model) {
     action_names.push_back(mdp.action_name(a));
   nlohmann::json json = {
       {"world", model.name},
-      {"num_states", mdp.num_states()},
+      {"num_states", mdp.num_shown_states()},
       {"num_actions", mdp.num_actions()},
       {"action_names", action_names},
   };

@@ -81,8 +81,8 @@ std::string TrainText(const LoadedModel& model,
       "%s: %d states, %d actions, horizon %d, gamma %s\n"
       "policy gradient: %s estimator, %s, %s ascent, %d episodes "
       "per step, step size %s\n\n",
-      model.name.c_str(), mdp.num_states(), mdp.num_actions(), options.horizon,
-      FormatNumber(options.gamma).c_str(),
+      model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
+      options.horizon, FormatNumber(options.gamma).c_str(),
       GradientEstimatorName(options.estimator), BaselineText(options).c_str(),
       AscentName(options.ascent), options.episodes_per_step,
       FormatNumber(options.step_size).c_str());
@@ -120,6 +120,7 @@ nlohmann::json TrainJson(const LoadedModel& model,
                          const PolicyGradientOptions& options,
                          const PolicyGradientResult& result, double optimum,
                          bool timings) {
+  const int A = model.mdp.num_actions();
   nlohmann::json json = ModelJson(model);
   nlohmann::json curve = nlohmann::json::array();
   for (const LearningCurvePoint& point : result.learning_curve) {
@@ -148,9 +149,10 @@ nlohmann::json TrainJson(const LoadedModel& model,
       {"gap", NumberOrNull(optimum - result.exact_objective)},
       {"relative_gap",
        NumberOrNull((optimum - result.exact_objective) / std::abs(optimum))},
-      {"theta", result.theta_s_a},
-      {"policy", PolicyRows(result.policy)},
-      {"most_likely_actions", MostLikelyActions(result.policy)},
+      {"theta", ShownStates(model.mdp, result.theta_s_a, A)},
+      {"policy", ShownStates(model.mdp, PolicyRows(result.policy))},
+      {"most_likely_actions",
+       ShownStates(model.mdp, MostLikelyActions(result.policy))},
   });
   if (timings) {
     json["seconds"] = result.summary.seconds;
@@ -208,7 +210,7 @@ std::string Check(const LoadedModel& model,
          {"relative_error", NumberOrNull(relative)},
          {"total_variance", estimate.total_variance},
          {"variance_of_mean", estimate.total_variance / estimate.episodes},
-         {"estimate", estimate.mean_s_a}});
+         {"estimate", ShownStates(mdp, estimate.mean_s_a, mdp.num_actions())}});
     table += StrFormat("  %-13s %12.4g %12.4g %14.4g %14.4g\n", name.c_str(),
                        error, relative, estimate.total_variance,
                        estimate.total_variance / estimate.episodes);
@@ -223,7 +225,8 @@ std::string Check(const LoadedModel& model,
                  {"baseline", baseline_name},
                  {"theta", "zero (uniform policy)"},
                  {"exact_objective", exact.objective},
-                 {"exact_gradient", exact.gradient_s_a},
+                 {"exact_gradient",
+                  ShownStates(mdp, exact.gradient_s_a, mdp.num_actions())},
                  {"exact_gradient_norm", exact_norm},
                  {"estimators", rows}});
     if (output.timings) json["seconds"] = stopwatch.Seconds();
@@ -235,9 +238,10 @@ std::string Check(const LoadedModel& model,
              "%.6g\n"
              "%d episodes, the same for every estimator; baseline of eq. 10: "
              "%s\n\n",
-             model.name.c_str(), S, mdp.num_actions(), options.horizon,
-             FormatNumber(options.gamma).c_str(), exact.objective, exact_norm,
-             options.episodes_per_step, baseline_name.c_str()) +
+             model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
+             options.horizon, FormatNumber(options.gamma).c_str(),
+             exact.objective, exact_norm, options.episodes_per_step,
+             baseline_name.c_str()) +
          table +
          "\ntotal var: sum over (s, a) of the sample variance of one "
          "episode's estimate;\nvar of mean: that / episodes, the expected "

@@ -106,8 +106,12 @@ DeterministicPolicy ParsePolicy(const std::string& text,
 }
 
 DeterministicPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
-  return ParsePolicy(ReadWholeFile(path, "policy"), path, mdp.num_states(),
-                     mdp.num_actions());
+  DeterministicPolicy policy =
+      ParsePolicy(ReadWholeFile(path, "policy"), path, mdp.num_shown_states(),
+                  mdp.num_actions());
+  // The model's own states are terminal: their action is never used.
+  policy.resize(mdp.num_states(), 0);
+  return policy;
 }
 
 ChosenPolicy ChoosePolicy(const std::string& policy_file, const Mdp& mdp,

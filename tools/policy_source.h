@@ -17,7 +17,8 @@ DeterministicPolicy ParsePolicy(const std::string& text,
                                 const std::string& source, int num_states,
                                 int num_actions);
 
-// ParsePolicy on the contents of the file at `path`.
+// ParsePolicy on the contents of the file at `path`: one action per state the
+// model shows (Mdp::num_shown_states), extended over its own states.
 DeterministicPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp);
 
 // The policy a command works with, and where it came from in words.

@@ -51,12 +51,12 @@ std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
 std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
                              const DeterministicPolicy& policy) {
   size_t width = 5;
-  for (int s = 0; s < mdp.num_states(); ++s) {
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
     width = std::max(width, mdp.state_name(s).size());
   }
   std::string text = StrFormat("%-*s  %10s  %s\n", static_cast<int>(width),
                                "state", "value", "action");
-  for (int s = 0; s < mdp.num_states(); ++s) {
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
     text += StrFormat(
         "%-*s  %10.4f  %s\n", static_cast<int>(width),
         mdp.state_name(s).c_str(), values[s],

@@ -23,7 +23,8 @@ std::string RenderValueGrid(const GridLayout& grid,
 std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
                              bool ascii);
 
-// For MDPs without a grid: one line per state with its name, value and action.
+// For MDPs without a grid: one line per shown state (Mdp::num_shown_states)
+// with its name, value and action.
 std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
                              const DeterministicPolicy& policy);
 

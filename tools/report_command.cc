@@ -79,7 +79,9 @@ class Report {
     markdown_ += "![" + caption + "](" + file + ")\n\n";
   }
   bool has_grid() const { return mdp_.grid().has_value(); }
-  bool tabulated() const { return mdp_.num_states() <= kMaxTabulatedStates; }
+  bool tabulated() const {
+    return mdp_.num_shown_states() <= kMaxTabulatedStates;
+  }
 
   // A per-state table: a grid of numbers on grid worlds, else a list.
   void StateTable(std::span<const double> values) {
@@ -104,7 +106,7 @@ class Report {
       }
     } else {
       markdown_ += "| state | value |\n|---|---:|\n";
-      for (int s = 0; s < mdp_.num_states(); ++s) {
+      for (int s = 0; s < mdp_.num_shown_states(); ++s) {
         markdown_ +=
             "| " + mdp_.state_name(s) + " | " + Number(values[s]) + " |\n";
       }
@@ -201,7 +203,7 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
   report.Text("Values by value iteration:\n\n");
   report.StateTable(vi.values);
   if (report.tabulated()) {
-    report.results()["planning"]["vi_values"] = vi.values;
+    report.results()["planning"]["vi_values"] = ShownStates(mdp, vi.values);
   }
 
   CurvePicture curves;
@@ -272,7 +274,7 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
         {"expert_optimal", result.expert_optimal},
         {"agreement_exact_percent", 100.0 * agreement.exact},
         {"agreement_within_ties_percent", 100.0 * agreement.within_ties}};
-    if (report.tabulated()) run["reward"] = result.reward;
+    if (report.tabulated()) run["reward"] = ShownStates(mdp, result.reward);
     runs.push_back(std::move(run));
     solved.emplace_back(backend, std::move(result));
     if (report.has_grid()) {
@@ -721,7 +723,7 @@ int RunReport(const std::vector<std::string>& args) {
                 pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg);
   report.Text(StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
-      model->name.c_str(), mdp.num_states(), mdp.num_actions(),
+      model->name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
       Number(gamma).c_str()));
   report.results()["model"] = ModelJson(*model);
   report.results()["gamma"] = gamma;

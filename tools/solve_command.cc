@@ -62,9 +62,10 @@ std::string SolveJson(LoadedModel&& model, const PlanningOptions& options,
   nlohmann::json json =
       SolveJsonHeader(model, options, result.summary, timings);
   json.update(lp_fields);
+  json["policy"] = ShownStates(model.mdp, result.policy);
+  std::vector<double> values = ShownStates(model.mdp, result.values);
   { const Mdp released = std::move(model.mdp); }
-  json["values"] = result.values;
-  json["policy"] = result.policy;
+  json["values"] = std::move(values);
   return json.dump(2) + "\n";
 }
 
@@ -73,8 +74,8 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
   const Mdp& mdp = model.mdp;
   std::string text = StrFormat(
       "%s: %d states, %d actions, gamma %s, %s\n\n", model.name.c_str(),
-      mdp.num_states(), mdp.num_actions(), FormatNumber(options.gamma).c_str(),
-      result.summary.algorithm.c_str());
+      mdp.num_shown_states(), mdp.num_actions(),
+      FormatNumber(options.gamma).c_str(), result.summary.algorithm.c_str());
   if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
     text += "Values\n" + RenderValueGrid(*mdp.grid(), result.values) + "\n";
     text += "Policy (S start, H hole, G goal)\n" +
