@@ -1,8 +1,13 @@
 // ParseMdpJson on arbitrary bytes: InvalidInput or a valid model, never a
-// crash or another exception.
+// crash or another exception. A model it returns has the file's states, all of
+// them shown, and its terminal states are those listed, with empty rows
+// whatever self-loops the file gave them.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <string_view>
+#include <vector>
 
 #include "mdp/error.h"
 #include "worlds/mdp_json.h"
@@ -10,7 +15,26 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    bellman::ParseMdpJson(text, "fuzz.json");
+    const bellman::Mdp mdp = bellman::ParseMdpJson(text, "fuzz.json");
+    const nlohmann::json document = nlohmann::json::parse(text);
+    const int S = mdp.num_states();
+    if (document["states"].get<double>() != S || mdp.num_shown_states() != S) {
+      std::abort();
+    }
+    std::vector<uint8_t> listed(S, 0);
+    if (document.contains("terminal")) {
+      for (const nlohmann::json& s : document["terminal"]) {
+        listed[static_cast<int>(s.get<double>())] = 1;
+      }
+    }
+    for (int s = 0; s < S; ++s) {
+      if (mdp.is_terminal(s) != (listed[s] != 0)) std::abort();
+      if (!mdp.is_terminal(s)) continue;
+      for (int a = 0; a < mdp.num_actions(); ++a) {
+        const int64_t row = mdp.row(s, a);
+        if (mdp.row_offsets()[row] != mdp.row_offsets()[row + 1]) std::abort();
+      }
+    }
   } catch (const bellman::InvalidInput&) {
   }
   return 0;
