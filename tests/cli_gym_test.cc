@@ -344,6 +344,16 @@ TEST_F(CliGymTest, EveryOutputShowsOneEntryPerTableState) {
                           "replanned_policy_lp_model"}) {
     EXPECT_EQ(inverse[key].size(), 2u) << key;
   }
+  // Nothing of the world is left in the sink to reward: ||R||_1 and the
+  // count of rewarded states are those of the table's states.
+  double l1_norm = 0.0;
+  int nonzeros = 0;
+  for (const Json& r : inverse["reward"]) {
+    l1_norm += std::abs(r.get<double>());
+    nonzeros += r.get<double>() != 0.0;
+  }
+  EXPECT_NEAR(inverse["reward_l1_norm"].get<double>(), l1_norm, 1e-12);
+  EXPECT_EQ(inverse["nonzeros"].get<int>(), nonzeros);
   const CommandResult irl_text = Run("irl --policy " + policy + gym);
   ASSERT_EQ(irl_text.exit_code, 0) << irl_text.err;
   EXPECT_THAT(irl_text.out, HasSubstr(": 2 states, 2 actions"));
