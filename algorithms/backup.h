@@ -1,11 +1,20 @@
 #ifndef BELLMAN_ALGORITHMS_BACKUP_H_
 #define BELLMAN_ALGORITHMS_BACKUP_H_
 
+#include <cmath>
 #include <cstdint>
 
 #include "mdp/mdp.h"
 
 namespace bellman {
+
+// max(largest, x) for the sup-norm reductions of the sweeps: std::max and
+// std::fmax drop a NaN, which would let a sweep that produced one report a
+// finite change and pass for converged. This keeps a NaN of either argument,
+// so one std::isfinite on the result checks the whole sweep.
+inline double MaxKeepingNaN(double largest, double x) {
+  return x > largest || std::isnan(x) ? x : largest;
+}
 
 // The model's CSR arrays as plain pointers, for the inner loops: no spans, no
 // virtual calls, nothing allocated per state.

@@ -20,14 +20,14 @@ GreedyPolicyAndResidual GreedyPolicyWithResidual(const Mdp& mdp,
     int best_action = 0;
     for (int a = 1; a < model.num_actions; ++a) {
       const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
-      max_q = std::max(max_q, q);
+      max_q = MaxKeepingNaN(max_q, q);
       if (q > best + tie_tolerance) {
         best = q;
         best_action = a;
       }
     }
     result.policy[s] = best_action;
-    result.residual = std::max(result.residual, std::abs(max_q - v[s]));
+    result.residual = MaxKeepingNaN(result.residual, std::abs(max_q - v[s]));
   }
   return result;
 }
@@ -44,7 +44,7 @@ double BellmanOptimalityResidual(const Mdp& mdp, std::span<const double> v,
   const CsrView model(mdp);
   double residual = 0.0;
   for (int s = 0; s < model.num_states; ++s) {
-    residual = std::max(
+    residual = MaxKeepingNaN(
         residual, std::abs(model.OptimalBackup(s, v.data(), gamma) - v[s]));
   }
   return residual;

@@ -32,6 +32,12 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
   if (result.policy.empty()) result.policy = std::move(greedy.policy);
   Summary& summary = result.summary;
   summary.algorithm = PlanningAlgorithmName(options.algorithm);
+  summary.seconds = stopwatch.Seconds();
+  if (summary.termination == Termination::kDiverged) {
+    summary.message = DivergedMessage(
+        "values", Counted(summary.iterations, unit_noun), kRewardsOverflow);
+    return;
+  }
   summary.bellman_residual = greedy.residual;
   if (options.gamma < 1.0) {
     summary.value_error_bound = greedy.residual / (1.0 - options.gamma);
@@ -46,7 +52,6 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
   if (!std::isnan(summary.last_change)) {
     summary.message += StrFormat(" (last change %.3g)", summary.last_change);
   }
-  summary.seconds = stopwatch.Seconds();
 }
 
 // Policy iteration's evaluation step: sparse LU on small models, where it is
@@ -55,14 +60,13 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
 // bench/README.md).
 constexpr int kLuStateLimit = 5000;
 
-std::vector<double> EvaluatePolicy(const Mdp& mdp,
-                                   const DeterministicPolicy& policy,
-                                   double gamma,
-                                   const std::vector<double>& previous) {
+EvaluationResult EvaluatePolicy(const Mdp& mdp,
+                                const DeterministicPolicy& policy, double gamma,
+                                const std::vector<double>& previous) {
   if (mdp.num_states() <= kLuStateLimit) {
-    return EvaluatePolicyExact(mdp, policy, gamma).values;
+    return EvaluatePolicyExact(mdp, policy, gamma);
   }
-  return EvaluatePolicyKrylov(mdp, policy, gamma, previous).values;
+  return EvaluatePolicyKrylov(mdp, policy, gamma, previous);
 }
 
 // Ends iteration `iteration`: its change in the summary and to the callback.
@@ -86,21 +90,27 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
   Summary& summary = result.summary;
   summary.termination = Termination::kIterationLimit;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    // A value that overflows makes its change infinite, or NaN once it meets
+    // another infinity, and the max keeps either.
     double change = 0.0;
     if (in_place) {
       for (int s = 0; s < S; ++s) {
         const double updated = model.OptimalBackup(s, v.data(), gamma);
-        change = std::max(change, std::abs(updated - v[s]));
+        change = MaxKeepingNaN(change, std::abs(updated - v[s]));
         v[s] = updated;
       }
     } else {
       for (int s = 0; s < S; ++s) {
         next[s] = model.OptimalBackup(s, v.data(), gamma);
-        change = std::max(change, std::abs(next[s] - v[s]));
+        change = MaxKeepingNaN(change, std::abs(next[s] - v[s]));
       }
       v.swap(next);
     }
     RecordChange(options, iteration, change, summary);
+    if (!std::isfinite(change)) {
+      summary.termination = Termination::kDiverged;
+      break;
+    }
     if (change < options.tolerance) {
       summary.termination = Termination::kConverged;
       break;
@@ -123,7 +133,14 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   summary.termination = Termination::kIterationLimit;
   std::vector<double> previous;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    std::vector<double> v = EvaluatePolicy(mdp, policy, gamma, previous);
+    EvaluationResult evaluated = EvaluatePolicy(mdp, policy, gamma, previous);
+    if (!evaluated.summary.answered()) {
+      summary.iterations = iteration;
+      summary.termination = evaluated.summary.termination;
+      previous = std::move(evaluated.values);
+      break;
+    }
+    std::vector<double> v = std::move(evaluated.values);
     double change = 0.0;
     for (size_t s = 0; s < previous.size(); ++s) {
       change = std::max(change, std::abs(v[s] - previous[s]));
@@ -158,9 +175,15 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   }
   // On the iteration limit `policy` has been improved once more than `previous`
   // measures; evaluate it so values and policy belong together.
-  result.values = summary.converged()
-                      ? std::move(previous)
-                      : EvaluatePolicy(mdp, policy, gamma, previous);
+  if (summary.termination == Termination::kIterationLimit) {
+    EvaluationResult evaluated = EvaluatePolicy(mdp, policy, gamma, previous);
+    summary.termination = evaluated.summary.answered()
+                              ? Termination::kIterationLimit
+                              : evaluated.summary.termination;
+    result.values = std::move(evaluated.values);
+  } else {
+    result.values = std::move(previous);
+  }
   result.policy = std::move(policy);
   Finish(mdp, options, stopwatch, "improvement step", result);
   return result;
@@ -192,9 +215,14 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
       }
       policy[s] = best_action;
       next[s] = best;
-      residual = std::max(residual, std::abs(best - v[s]));
+      residual = MaxKeepingNaN(residual, std::abs(best - v[s]));
     }
     RecordChange(options, iteration, residual, summary);
+    // The sweeps of T_pi between greedy steps overflow into this residual.
+    if (!std::isfinite(residual)) {
+      summary.termination = Termination::kDiverged;
+      break;
+    }
     if (residual < options.tolerance) {
       summary.termination = Termination::kConverged;
       break;

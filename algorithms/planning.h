@@ -75,9 +75,12 @@ struct PlanningResult {
   Summary summary;
 };
 
-// Runs options.algorithm. Throws InvalidInput for invalid options; hitting the
+// Runs options.algorithm. Throws InvalidInput for invalid options, and for
+// rewards whose values would overflow a double (CheckDiscount). Hitting the
 // iteration limit is not an exception but Termination::kIterationLimit, with
-// the summary's message saying so.
+// the summary's message saying so; values that stop being finite (only
+// possible at gamma = 1, where no bound precedes the run) end it at that
+// sweep or step with Termination::kDiverged and no usable values.
 PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options);
 
 }  // namespace bellman

@@ -30,6 +30,7 @@ using testing::MaxAbsDifference;
 using testing::NamedModel;
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr PlanningAlgorithm kAlgorithms[] = {
     PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
@@ -546,6 +547,86 @@ TEST(CourseDefaultsTest,
   EXPECT_LE(MaxAbsDifference(vi.values, pi.values),
             vi.summary.value_error_bound);
 }
+
+// ---------------------------------------------------------------------------------
+// Values at the edge of a double.
+
+class RangeTest : public ::testing::TestWithParam<PlanningAlgorithm> {};
+
+// At gamma = 1 no bound precedes the run (CheckValueRange has none), and the
+// corridor's values are reward (n-1-s): 1e308 per step makes the state two
+// steps from the end worth 2e308, beyond a double. Every planner must stop
+// and say so rather than call infinities converged.
+TEST_P(RangeTest, OverflowAtGammaOneIsDivergence) {
+  const PlanningResult result =
+      Plan(testing::PayingCorridor(4, 1e308), Options(GetParam(), 1.0, 1e-3));
+  EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+  EXPECT_FALSE(result.summary.answered());
+  EXPECT_THAT(result.summary.message,
+              HasSubstr("diverged: the values are not finite after"));
+  EXPECT_THAT(result.summary.BriefReport(), Not(HasSubstr("converged")));
+}
+
+// Just below: 5e307 a step sums to 1.5e308, a double, and exactly (sums of
+// equal powers-of-two multiples are exact).
+TEST_P(RangeTest, TheLargestFiniteValuesAtGammaOneAreExact) {
+  const double reward = 5e307;
+  const PlanningResult result =
+      Plan(testing::PayingCorridor(4, reward), Options(GetParam(), 1.0, 1e-3));
+  ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+  EXPECT_EQ(result.values, (std::vector<double>{reward + reward + reward,
+                                                reward + reward, reward, 0.0}));
+}
+
+// V* and every iterate are homogeneous in the rewards: scaling them, the
+// tolerance and the tie tolerance by c scales the run by c. With c = 2^1018
+// (2.8e306; the 4x4 lake's values at gamma 0.5 stay within 2c, below
+// kLargestValue) every product with c is exact in binary, so the scaled run
+// must be c times the unscaled one bit for bit, with the same policy and
+// iteration count: answers near the limit are as right as small ones.
+TEST_P(RangeTest, ValuesNearTheLimitAreTheScaledValues) {
+  const double c = std::ldexp(1.0, 1018);
+  FrozenLakeDynamics scaled;
+  scaled.reward_hole *= c;
+  scaled.reward_goal *= c;
+  PlanningOptions options = Options(GetParam(), 0.5, 1e-12);
+  const PlanningResult base =
+      Plan(BuildFrozenLake(FrozenLake4x4Map()), options);
+  options.tolerance *= c;
+  options.tie_tolerance *= c;
+  const PlanningResult large =
+      Plan(BuildFrozenLake(FrozenLake4x4Map(), scaled), options);
+  ASSERT_TRUE(base.summary.converged()) << base.summary.message;
+  ASSERT_TRUE(large.summary.converged()) << large.summary.message;
+  EXPECT_EQ(large.summary.iterations, base.summary.iterations);
+  EXPECT_EQ(large.policy, base.policy);
+  for (size_t s = 0; s < base.values.size(); ++s) {
+    EXPECT_EQ(large.values[s], c * base.values[s]) << "state " << s;
+  }
+  EXPECT_EQ(large.summary.value_error_bound,
+            c * base.summary.value_error_bound);
+}
+
+// The same rewards at gamma 0.99 would reach 2.8e308: refused before any
+// sweep, naming the reward and gamma.
+TEST_P(RangeTest, RewardsWhoseValuesOverflowAreRefused) {
+  FrozenLakeDynamics huge;
+  huge.reward_frozen = 1.7e308;
+  try {
+    Plan(BuildFrozenLake(FrozenLake4x4Map(), huge),
+         Options(GetParam(), 0.99, 1e-3));
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the reward 1.7e+308"));
+    EXPECT_THAT(e.what(), HasSubstr("at gamma 0.99"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, RangeTest,
+                         ::testing::ValuesIn(kAlgorithms),
+                         [](const auto& info) {
+                           return CamelName(info.param);
+                         });
 
 // ---------------------------------------------------------------------------------
 // Invalid input.

@@ -55,7 +55,12 @@ Eigen::VectorXd SolveByLu(const EvaluationSystem& system) {
     throw InvalidInput("policy evaluation: I - gamma P_pi is singular (" +
                        lu.lastErrorMessage() + ")");
   }
-  return lu.solve(system.rewards);
+  Eigen::VectorXd v = lu.solve(system.rewards);
+  if (lu.info() != Eigen::Success) {
+    throw InvalidInput("policy evaluation: the sparse LU solve failed (" +
+                       lu.lastErrorMessage() + ")");
+  }
+  return v;
 }
 
 EvaluationResult Finish(const EvaluationSystem& system,
@@ -66,15 +71,24 @@ EvaluationResult Finish(const EvaluationSystem& system,
   result.values.assign(v.data(), v.data() + v.size());
   Summary& summary = result.summary;
   summary.algorithm = algorithm;
+  summary.iterations = iterations;
+  summary.seconds = stopwatch.Seconds();
+  // The model's values fit a double wherever gamma < 1 (CheckValueRange); at
+  // gamma = 1 they are the rewards times the steps to termination, which can
+  // overflow.
+  if (!v.allFinite()) {
+    summary.termination = Termination::kDiverged;
+    summary.message =
+        DivergedMessage("values", "the linear solve", kRewardsOverflow);
+    return result;
+  }
   summary.termination = Termination::kConverged;
   summary.message = std::move(message);
-  summary.iterations = iterations;
   // ||r_pi + gamma P_pi V - V||_inf, the residual of the solve.
   summary.bellman_residual =
       (system.matrix * v - system.rewards).lpNorm<Eigen::Infinity>();
   if (gamma < 1.0)
     summary.value_error_bound = summary.bellman_residual / (1.0 - gamma);
-  summary.seconds = stopwatch.Seconds();
   return result;
 }
 
@@ -143,7 +157,8 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
   } else {
     v = solver.solve(system.rewards);
   }
-  if (solver.info() == Eigen::Success) {
+  // BiCGSTAB can break down into NaN and still report success.
+  if (solver.info() == Eigen::Success && v.allFinite()) {
     return Finish(
         system, v, gamma, "krylov-evaluation",
         "solved by BiCGSTAB in " + Counted(solver.iterations(), "iteration"),
@@ -177,16 +192,27 @@ EvaluationResult EvaluatePolicyIterative(
     for (int s = 0; s < S; ++s) {
       next[s] =
           model.ActionValue(model.row(s, policy[s]), v.data(), options.gamma);
-      change = std::max(change, std::abs(next[s] - v[s]));
+      change = MaxKeepingNaN(change, std::abs(next[s] - v[s]));
     }
     v.swap(next);
     summary.iterations = iteration;
     summary.last_change = change;
     summary.change_history.push_back(change);
+    if (!std::isfinite(change)) {
+      summary.termination = Termination::kDiverged;
+      break;
+    }
     if (change < options.tolerance) {
       summary.termination = Termination::kConverged;
       break;
     }
+  }
+  if (summary.termination == Termination::kDiverged) {
+    summary.message = DivergedMessage(
+        "values", Counted(summary.iterations, "sweep"), kRewardsOverflow);
+    summary.seconds = stopwatch.Seconds();
+    result.values = std::move(v);
+    return result;
   }
   summary.message =
       summary.converged()
@@ -216,7 +242,7 @@ double PolicyBellmanResidual(const Mdp& mdp, const DeterministicPolicy& policy,
   for (int s = 0; s < model.num_states; ++s) {
     const double backup =
         model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
-    residual = std::max(residual, std::abs(backup - v[s]));
+    residual = MaxKeepingNaN(residual, std::abs(backup - v[s]));
   }
   return residual;
 }

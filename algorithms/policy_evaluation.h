@@ -21,7 +21,13 @@ struct EvaluationResult {
 };
 
 // Exact: one sparse LU factorisation of I - gamma P_pi (Eigen's SparseLU with a
-// COLAMD ordering). Its residual ||T_pi V - V||_inf is reported.
+// COLAMD ordering). Its residual ||T_pi V - V||_inf is reported. Throws
+// InvalidInput where the factorisation or the solve fails (a singular
+// matrix) and where CheckDiscount refuses gamma or the rewards' range; values
+// that are not finite anyway (gamma = 1, rewards times steps to termination
+// beyond a double) give Termination::kDiverged. The same holds for the
+// Krylov and iterative evaluations below (the iterative one checks each
+// sweep's change).
 EvaluationResult EvaluatePolicyExact(const Mdp& mdp,
                                      const DeterministicPolicy& policy,
                                      double gamma);

@@ -334,6 +334,26 @@ TEST(PolicyEvaluationGammaOneTest, CorridorValuesAreOne) {
       std::isnan(exact.summary.value_error_bound));  // no bound at gamma 1
 }
 
+// At gamma = 1 the paying corridor's values are reward (n-1-s), 3e308 at its
+// start for 1e308 a step: beyond a double. Each evaluation says it diverged
+// rather than report infinities as converged.
+TEST(PolicyEvaluationGammaOneTest, ValuesBeyondADoubleAreDivergence) {
+  const Mdp mdp = testing::PayingCorridor(4, 1e308);
+  const DeterministicPolicy policy(4, 0);
+  IterativeEvaluationOptions options;
+  options.gamma = 1.0;
+  for (const EvaluationResult& result :
+       {EvaluatePolicyExact(mdp, policy, 1.0),
+        EvaluatePolicyExact(mdp, StochasticPolicy(4, 1), 1.0),
+        EvaluatePolicyKrylov(mdp, policy, 1.0, {}),
+        EvaluatePolicyIterative(mdp, policy, options)}) {
+    SCOPED_TRACE(result.summary.algorithm);
+    EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+    EXPECT_THAT(result.summary.message,
+                HasSubstr("diverged: the values are not finite after"));
+  }
+}
+
 TEST(PolicyEvaluationGammaOneTest, RefusedWhereSomePolicyNeverTerminates) {
   const Mdp lake = BuildFrozenLake(FrozenLake4x4Map());
   const DeterministicPolicy policy(lake.num_states(), 0);

@@ -7,6 +7,7 @@
 #include "algorithms/backup.h"
 #include "algorithms/td.h"
 #include "algorithms/value_function.h"
+#include "mdp/analysis.h"
 #include "mdp/error.h"
 #include "mdp/stopwatch.h"
 #include "mdp/strings.h"
@@ -30,6 +31,18 @@ void CheckHorizonAndDiscount(int horizon, double gamma) {
   if (!(gamma > 0.0 && gamma <= 1.0)) {
     throw InvalidInput("gamma must be in (0, 1], got " + FormatNumber(gamma));
   }
+}
+
+// The discount of LearnTdBaseline: TD needs one below 1.
+double TdBaselineDiscount(int horizon, double gamma) {
+  return gamma < 1.0 ? gamma : 1.0 - 1.0 / horizon;
+}
+
+// An estimate sums, for each (s, a), a return-to-go minus a baseline (two
+// values) over the steps of an episode and then over the episodes, before it
+// divides by their number: this many values' worth.
+double EstimateHeadroom(int horizon, int episodes) {
+  return 2.0 * horizon * episodes;
 }
 
 // V_t(s) for t = 0..H under `policy`, backward from V_H = 0, into H + 1 rows
@@ -104,6 +117,7 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
                                                int horizon, double gamma) {
   CheckHorizonAndDiscount(horizon, gamma);
   CheckPolicyFits(mdp, policy);
+  CheckValueRange(mdp, gamma, horizon);
   const CsrView model(mdp);
   const int S = model.num_states;
   const int A = model.num_actions;
@@ -155,6 +169,7 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
 FiniteHorizonOptimum ComputeFiniteHorizonOptimum(const Mdp& mdp, int horizon,
                                                  double gamma) {
   CheckHorizonAndDiscount(horizon, gamma);
+  CheckValueRange(mdp, gamma, horizon);
   const CsrView model(mdp);
   const int S = model.num_states;
   std::vector<double> v_next(S, 0.0);
@@ -350,6 +365,12 @@ GradientEstimate EstimatePolicyGradient(const Mdp& mdp,
                                         GradientEstimator estimator,
                                         const Baseline& baseline,
                                         double gamma) {
+  int longest = 1;
+  for (const Episode& episode : episodes) {
+    longest = std::max(longest, episode.length());
+  }
+  CheckValueRange(mdp, gamma, longest,
+                  EstimateHeadroom(longest, static_cast<int>(episodes.size())));
   EstimateWorkspace work;
   GradientEstimate estimate;
   EstimatePolicyGradientInto(mdp, policy, episodes, estimator, baseline, gamma,
@@ -385,7 +406,7 @@ std::vector<double> LearnTdBaseline(const Mdp& mdp,
   std::vector<double> values_s(mdp.num_states(), 0.0);
   if (transitions.empty()) return values_s;
   LstdOptions lstd;
-  lstd.gamma = gamma < 1.0 ? gamma : 1.0 - 1.0 / horizon;
+  lstd.gamma = TdBaselineDiscount(horizon, gamma);
   const TdResult td = RunLstd(
       mdp, TabulateTransitions(transitions),
       LinearValueFunction(FeatureMatrix::Identity(mdp.num_states())), lstd);
@@ -501,6 +522,12 @@ PolicyGradientResult TrainPolicyGradient(
   if (options.baseline == BaselineSource::kStateValues) {
     Baseline::StateValues(options.state_baseline).Check(S, options.horizon);
   }
+  CheckValueRange(mdp, options.gamma, options.horizon,
+                  EstimateHeadroom(options.horizon, options.episodes_per_step));
+  if (options.estimator == GradientEstimator::kBaseline &&
+      options.baseline == BaselineSource::kTd) {
+    CheckValueRange(mdp, TdBaselineDiscount(options.horizon, options.gamma));
+  }
   PolicyGradientResult result;
   if (initial_theta_s_a.empty()) {
     result.theta_s_a.assign(static_cast<size_t>(S) * A, 0.0);
@@ -565,6 +592,9 @@ PolicyGradientResult TrainPolicyGradient(
     const double limit = options.step_limit > 0.0
                              ? options.step_limit
                              : std::numeric_limits<double>::infinity();
+    // max |theta|, to see the parameters leave the range of a double (a step
+    // size too large with no step limit).
+    double largest = 0.0;
     for (int s = 0; s < S; ++s) {
       double scale = step;
       if (options.ascent != Ascent::kPlain) {
@@ -580,13 +610,29 @@ PolicyGradientResult TrainPolicyGradient(
                 ? scale * g[a] / std::max(pi[a], options.probability_floor)
                 : scale * g[a];
         theta[a] += std::clamp(change, -limit, limit);
+        largest = MaxKeepingNaN(largest, std::abs(theta[a]));
       }
     }
-    SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy);
     result.learning_curve.push_back(point);
+    if (!std::isfinite(largest)) {
+      result.summary.termination = Termination::kDiverged;
+      result.summary.iterations = n + 1;
+      break;
+    }
+    SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy);
     if (options.on_progress && (n + 1) % options.progress_every == 0) {
       options.on_progress(n + 1, point.estimated_objective);
     }
+  }
+  result.summary.algorithm = std::string("policy-gradient/") +
+                             GradientEstimatorName(options.estimator);
+  if (result.summary.termination == Termination::kDiverged) {
+    result.exact_objective = kNaN;
+    result.summary.message = DivergedMessage(
+        "parameters", Counted(result.summary.iterations, "step"),
+        "lower the step size or limit the step");
+    result.summary.seconds = stopwatch.Seconds();
+    return result;
   }
   LearningCurvePoint last;
   last.iteration = options.iterations;
@@ -601,8 +647,6 @@ PolicyGradientResult TrainPolicyGradient(
   result.exact_objective = last.exact_objective;
   result.learning_curve.push_back(last);
 
-  result.summary.algorithm = std::string("policy-gradient/") +
-                             GradientEstimatorName(options.estimator);
   result.summary.termination = Termination::kConverged;
   result.summary.iterations = options.iterations;
   result.summary.message =

@@ -278,14 +278,20 @@ struct PolicyGradientResult {
   std::vector<LearningCurvePoint> learning_curve;
   // iterations = steps taken; termination kConverged, as the stopping rule is
   // the iteration count alone (it says nothing of the gap to the optimum,
-  // which the learning curve shows); seconds of the whole run.
+  // which the learning curve shows), or kDiverged when a step left theta
+  // not finite (a step size too large with no step limit): the run stops
+  // there, `policy` is the last finite one and exact_objective is NaN;
+  // seconds of the whole run.
   Summary summary;
 };
 
 // Gradient ascent theta <- theta + step_n * g from theta = `initial_theta_s_a`
 // (empty: 0, the uniform policy), g from `episodes_per_step` fresh episodes per
-// step, seeded. Throws InvalidInput for invalid options or a baseline or
-// initial parameters that do not fit the model.
+// step, seeded. Throws InvalidInput for invalid options, a baseline or
+// initial parameters that do not fit the model, or rewards whose gradient
+// sums could overflow: CheckValueRange over the horizon with room for the 2 H
+// K values an estimate adds up (the exact gradient and the optimum check the
+// returns alone, EstimatePolicyGradient its episodes' longest length).
 PolicyGradientResult TrainPolicyGradient(
     const Mdp& mdp, const PolicyGradientOptions& options,
     std::span<const double> initial_theta_s_a = {});

@@ -160,6 +160,50 @@ TEST(PolicyGradientOptionsTest, EstimatorAndAscentNamesRoundTrip) {
 // Every ascent improves the 4x4 lake from the uniform policy; the oracle is
 // the exact J of the start and end policies and the finite-horizon optimum,
 // which no policy may exceed. Seeded; 300 steps of 20 episodes take ~0.1 s.
+// A step of 1e308 without a step limit takes theta beyond a double within a
+// few steps (each natural step is 1e308 times an advantage over pi). The run
+// stops there with kDiverged, keeping the last finite policy.
+TEST(TrainPolicyGradientTest, AStepBeyondADoubleIsDivergence) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  PolicyGradientOptions options;
+  options.horizon = 30;
+  options.episodes_per_step = 10;
+  options.iterations = 100;
+  options.step_size = 1e308;
+  options.step_limit = 0.0;
+  const PolicyGradientResult result = TrainPolicyGradient(mdp, options);
+  EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+  EXPECT_THAT(result.summary.message,
+              HasSubstr("diverged: the parameters are not finite after"));
+  EXPECT_THAT(result.summary.message, HasSubstr("lower the step size"));
+  EXPECT_LT(result.summary.iterations, options.iterations);
+  EXPECT_EQ(result.learning_curve.size(),
+            static_cast<size_t>(result.summary.iterations));
+  EXPECT_TRUE(std::isnan(result.exact_objective));
+  for (int s = 0; s < 16; ++s) {
+    for (const double p : result.policy.row(s)) EXPECT_TRUE(std::isfinite(p));
+  }
+}
+
+// An estimate sums 2 H K values' worth (H = 100 steps of K = 40 episodes)
+// before it divides by K: rewards of 1e300 fit, 1e305 (returns up to 1e307)
+// do not, and are refused before any episode, naming the horizon.
+TEST(TrainPolicyGradientTest, RewardsWhoseGradientSumsOverflowAreRefused) {
+  FrozenLakeDynamics large;
+  large.reward_goal = 1e300;
+  PolicyGradientOptions options;
+  options.iterations = 2;
+  EXPECT_NO_THROW(
+      TrainPolicyGradient(BuildFrozenLake(FrozenLake4x4Map(), large), options));
+  large.reward_goal = 1e305;
+  try {
+    TrainPolicyGradient(BuildFrozenLake(FrozenLake4x4Map(), large), options);
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr("with H = 100"));
+  }
+}
+
 TEST(TrainPolicyGradientTest, EveryAscentImprovesTheSmallLake) {
   const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
   const double optimum = ComputeFiniteHorizonOptimum(mdp, 30).objective;

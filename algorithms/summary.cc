@@ -7,8 +7,12 @@
 namespace bellman {
 namespace {
 
+// A number that overflowed is not printed as "inf": a bound of inf reads as
+// a claim about the error, where it only says that the arithmetic ran out.
 std::string Number(double value) {
-  return std::isnan(value) ? std::string("none") : StrFormat("%.3g", value);
+  if (std::isnan(value)) return "none";
+  if (std::isinf(value)) return "beyond a double";
+  return StrFormat("%.3g", value);
 }
 
 }  // namespace
@@ -23,8 +27,16 @@ const char* TerminationName(Termination termination) {
       return "iteration-limit";
     case Termination::kFailed:
       return "failed";
+    case Termination::kDiverged:
+      return "diverged";
   }
   return "unknown";
+}
+
+std::string DivergedMessage(const std::string& what, const std::string& when,
+                            const std::string& remedy) {
+  return "diverged: the " + what + " are not finite after " + when + "; " +
+         remedy;
 }
 
 std::string Summary::BriefReport() const {
@@ -34,10 +46,15 @@ std::string Summary::BriefReport() const {
     report +=
         StrFormat("; Bellman residual %s", Number(bellman_residual).c_str());
   }
-  if (!std::isnan(value_error_bound)) {
-    report += StrFormat("; |V - V*| <= %s, policy loss <= %s",
-                        Number(value_error_bound).c_str(),
-                        Number(policy_loss_bound).c_str());
+  // An infinite bound is true but says nothing; it means eps / (1 - gamma)
+  // overflowed, not that the error may be unbounded.
+  if (std::isinf(value_error_bound)) {
+    report += "; no error bound (residual / (1 - gamma) exceeds a double)";
+  } else if (!std::isnan(value_error_bound)) {
+    report += StrFormat("; |V - V*| <= %s", Number(value_error_bound).c_str());
+    report += std::isinf(policy_loss_bound)
+                  ? std::string(", no policy loss bound (exceeds a double)")
+                  : ", policy loss <= " + Number(policy_loss_bound);
   }
   report += StrFormat("; %.3g s", seconds);
   return report;

@@ -13,9 +13,21 @@ enum class Termination {
   kConverged,       // the stopping rule of the algorithm was met
   kIterationLimit,  // max_iterations ran out first: the answer is NOT converged
   kFailed,  // a solver it relies on failed (an LP not optimal); no answer
+  // The iterates stopped being finite numbers (a step size too large, or sums
+  // of rewards beyond the range of a double); no answer. The message says
+  // after how many iterations and what to lower.
+  kDiverged,
 };
 
 const char* TerminationName(Termination termination);
+
+// The message of a kDiverged summary: "diverged: the <what> are not finite
+// after <when>; <remedy>".
+std::string DivergedMessage(const std::string& what, const std::string& when,
+                            const std::string& remedy);
+// The remedy where the sums of rewards themselves overflow.
+inline constexpr char kRewardsOverflow[] =
+    "the rewards add up to more than a double holds: scale them down";
 
 // What every algorithm reports beside its answer. Fields start as sentinels, so
 // a summary that was never filled in is recognisable.
@@ -27,7 +39,9 @@ const char* TerminationName(Termination termination);
 //   ||V^pi - V*||_inf    <= 2 eps / (1 - gamma)
 // For synchronous value iteration eps <= gamma ||V_k - V_{k-1}||_inf, so these
 // are at most the textbook gamma/(1-gamma) ||dV|| and 2 gamma/(1-gamma) ||dV||.
-// With gamma = 1 no such bound exists and they stay NaN.
+// With gamma = 1 no such bound exists and they stay NaN. Where eps / (1 -
+// gamma) is too large for a double they are infinite, which BriefReport
+// prints as no bound.
 struct Summary {
   Termination termination = Termination::kNotRun;
   std::string message = "not run yet";
@@ -47,6 +61,12 @@ struct Summary {
   double seconds = 0.0;
 
   bool converged() const { return termination == Termination::kConverged; }
+  // Whether there is an answer to use: converged, or stopped at the iteration
+  // limit (then not converged, but finite and as good as the bounds say).
+  bool answered() const {
+    return termination == Termination::kConverged ||
+           termination == Termination::kIterationLimit;
+  }
   // One line: "value-iteration: converged in 83 iterations, ...".
   std::string BriefReport() const;
   // Several lines, every field.

@@ -13,6 +13,7 @@
 
 #include "algorithms/backup.h"
 #include "algorithms/policy_evaluation.h"
+#include "mdp/analysis.h"
 #include "mdp/error.h"
 #include "mdp/stopwatch.h"
 #include "mdp/strings.h"
@@ -84,14 +85,24 @@ std::vector<double> Frequencies(std::span<const Transition> transitions,
   return nu;
 }
 
+bool AllFinite(std::span<const double> values) {
+  return std::all_of(values.begin(), values.end(),
+                     [](double x) { return std::isfinite(x); });
+}
+
 // theta_{n+1} = theta_n - mu_n g_n for `updates` mini-batches from `draw`.
 // Linear f: the gradient phi(s) does not depend on theta, so every TD error
 // of the batch is taken at theta_n first and the batch is then applied term
 // by term, O(nonzero features) per sample; a network needs the gradient
-// buffer.
+// buffer. Returns the updates made: fewer than `updates` when theta stopped
+// being finite, which a step size too large does within a few updates.
+// theta is checked where progress is reported and at the end, not per
+// sample: a parameter that overflows stays infinite or NaN under further
+// updates, so the check can wait.
 template <DifferentiableValueFunction F, typename Draw>
-void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
-                   Draw&& draw, std::vector<double>& theta) {
+int64_t OnlineUpdates(const F& f, const OnlineTdOptions& options,
+                      int64_t updates, Draw&& draw,
+                      std::vector<double>& theta) {
   const int B = options.batch_size;
   std::vector<Transition> batch(B);
   std::vector<double> delta(B);
@@ -102,7 +113,10 @@ void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
   const bool reports = static_cast<bool>(options.on_progress);
   const int64_t report_every = std::max<int64_t>(1, kOnlineProgressSamples / B);
   for (int64_t n = 0; n < updates; ++n) {
-    if (reports && n > 0 && n % report_every == 0) options.on_progress(n * B);
+    if (n > 0 && n % report_every == 0) {
+      if (!AllFinite(theta)) return n;
+      if (reports) options.on_progress(n * B);
+    }
     const double mu = constant
                           ? options.step_size
                           : options.step_size /
@@ -128,6 +142,7 @@ void OnlineUpdates(const F& f, const OnlineTdOptions& options, int64_t updates,
     }
   }
   if (reports) options.on_progress(updates * B);
+  return updates;
 }
 
 TdResult FinishOnline(const Mdp& mdp, const AnyValueFunction& f,
@@ -141,15 +156,23 @@ TdResult FinishOnline(const Mdp& mdp, const AnyValueFunction& f,
   result.samples = updates * options.batch_size;
   Summary& summary = result.summary;
   summary.algorithm = algorithm;
-  summary.termination = Termination::kConverged;
   summary.iterations = static_cast<int>(std::min<int64_t>(updates, INT32_MAX));
+  summary.seconds = stopwatch.Seconds();
+  // A network's tanh can map infinite weights to finite values, so both are
+  // checked.
+  if (!AllFinite(result.parameters) || !AllFinite(result.values)) {
+    summary.termination = Termination::kDiverged;
+    summary.message = DivergedMessage("values", Counted(updates, "update"),
+                                      "lower the step size");
+    return result;
+  }
+  summary.termination = Termination::kConverged;
   summary.message = StrFormat("%s of %s (nu %s, step %s %s)",
                               Counted(updates, "update").c_str(),
                               Counted(options.batch_size, "sample").c_str(),
                               StateDistributionName(options.state_distribution),
                               StepScheduleName(options.schedule),
                               FormatNumber(options.step_size).c_str());
-  summary.seconds = stopwatch.Seconds();
   return result;
 }
 
@@ -158,6 +181,7 @@ void CheckOnline(const Mdp& mdp, const AnyValueFunction& f,
   std::string error;
   if (!options.IsValid(&error)) throw InvalidInput(error);
   CheckFits(mdp, f);
+  CheckValueRange(mdp, options.gamma);
 }
 
 TdResult OnlineTdFromBuffer(const Mdp& mdp, const ReplayBuffer& buffer,
@@ -166,11 +190,10 @@ TdResult OnlineTdFromBuffer(const Mdp& mdp, const ReplayBuffer& buffer,
                             const Stopwatch& stopwatch) {
   Rng rng(options.seed);
   std::vector<double> theta = InitialParameters(f, options.seed);
-  const int64_t updates = options.samples / options.batch_size;
-  std::visit(
+  const int64_t updates = std::visit(
       [&](const auto& function) {
-        OnlineUpdates(
-            function, options, updates,
+        return OnlineUpdates(
+            function, options, options.samples / options.batch_size,
             [&](Transition& t) { t = buffer.Sample(rng); }, theta);
       },
       f);
@@ -258,6 +281,11 @@ class NeuralResidual final : public ceres::CostFunction {
 };
 
 constexpr int kStallSteps = 50;
+
+// Ceres sums squared TD errors, so fitted TD keeps values below
+// kLargestValue / this, about 1e153: an error of twice that still squares to
+// a finite cost.
+constexpr double kSquaredErrorHeadroom = 1e154;
 
 // The regression of every outer step: one residual block per item, weighted
 // by its share of the buffer through a ScaledLoss, so the objective is the
@@ -348,7 +376,7 @@ double UpdateTargetsAndResidual(const F& f, const TransitionTable& table,
     f.AccumulateGradient(entry.state, theta, w * rho[1] * e, gradient);
   }
   double largest = 0.0;
-  for (const double g : gradient) largest = std::max(largest, std::abs(g));
+  for (const double g : gradient) largest = MaxKeepingNaN(largest, std::abs(g));
   return largest;
 }
 
@@ -387,6 +415,15 @@ void FitByCeres(const F& f, const TransitionTable& table,
     if (options.on_progress) options.on_progress(k, residual);
     summary.iterations = k;
     summary.last_change = residual;
+    // A network can leave the range of a double between outer steps while
+    // Ceres still calls its answer usable.
+    if (!std::isfinite(residual)) {
+      summary.termination = Termination::kDiverged;
+      summary.message =
+          DivergedMessage("projected Bellman residuals",
+                          Counted(k, "outer step"), "use other features");
+      return;
+    }
     if (residual < options.tolerance) {
       summary.termination = Termination::kConverged;
       summary.message = StrFormat(
@@ -488,7 +525,9 @@ bool SolveLstd(const FeatureMatrix& phi, const TransitionTable& table,
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
     if (qr.rank() < m) return false;
     *x = qr.solve(b);
-    return true;
+    // A matrix of full numerical rank can still be too ill-conditioned for
+    // its solution to fit a double.
+    return x->allFinite();
   }
   std::vector<Eigen::Triplet<double, int>> triplets;
   for (int i = 0; i < m; ++i) triplets.emplace_back(i, i, options.ridge);
@@ -715,14 +754,15 @@ TdResult RunOnlineTd(const Mdp& mdp, const StochasticPolicy& policy,
   }
   Rng rng(options.seed);
   std::vector<double> theta = InitialParameters(f, options.seed);
-  const int64_t updates = options.samples / options.batch_size;
+  const int64_t planned = options.samples / options.batch_size;
+  int64_t updates = 0;
   std::vector<double> nu;
   if (options.state_distribution == StateDistribution::kUniform) {
     const std::vector<int> states = NonTerminalStates(mdp);
-    std::visit(
+    updates = std::visit(
         [&](const auto& function) {
-          OnlineUpdates(
-              function, options, updates,
+          return OnlineUpdates(
+              function, options, planned,
               [&](Transition& t) {
                 const int s = states[UniformIndex(rng, states.size())];
                 const Outcome outcome = mdp.Step(s, policy.Sample(s, rng), rng);
@@ -738,12 +778,12 @@ TdResult RunOnlineTd(const Mdp& mdp, const StochasticPolicy& policy,
   } else {
     const ReplayBuffer stream =
         CollectSamples(mdp, policy, StateDistribution::kOnPolicy,
-                       updates * options.batch_size, options.horizon, rng);
+                       planned * options.batch_size, options.horizon, rng);
     int64_t next = 0;
-    std::visit(
+    updates = std::visit(
         [&](const auto& function) {
-          OnlineUpdates(
-              function, options, updates,
+          return OnlineUpdates(
+              function, options, planned,
               [&](Transition& t) { t = stream[next++]; }, theta);
         },
         f);
@@ -767,6 +807,7 @@ TdResult RunFittedTd(const Mdp& mdp, const TransitionTable& table,
   std::string error;
   if (!options.IsValid(&error)) throw InvalidInput(error);
   CheckFits(mdp, f);
+  CheckValueRange(mdp, options.gamma, kEndlessHorizon, kSquaredErrorHeadroom);
   if (table.entries.empty()) throw InvalidInput("fitted TD: no transitions");
   // Ceres logs a failed evaluation to stderr through glog; the failure is
   // reported in the Summary instead, so only fatal messages stay on.
@@ -785,6 +826,12 @@ TdResult RunFittedTd(const Mdp& mdp, const TransitionTable& table,
   result.state_weights = StateFrequencies(table, mdp.num_states());
   result.samples = static_cast<int64_t>(table.total_weight);
   result.summary.seconds = stopwatch.Seconds();
+  if (result.summary.answered() && !AllFinite(result.values)) {
+    result.summary.termination = Termination::kDiverged;
+    result.summary.message = DivergedMessage(
+        "values", Counted(result.summary.iterations, "outer step"),
+        "use other features");
+  }
   return result;
 }
 
@@ -793,6 +840,7 @@ TdResult RunLstd(const Mdp& mdp, const TransitionTable& table,
   std::string error;
   if (!options.IsValid(&error)) throw InvalidInput(error);
   CheckFits(mdp, f);
+  CheckValueRange(mdp, options.gamma);
   if (table.entries.empty()) throw InvalidInput("LSTD: no transitions");
   const Stopwatch stopwatch;
   const FeatureMatrix& phi = f.features();
@@ -820,6 +868,15 @@ TdResult RunLstd(const Mdp& mdp, const TransitionTable& table,
     if (index[j] >= 0) result.parameters[j] = x[index[j]];
   }
   result.values = ValuesOf(f, mdp, result.parameters);
+  if (!AllFinite(result.values)) {
+    summary.termination = Termination::kDiverged;
+    summary.message = DivergedMessage(
+        "values", "the solve of A theta = b",
+        "the features make values beyond a double: use other features or a "
+        "ridge");
+    summary.seconds = stopwatch.Seconds();
+    return result;
+  }
   summary.termination = Termination::kConverged;
   summary.message = StrFormat(
       "solved A theta = b for %d of %d features over %zu distinct "
@@ -887,15 +944,19 @@ PredictionAssessment AssessPrediction(const Mdp& mdp,
       ApplyPolicyOperator(mdp, policy, values, gamma);
   for (int s = 0; s < mdp.num_states(); ++s) {
     const double error = std::abs(values[s] - exact.values[s]);
-    assessment.sup_error = std::max(assessment.sup_error, error);
+    assessment.sup_error = MaxKeepingNaN(assessment.sup_error, error);
     assessment.nu_weighted_error += nu[s] * error;
-    assessment.bellman_error =
-        std::max(assessment.bellman_error, std::abs(values[s] - backed_up[s]));
+    assessment.bellman_error = MaxKeepingNaN(
+        assessment.bellman_error, std::abs(values[s] - backed_up[s]));
   }
   assessment.bound = assessment.bellman_error / (1.0 - gamma);
   const double slack = exact.summary.bellman_residual / (1.0 - gamma) +
                        1e-12 * (1.0 + assessment.bound);
-  assessment.bound_holds = assessment.sup_error <= assessment.bound + slack;
+  // An infinite bound (c / (1 - gamma) beyond a double) holds trivially and
+  // says nothing, so it is not called holding; NaN errors fail the <= too.
+  assessment.bound_checked = std::isfinite(assessment.bound + slack);
+  assessment.bound_holds = assessment.bound_checked &&
+                           assessment.sup_error <= assessment.bound + slack;
   return assessment;
 }
 

@@ -161,15 +161,21 @@ struct TdResult {
   // termination kConverged (online TD and LSTD: ran to the end; fitted TD:
   // the residual fell below the tolerance), kIterationLimit (fitted TD ran
   // out of outer steps), kFailed (LSTD's matrix is singular; Ceres's answer
-  // is not usable: its BriefReport is the message). iterations: updates,
-  // outer steps, or 1.
+  // is not usable: its BriefReport is the message), kDiverged (the parameters
+  // or values stopped being finite: online TD with a step size too large, a
+  // solve beyond a double; the message says what to lower). iterations:
+  // updates, outer steps, or 1.
   Summary summary;
 };
 
 // Online TD(0) on samples drawn from options.state_distribution, starting
 // from theta_0 = InitialParameters(f, options.seed). Throws InvalidInput for
-// invalid options, a policy that does not fit the model, or a value function
-// of another number of states.
+// invalid options, a policy that does not fit the model, a value function
+// of another number of states, or rewards whose values would overflow
+// (CheckValueRange; fitted TD, which squares errors, refuses values above
+// about 1e153). theta is checked for finiteness every
+// kOnlineProgressSamples samples and at the end; a run that diverged stops
+// there with kDiverged.
 TdResult RunOnlineTd(const Mdp& mdp, const StochasticPolicy& policy,
                      const AnyValueFunction& f, const OnlineTdOptions& options);
 // The same with s drawn uniformly from `buffer` (options.state_distribution
@@ -284,8 +290,12 @@ struct PredictionAssessment {
   double bellman_error = 0.0;
   // c / (1 - gamma), the course's bound on sup_error (eq. 14).
   double bound = 0.0;
-  // sup_error <= bound, allowing the rounding of the exact solve (its own
-  // residual over 1 - gamma) and 1e-12.
+  // Whether the bound is a finite number to check: c / (1 - gamma) can exceed
+  // a double where the values themselves do not.
+  bool bound_checked = false;
+  // bound_checked and sup_error <= bound, allowing the rounding of the exact
+  // solve (its own residual over 1 - gamma) and 1e-12. False for non-finite
+  // values.
   bool bound_holds = false;
 };
 

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <initializer_list>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -62,6 +65,19 @@ const LinearValueFunction& Linear(const AnyValueFunction& f) {
 
 Mdp Lake8x8() { return BuildFrozenLake(FrozenLake8x8Map()); }
 Mdp Lake4x4() { return BuildFrozenLake(FrozenLake4x4Map()); }
+
+// Calls run(nu, spec), traced, for each of `nus` and each kind of features
+// online TD learns with: tabular, linear, a network.
+void ForEachSetting(
+    std::initializer_list<StateDistribution> nus,
+    const std::function<void(StateDistribution, const char*)>& run) {
+  for (const StateDistribution nu : nus) {
+    for (const char* spec : {"tabular", "poly:2", "nn:4"}) {
+      SCOPED_TRACE(std::string(StateDistributionName(nu)) + " " + spec);
+      run(nu, spec);
+    }
+  }
+}
 
 constexpr double kGamma = 0.9;
 
@@ -417,32 +433,31 @@ TEST(OnlineTd, ReplayMeetsLstdOnTheSameBuffer) {
 TEST(OnlineTd, OnPolicyAndReplayRunsRespectTheBound) {
   const Mdp mdp = Lake4x4();
   const StochasticPolicy pi(mdp.num_states(), mdp.num_actions());
-  for (const StateDistribution nu :
-       {StateDistribution::kOnPolicy, StateDistribution::kReplay}) {
-    for (const char* spec : {"tabular", "poly:2", "nn:4"}) {
-      SCOPED_TRACE(std::string(StateDistributionName(nu)) + " " + spec);
-      OnlineTdOptions options;
-      options.state_distribution = nu;
-      options.samples = 200000;
-      options.horizon = 50;
-      options.step_size = std::string(spec) == "nn:4" ? 0.05 : 0.5;
-      const AnyValueFunction f = Features(spec, mdp);
-      const TdResult result = RunOnlineTd(mdp, pi, f, options);
-      const PredictionAssessment assessment = AssessPrediction(
-          mdp, pi, result.values, result.state_weights, options.gamma);
-      EXPECT_TRUE(assessment.bound_holds);
-      double total = 0.0;
-      for (const double w : result.state_weights) total += w;
-      EXPECT_NEAR(total, 1.0, 1e-12);
-      if (std::string(spec) == "tabular") {
-        // The last steps are mu ~ 0.5 / 21 ~ 0.024; TD with step mu keeps a
-        // per-state spread of about sqrt(mu / 2) sigma ~ 0.08 for targets of
-        // spread sigma ~ 0.5, before bootstrapping mixes neighbours: the
-        // visit-weighted mean error must be below 0.2.
-        EXPECT_LT(assessment.nu_weighted_error, 0.2);
-      }
-    }
-  }
+  ForEachSetting({StateDistribution::kOnPolicy, StateDistribution::kReplay},
+                 [&](StateDistribution nu, const char* spec) {
+                   OnlineTdOptions options;
+                   options.state_distribution = nu;
+                   options.samples = 200000;
+                   options.horizon = 50;
+                   options.step_size = std::string(spec) == "nn:4" ? 0.05 : 0.5;
+                   const AnyValueFunction f = Features(spec, mdp);
+                   const TdResult result = RunOnlineTd(mdp, pi, f, options);
+                   const PredictionAssessment assessment =
+                       AssessPrediction(mdp, pi, result.values,
+                                        result.state_weights, options.gamma);
+                   EXPECT_TRUE(assessment.bound_holds);
+                   double total = 0.0;
+                   for (const double w : result.state_weights) total += w;
+                   EXPECT_NEAR(total, 1.0, 1e-12);
+                   if (std::string(spec) == "tabular") {
+                     // The last steps are mu ~ 0.5 / 21 ~ 0.024; TD with step
+                     // mu keeps a per-state spread of about sqrt(mu / 2) sigma
+                     // ~ 0.08 for targets of spread sigma ~ 0.5, before
+                     // bootstrapping mixes neighbours: the visit-weighted mean
+                     // error must be below 0.2.
+                     EXPECT_LT(assessment.nu_weighted_error, 0.2);
+                   }
+                 });
 }
 
 TEST(OnlineTd, SameSeedSameAnswer) {
@@ -592,10 +607,11 @@ TEST(FittedTd, NetworkConvergesAndRespectsTheBound) {
 }
 
 // Features 1e-3 at the start and 1e306 elsewhere, with a buffer that only
-// starts from S (horizon 1): the first regression puts theta near 1e3, the
-// next targets overflow, and Ceres cannot evaluate its starting point. That
-// is a failure with Ceres's own report, not an answer.
-TEST(FittedTd, CeresFailureIsReportedWithItsBriefReport) {
+// starts from S (horizon 1): the first regression puts theta near 1e3, and
+// the next targets overflow. The outer step sees its residual is not finite
+// and stops before Ceres is handed those targets: no answer, and a message
+// that says why.
+TEST(FittedTd, TargetsBeyondADoubleAreDivergenceNotAnAnswer) {
   FrozenLakeDynamics paying;
   paying.reward_frozen = 1.0;
   const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map(), paying);
@@ -609,9 +625,11 @@ TEST(FittedTd, CeresFailureIsReportedWithItsBriefReport) {
                      1000, 1, rng)
           .transitions());
   const TdResult result = RunFittedTd(mdp, table, f, FittedTdOptions());
-  EXPECT_EQ(result.summary.termination, Termination::kFailed);
-  EXPECT_THAT(result.summary.message, HasSubstr("Ceres failed"));
-  EXPECT_THAT(result.summary.message, HasSubstr("Ceres Solver Report"));
+  EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+  EXPECT_EQ(result.summary.iterations, 1);
+  EXPECT_THAT(result.summary.message,
+              HasSubstr("diverged: the projected Bellman residuals are not "
+                        "finite after 1 outer step"));
 }
 
 TEST(FittedTdOptions, RejectsOutOfRangeSettings) {
@@ -624,6 +642,135 @@ TEST(FittedTdOptions, RejectsOutOfRangeSettings) {
   options.loss_scale = -1.0;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("loss scale"));
+}
+
+// ---------------------------------------------------------------------------
+// Divergence and values beyond a double.
+
+// A step size of 1e10 overshoots each target by a factor of about 1e10 per
+// update, so theta leaves the range of a double within a few dozen updates:
+// every feature kind, every state distribution and the buffer variant must
+// stop with kDiverged, never report NaN values as an answer.
+TEST(OnlineTdDivergence, AHugeStepSizeIsReportedAsDivergence) {
+  const Mdp mdp = Lake4x4();
+  const StochasticPolicy pi(mdp.num_states(), mdp.num_actions());
+  ForEachSetting(
+      {StateDistribution::kUniform, StateDistribution::kOnPolicy,
+       StateDistribution::kReplay},
+      [&](StateDistribution nu, const char* spec) {
+        OnlineTdOptions options;
+        options.state_distribution = nu;
+        options.samples = 10000;
+        options.step_size = 1e10;
+        const TdResult result =
+            RunOnlineTd(mdp, pi, Features(spec, mdp), options);
+        EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+        EXPECT_FALSE(result.summary.answered());
+        EXPECT_THAT(result.summary.message, HasSubstr("lower the step size"));
+      });
+  Rng rng(3);
+  const ReplayBuffer buffer =
+      CollectSamples(mdp, pi, StateDistribution::kUniform, 1000, 100, rng);
+  OnlineTdOptions options;
+  options.samples = 10000;
+  options.step_size = 1e10;
+  EXPECT_EQ(RunOnlineTdOnBuffer(mdp, buffer, Features("tabular", mdp), options)
+                .summary.termination,
+            Termination::kDiverged);
+}
+
+// A long run that diverges stops at the first check after it did (every
+// kOnlineProgressSamples samples), not at the end.
+TEST(OnlineTdDivergence, ALongRunStopsAtTheFirstCheckAfterDiverging) {
+  const Mdp mdp = Lake4x4();
+  OnlineTdOptions options;
+  options.samples = 100 * kOnlineProgressSamples;
+  options.step_size = 1e10;
+  const TdResult result = RunOnlineTd(mdp, StochasticPolicy(16, 4),
+                                      Features("tabular", mdp), options);
+  EXPECT_EQ(result.summary.termination, Termination::kDiverged);
+  EXPECT_EQ(result.samples, kOnlineProgressSamples);
+}
+
+TEST(TdRange, RewardsWhoseValuesOverflowAreRefusedByEveryMethod) {
+  FrozenLakeDynamics huge;
+  huge.reward_goal = 1.7e308;
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map(), huge);
+  const StochasticPolicy pi(mdp.num_states(), mdp.num_actions());
+  const AnyValueFunction f = Features("tabular", mdp);
+  const TransitionTable table =
+      ExpectedTransitions(mdp, pi, UniformOverNonTerminal(mdp));
+  const auto refused = [](auto run) {
+    try {
+      run();
+      ADD_FAILURE() << "expected InvalidInput";
+    } catch (const InvalidInput& e) {
+      EXPECT_THAT(e.what(), HasSubstr("the reward 1.7e+308"));
+    }
+  };
+  refused([&] { RunOnlineTd(mdp, pi, f, OnlineTdOptions()); });
+  refused([&] { RunFittedTd(mdp, table, f, FittedTdOptions()); });
+  refused([&] { RunLstd(mdp, table, Linear(f), LstdOptions()); });
+}
+
+// Fitted TD squares its errors, so it keeps values below about 1e153, where
+// LSTD, which does not, solves the same problem: by homogeneity (A does not
+// depend on the rewards, b is linear in them) LSTD's answer for rewards
+// scaled by c = 2^664 (about 1e200) is c times the unscaled one, exactly, as
+// each product with a power of two is exact.
+TEST(TdRange, FittedTdRefusesSquaresBeyondADoubleWhereLstdScalesExactly) {
+  const double c = std::ldexp(1.0, 664);
+  FrozenLakeDynamics scaled;
+  scaled.reward_hole *= c;
+  scaled.reward_goal *= c;
+  const Mdp base = Lake4x4();
+  const Mdp large = BuildFrozenLake(FrozenLake4x4Map(), scaled);
+  const StochasticPolicy pi(16, 4);
+  const std::vector<double> nu = UniformOverNonTerminal(base);
+  const AnyValueFunction f = Features("tabular", base);
+  const TdResult small_run = RunLstd(base, ExpectedTransitions(base, pi, nu),
+                                     Linear(f), LstdOptions());
+  const TdResult large_run = RunLstd(large, ExpectedTransitions(large, pi, nu),
+                                     Linear(f), LstdOptions());
+  ASSERT_TRUE(large_run.summary.converged()) << large_run.summary.message;
+  for (int s = 0; s < 16; ++s) {
+    EXPECT_EQ(large_run.values[s], c * small_run.values[s]) << "state " << s;
+  }
+  EXPECT_THROW(RunFittedTd(large, ExpectedTransitions(large, pi, nu), f,
+                           FittedTdOptions()),
+               InvalidInput);
+}
+
+// NaN values used to give a sup error of 0 (std::max drops NaN) and a bound
+// that "holds".
+TEST(AssessPredictionRange, NonFiniteValuesNeverHold) {
+  const Mdp mdp = Lake4x4();
+  const StochasticPolicy pi(16, 4);
+  std::vector<double> values(16, 0.0);
+  values[5] = std::numeric_limits<double>::quiet_NaN();
+  const PredictionAssessment assessment =
+      AssessPrediction(mdp, pi, values, UniformOverNonTerminal(mdp), kGamma);
+  EXPECT_TRUE(std::isnan(assessment.sup_error));
+  EXPECT_TRUE(std::isnan(assessment.bellman_error));
+  EXPECT_FALSE(assessment.bound_holds);
+}
+
+// Finite values whose Bellman error over 1 - gamma exceeds a double: c is
+// at least 5e307 (values of +-5e307 side by side), c / (1 - 0.9) is not a
+// double. The bound is not checked, and so not said to hold.
+TEST(AssessPredictionRange, ABoundBeyondADoubleIsNotCalledHolding) {
+  const Mdp mdp = Lake4x4();
+  const StochasticPolicy pi(16, 4);
+  std::vector<double> values(16, 0.0);
+  for (int s = 0; s < 16; ++s) {
+    if (!mdp.is_terminal(s)) values[s] = s % 2 == 0 ? 5e307 : -5e307;
+  }
+  const PredictionAssessment assessment =
+      AssessPrediction(mdp, pi, values, UniformOverNonTerminal(mdp), kGamma);
+  EXPECT_TRUE(std::isfinite(assessment.sup_error));
+  EXPECT_TRUE(std::isinf(assessment.bound));
+  EXPECT_FALSE(assessment.bound_checked);
+  EXPECT_FALSE(assessment.bound_holds);
 }
 
 TEST(ParseNames, ListTheChoicesOnError) {

@@ -12,7 +12,11 @@
 //   (libFuzzer's own reports still reach the terminal);
 // - every number written with two or more significant digits is skipped,
 //   except numbers of 20 or more that overflow every integer option (their
-//   refusal is worth fuzzing): worlds stay at most 9 x 9, sweeps at most 9;
+//   refusal is worth fuzzing): worlds stay at most 9 x 9, sweeps at most 9.
+//   The digits of an exponent of 10 or more do not count (1e10, 1.7e308):
+//   no integer option holds such a number either, and as a step size or a
+//   reward it reaches the checks of values that overflow or diverge, which
+//   answer with one line and exit code 1 like any other refusal;
 // - each subcommand gets the options of kBounds appended, which keep its work
 //   small whatever else the input asks: --lp-iteration-limit 0 stops an LP at
 //   once however long an --l1 path is, and the learning commands sample a
@@ -37,12 +41,36 @@
 
 namespace {
 
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+// Where the exponent of a number at `e` ends, when it is 10 or more ("e10",
+// "E+308" after a digit or a point); else `e` itself.
+size_t SkipLargeExponent(std::string_view word, size_t e) {
+  if ((word[e] != 'e' && word[e] != 'E') || e == 0 ||
+      !(IsDigit(word[e - 1]) || word[e - 1] == '.')) {
+    return e;
+  }
+  size_t begin = e + 1;
+  if (begin < word.size() && word[begin] == '+') ++begin;
+  size_t end = begin;
+  while (end < word.size() && IsDigit(word[end])) ++end;
+  return end - begin >= 2 && word[begin] != '0' ? end - 1 : e;
+}
+
 // Significant digits of the longest run of digits in `word`, the leading
-// zeros of each run not counted.
+// zeros of each run not counted, large exponents (SkipLargeExponent) not at
+// all.
 size_t LongestNumber(std::string_view word) {
   size_t longest = 0;
   size_t run = 0;
-  for (const char c : word) {
+  for (size_t i = 0; i < word.size(); ++i) {
+    const size_t skipped = SkipLargeExponent(word, i);
+    if (skipped != i) {
+      i = skipped;
+      run = 0;
+      continue;
+    }
+    const char c = word[i];
     if (c >= '1' && c <= '9') {
       ++run;
     } else if (c == '0') {

@@ -1,6 +1,8 @@
 #include "mdp/analysis.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "mdp/error.h"
@@ -104,6 +106,7 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
     throw InvalidInput("gamma must be in [0, 1), got " + FormatNumber(gamma));
   }
+  CheckValueRange(mdp, gamma);
   if (gamma < 1.0) return;
   const std::vector<uint8_t> inside = StatesThatCanAvoidTermination(mdp);
   int count = 0;
@@ -120,6 +123,66 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
         "(first: %s) some policy never does; use gamma < 1",
         Counted(count, "state").c_str(), mdp.state_name(first).c_str()));
   }
+}
+
+namespace {
+
+// `value` with as many digits as it takes to tell it from its neighbours
+// where FormatNumber's 12 would round it (a gamma of 1 - 1e-16 is not 1).
+std::string FormatExactly(double value) {
+  const std::string short_form = FormatNumber(value);
+  return std::strtod(short_form.c_str(), nullptr) == value
+             ? short_form
+             : StrFormat("%.17g", value);
+}
+
+}  // namespace
+
+void CheckValueRange(const Mdp& mdp, double gamma, int horizon,
+                     double headroom) {
+  // r(s,a) is a mean of the r(s,a,s'), so the stored outcomes bound it.
+  const std::span<const double> rewards = mdp.rewards();
+  const auto largest = std::max_element(
+      rewards.begin(), rewards.end(),
+      [](double x, double y) { return std::abs(x) < std::abs(y); });
+  if (largest == rewards.end()) return;  // every state terminal
+  const double reward = std::abs(*largest);
+  if (gamma >= 1.0 && horizon == kEndlessHorizon) return;
+  // sum_{t<H} gamma^t, the most steps' worth of rewards a value adds up.
+  double steps = 0.0;
+  if (gamma >= 1.0) {
+    steps = horizon;
+  } else if (horizon == kEndlessHorizon) {
+    steps = 1.0 / (1.0 - gamma);
+  } else {
+    steps = -std::expm1(horizon * std::log(gamma)) / (1.0 - gamma);
+  }
+  const double limit = kLargestValue / headroom;
+  // reward * steps > limit, without the overflow of the product.
+  if (reward <= limit / steps) return;
+  const auto entry = static_cast<int32_t>(largest - rewards.begin());
+  const std::span<const int32_t> offsets = mdp.row_offsets();
+  const auto row = std::upper_bound(offsets.begin(), offsets.end(), entry) -
+                   offsets.begin() - 1;
+  const int s = static_cast<int>(row % mdp.num_states());
+  const int a = static_cast<int>(row / mdp.num_states());
+  const bool endless = horizon == kEndlessHorizon;
+  const std::string sum =
+      endless ? std::string("|r| / (1 - gamma)")
+              : StrFormat("|r| sum_{t<H} gamma^t with H = %d", horizon);
+  // reward * steps in decimal, which may be beyond a double itself.
+  const double exponent = std::log10(reward) + std::log10(steps);
+  const double whole = std::floor(exponent);
+  throw InvalidInput(StrFormat(
+      "the reward %s (state %s, action %s, next state %s) at gamma %s allows "
+      "values up to %s = %.3ge%+.0f, more than the %.3g that leaves room for "
+      "sums of values in a double; scale the rewards down or %s",
+      FormatNumber(*largest).c_str(), mdp.state_name(s).c_str(),
+      mdp.action_name(a).c_str(),
+      mdp.state_name(mdp.next_states()[entry]).c_str(),
+      FormatExactly(gamma).c_str(), sum.c_str(),
+      std::pow(10.0, exponent - whole), whole, limit,
+      endless ? "lower gamma" : "shorten the horizon"));
 }
 
 }  // namespace bellman

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -247,6 +248,63 @@ TEST(ReachableFromStartTest, FollowsEveryActionFromTheStartSupport) {
   // A start state with no mass is not a starting point.
   EXPECT_EQ(ReachableFromStart(build({0, 0, 0.5, 0, 0.5})),
             (std::vector<uint8_t>{0, 0, 1, 1, 1}));
+}
+
+// ---------------------------------------------------------------------------------
+// CheckValueRange: the oracle is its definition, max |r| sum_{t<H} gamma^t <=
+// kLargestValue / headroom, at values where both sides are exact in binary.
+
+TEST(CheckValueRangeTest, CheckDiscountRefusesRewardsWhoseValuesOverflow) {
+  const Mdp mdp = testing::PayingCorridor(3, 1.7e308);
+  try {
+    CheckDiscount(mdp, 0.99);
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the reward 1.7e+308 (state s0, action a0, "
+                                    "next state s1) at gamma 0.99"));
+    EXPECT_THAT(e.what(), HasSubstr("|r| / (1 - gamma) = 1.7e+310"));
+    EXPECT_THAT(e.what(), HasSubstr("scale the rewards down or lower gamma"));
+  }
+}
+
+TEST(CheckValueRangeTest, TheLimitIsSharp) {
+  // At gamma = 0.5 the values reach 2 |r|: |r| = kLargestValue / 2 exactly
+  // fits, the next double above does not, of either sign.
+  const double fits = kLargestValue / 2.0;
+  const double above = std::nextafter(fits, kLargestValue);
+  EXPECT_NO_THROW(CheckValueRange(testing::PayingCorridor(3, fits), 0.5));
+  EXPECT_NO_THROW(CheckValueRange(testing::PayingCorridor(3, -fits), 0.5));
+  EXPECT_THROW(CheckValueRange(testing::PayingCorridor(3, above), 0.5),
+               InvalidInput);
+  EXPECT_THROW(CheckValueRange(testing::PayingCorridor(3, -above), 0.5),
+               InvalidInput);
+}
+
+TEST(CheckValueRangeTest, GammaJustBelowOneMultipliesByAbout1e16) {
+  const double gamma = 1.0 - 1e-16;  // rounds to 1 - 2^-53
+  ASSERT_LT(gamma, 1.0);
+  EXPECT_NO_THROW(CheckDiscount(testing::PayingCorridor(3, 1e290), gamma));
+  EXPECT_THROW(CheckDiscount(testing::PayingCorridor(3, 1e300), gamma),
+               InvalidInput);
+}
+
+TEST(CheckValueRangeTest, GammaOneIsBoundedOnlyByAHorizon) {
+  const Mdp mdp = testing::PayingCorridor(3, 1e308);
+  EXPECT_NO_THROW(CheckValueRange(mdp, 1.0));
+  try {
+    CheckValueRange(mdp, 1.0, 2);
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sum_{t<H} gamma^t with H = 2"));
+    EXPECT_THAT(e.what(), HasSubstr("shorten the horizon"));
+  }
+}
+
+TEST(CheckValueRangeTest, HeadroomDividesTheLimit) {
+  // 64 steps of kLargestValue / 256 add up to a quarter of the limit.
+  const Mdp mdp = testing::PayingCorridor(3, kLargestValue / 256.0);
+  EXPECT_NO_THROW(CheckValueRange(mdp, 1.0, 64, 4.0));
+  EXPECT_THROW(CheckValueRange(mdp, 1.0, 64, 8.0), InvalidInput);
 }
 
 }  // namespace

@@ -50,4 +50,12 @@ Mdp Corridor(int n) {
   return std::move(builder).Build();
 }
 
+Mdp PayingCorridor(int n, double reward) {
+  MdpBuilder builder(n, 1);
+  for (int s = 0; s + 1 < n; ++s)
+    builder.AddTransition(s, 0, s + 1, 1.0, reward);
+  builder.SetTerminal(n - 1);
+  return std::move(builder).Build();
+}
+
 }  // namespace bellman::testing

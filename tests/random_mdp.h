@@ -18,6 +18,9 @@ Mdp RandomMdp(int num_states, int num_actions, int branching, int num_terminal,
 // last state (terminal) pays 1. V(s) = gamma^(n-2-s) for s < n-1: a closed
 // form.
 Mdp Corridor(int n);
+// The same corridor paying `reward` on every step: V(s) = reward (n-1-s) at
+// gamma = 1, which overflows a double for a reward near its largest.
+Mdp PayingCorridor(int n, double reward);
 
 }  // namespace bellman::testing
 

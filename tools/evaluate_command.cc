@@ -106,6 +106,10 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
     result.values = exact.values;
     result.summary = exact.summary;
     result.state_weights = UniformOverNonTerminal(mdp);
+    if (!result.summary.answered()) {
+      throw InvalidInput(result.summary.algorithm + " " +
+                         result.summary.message);
+    }
   } else {
     const AnyValueFunction f = BuildValueFunction(evaluation.features, mdp);
     if (settings.method == "td") {
@@ -127,6 +131,14 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
     if (settings.expected && settings.method != "td") result.samples = 0;
     if (result.summary.termination == Termination::kFailed) {
       throw InvalidInput(result.summary.message);
+    }
+    // Divergence is no answer, and prints nothing but this line.
+    if (result.summary.termination == Termination::kDiverged) {
+      throw InvalidInput(
+          result.summary.algorithm + " " + result.summary.message +
+          (settings.method == "td"
+               ? " (--step-size " + FormatNumber(online.step_size) + ")"
+               : std::string()));
     }
   }
   progress.Show("comparing with the exact V^pi...");
@@ -171,11 +183,14 @@ std::string EvaluateJson(const LoadedModel& model,
       {"values", result.values},
       {"exact_values", assessment.exact_values},
       {"errors",
-       {{"sup", assessment.sup_error},
-        {"nu_weighted", assessment.nu_weighted_error}}},
-      {"bellman_error", assessment.bellman_error},
-      {"bound", assessment.bound},
-      {"bound_holds", assessment.bound_holds},
+       {{"sup", NumberOrNull(assessment.sup_error)},
+        {"nu_weighted", NumberOrNull(assessment.nu_weighted_error)}}},
+      {"bellman_error", NumberOrNull(assessment.bellman_error)},
+      {"bound", NumberOrNull(assessment.bound)},
+      // null where the bound exceeds a double: neither held nor violated.
+      {"bound_holds", assessment.bound_checked
+                          ? nlohmann::json(assessment.bound_holds)
+                          : nlohmann::json(nullptr)},
       {"state_weights", result.state_weights},
   });
   if (settings.method == "td") {
@@ -258,10 +273,15 @@ std::string EvaluateText(const LoadedModel& model,
   }
   text += StrFormat(
       "Prediction error: sup %.4g, nu-weighted %.4g\n"
-      "Largest Bellman error c = %.4g; bound c/(1-gamma) = %.4g: %s\n",
+      "Largest Bellman error c = %.4g; ",
       assessment.sup_error, assessment.nu_weighted_error,
-      assessment.bellman_error, assessment.bound,
-      assessment.bound_holds ? "holds" : "VIOLATED");
+      assessment.bellman_error);
+  text += assessment.bound_checked
+              ? StrFormat("bound c/(1-gamma) = %.4g: %s\n", assessment.bound,
+                          assessment.bound_holds ? "holds" : "VIOLATED")
+              : std::string(
+                    "bound c/(1-gamma) exceeds a double: nothing to "
+                    "check\n");
   text += result.summary.algorithm + ": " + result.summary.message + "\n";
   return text;
 }

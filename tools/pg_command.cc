@@ -107,11 +107,14 @@ std::string TrainText(const LoadedModel& model,
     text += "Learned policy, most likely action (S start, H hole, G goal)\n" +
             RenderPolicyGrid(mdp, actions, ascii) + "\n";
   }
+  const double relative_gap =
+      (optimum - result.exact_objective) / std::abs(optimum);
   text += StrFormat(
-      "exact J of the learned policy %.6f; finite-horizon optimum %.6f; gap "
-      "%.2f%%\n",
+      "exact J of the learned policy %.6f; finite-horizon optimum %.6f; %s\n",
       result.exact_objective, optimum,
-      100.0 * (optimum - result.exact_objective) / std::abs(optimum));
+      std::isfinite(relative_gap)
+          ? StrFormat("gap %.2f%%", 100.0 * relative_gap).c_str()
+          : "no relative gap to an optimum of 0");
   text += result.summary.BriefReport() + "\n";
   return text;
 }
@@ -202,13 +205,13 @@ std::string Check(const LoadedModel& model,
     }
     const double error = Norm(difference);
     const double relative = exact_norm > 0.0 ? error / exact_norm : NAN;
-    rows.push_back(
-        {{"estimator", name},
-         {"error_norm", error},
-         {"relative_error", NumberOrNull(relative)},
-         {"total_variance", estimate.total_variance},
-         {"variance_of_mean", estimate.total_variance / estimate.episodes},
-         {"estimate", estimate.mean_s_a}});
+    rows.push_back({{"estimator", name},
+                    {"error_norm", NumberOrNull(error)},
+                    {"relative_error", NumberOrNull(relative)},
+                    {"total_variance", NumberOrNull(estimate.total_variance)},
+                    {"variance_of_mean",
+                     NumberOrNull(estimate.total_variance / estimate.episodes)},
+                    {"estimate", estimate.mean_s_a}});
     table += StrFormat("  %-13s %12.4g %12.4g %14.4g %14.4g\n", name.c_str(),
                        error, relative, estimate.total_variance,
                        estimate.total_variance / estimate.episodes);
@@ -384,6 +387,13 @@ int RunPg(const std::vector<std::string>& args) {
   }
   PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
+  if (!result.summary.answered()) {
+    throw InvalidInput(StrFormat("%s %s (--step-size %s, --step-limit %s)",
+                                 result.summary.algorithm.c_str(),
+                                 result.summary.message.c_str(),
+                                 FormatNumber(pg.step_size).c_str(),
+                                 FormatNumber(pg.step_limit).c_str()));
+  }
   // The gap is the command's answer, and it costs one evaluation, as the
   // optimum did: --exact-every 0 spares the curve's points, not this.
   if (std::isnan(result.exact_objective)) {

@@ -222,6 +222,11 @@ int RunSolve(const std::vector<std::string>& args) {
                   "...");
     ShowIterations(progress, planning);
     result = Plan(model.mdp, planning);
+    // Values that overflowed are no answer: nothing is written.
+    if (!result.summary.answered()) {
+      throw InvalidInput(result.summary.algorithm + " " +
+                         result.summary.message);
+    }
   }
   progress.Clear();
   if (!plot.empty()) {
