@@ -628,6 +628,31 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, RangeTest,
                            return CamelName(info.param);
                          });
 
+// A bound that overflowed is true but says nothing: the reports call it no
+// bound, never "<= inf", and a diverged run is named as such.
+TEST(SummaryTest, ReportsSayWhatOverflowedAndWhatDiverged) {
+  Summary summary;
+  summary.algorithm = "value-iteration";
+  summary.termination = Termination::kIterationLimit;
+  summary.message = "NOT CONVERGED";
+  summary.bellman_residual = 1e307;
+  summary.value_error_bound = std::numeric_limits<double>::infinity();
+  summary.policy_loss_bound = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(summary.BriefReport(),
+              HasSubstr("no error bound (residual / (1 - gamma) exceeds a "
+                        "double)"));
+  EXPECT_THAT(summary.BriefReport(), Not(HasSubstr("inf")));
+  EXPECT_THAT(summary.FullReport(),
+              HasSubstr("|V - V*| bound     beyond a double"));
+  summary.value_error_bound = 1e300;
+  EXPECT_THAT(summary.BriefReport(),
+              HasSubstr("|V - V*| <= 1e+300, no policy loss bound"));
+  summary.termination = Termination::kDiverged;
+  EXPECT_STREQ(TerminationName(summary.termination), "diverged");
+  EXPECT_FALSE(summary.answered());
+  EXPECT_FALSE(summary.converged());
+}
+
 // ---------------------------------------------------------------------------------
 // Invalid input.
 

@@ -154,10 +154,9 @@ TEST_F(CliTest, EvaluateRejectsBadInputWithOneLine) {
 
 // Features 1e-3 at S and 1e306 elsewhere, with episodes of one step from S
 // (--horizon 1) on a lake that pays for frozen cells: the first regression
-// puts theta near 1e3, the next targets overflow and Ceres cannot evaluate
-// its starting point. The command prints Ceres's report on one line and
-// writes no output file.
-TEST_F(CliTest, EvaluateReportsACeresFailure) {
+// puts theta near 1e3 and the next targets overflow. The command says fitted
+// TD diverged, on one line, and writes no output file.
+TEST_F(CliTest, EvaluateReportsFittedTdDivergence) {
   std::string rows = "1e-3\n";
   for (int s = 1; s < 16; ++s) rows += "1e306\n";
   const std::string features = Write("huge.txt", rows).string();
@@ -167,7 +166,9 @@ TEST_F(CliTest, EvaluateReportsACeresFailure) {
       "fitted-td --nu on-policy --horizon 1 --samples 1000 "
       "--features file:" +
           features + " --output " + out,
-      1, "Ceres failed in outer step 2: Ceres Solver Report");
+      1,
+      "fitted-td diverged: the projected Bellman residuals are not finite "
+      "after 1 outer step");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

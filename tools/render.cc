@@ -1,10 +1,25 @@
 #include "tools/render.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "mdp/strings.h"
 
 namespace bellman {
+namespace {
+
+// Fixed decimals read best, but a value of 1e300 in them is 300 digits: past
+// this magnitude every value of the drawing is written with an exponent, so
+// that its columns stay aligned.
+constexpr double kLargestFixedValue = 1e6;
+
+bool NeedsExponents(std::span<const double> values) {
+  return std::any_of(values.begin(), values.end(), [](double v) {
+    return std::abs(v) >= kLargestFixedValue;
+  });
+}
+
+}  // namespace
 
 const char* ActionArrow(int action, bool ascii) {
   static const char* const kArrows[] = {"←", "↓", "→", "↑"};
@@ -15,11 +30,12 @@ const char* ActionArrow(int action, bool ascii) {
 
 std::string RenderValueGrid(const GridLayout& grid,
                             std::span<const double> values) {
+  const char* format = NeedsExponents(values) ? "%9.2e" : "%6.3f";
   std::string text;
   for (int row = 0; row < grid.rows; ++row) {
     for (int col = 0; col < grid.cols; ++col) {
-      text += StrFormat(col == 0 ? "%6.3f" : " %6.3f",
-                        values[row * grid.cols + col]);
+      if (col > 0) text += ' ';
+      text += StrFormat(format, values[row * grid.cols + col]);
     }
     text += '\n';
   }
@@ -54,11 +70,13 @@ std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
   for (int s = 0; s < mdp.num_states(); ++s) {
     width = std::max(width, mdp.state_name(s).size());
   }
+  const char* format =
+      NeedsExponents(values) ? "%-*s  %10.3e  %s\n" : "%-*s  %10.4f  %s\n";
   std::string text = StrFormat("%-*s  %10s  %s\n", static_cast<int>(width),
                                "state", "value", "action");
   for (int s = 0; s < mdp.num_states(); ++s) {
     text += StrFormat(
-        "%-*s  %10.4f  %s\n", static_cast<int>(width),
+        format, static_cast<int>(width),
         mdp.state_name(s).c_str(), values[s],
         mdp.is_terminal(s) ? "(terminal)" : mdp.action_name(policy[s]).c_str());
   }

@@ -13,7 +13,8 @@ namespace bellman {
 // value).
 inline constexpr int kMaxDrawnColumns = 40;
 
-// Values as a grid with 3 decimals, one row of the map per line.
+// Values as a grid with 3 decimals, one row of the map per line; with an
+// exponent (2 decimals) when some |value| is 1e6 or more.
 std::string RenderValueGrid(const GridLayout& grid,
                             std::span<const double> values);
 
@@ -23,7 +24,8 @@ std::string RenderValueGrid(const GridLayout& grid,
 std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
                              bool ascii);
 
-// For MDPs without a grid: one line per state with its name, value and action.
+// For MDPs without a grid: one line per state with its name, value (4
+// decimals, or an exponent as above) and action.
 std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
                              const DeterministicPolicy& policy);
 
