@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -25,10 +26,15 @@ namespace {
 // The learning curve is printed at about this many points in text.
 constexpr int kCurveLines = 10;
 
+// The 2-norm, scaled by the largest entry so that gradients beyond 1e154,
+// whose squares overflow, still have one.
 double Norm(const std::vector<double>& v) {
+  double largest = 0.0;
+  for (const double x : v) largest = std::max(largest, std::abs(x));
+  if (largest == 0.0 || !std::isfinite(largest)) return largest;
   double sum = 0.0;
-  for (const double x : v) sum += x * x;
-  return std::sqrt(sum);
+  for (const double x : v) sum += (x / largest) * (x / largest);
+  return largest * std::sqrt(sum);
 }
 
 std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
@@ -38,6 +44,16 @@ std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
     rows.emplace_back(pi.begin(), pi.end());
   }
   return rows;
+}
+
+// A number of the --check table. Squares of large gradients can exceed a
+// double where the gradients do not: "inf" would read as an infinite
+// variance, so it says what happened instead; a relative error without an
+// exact gradient to divide by is none.
+std::string Cell(double value) {
+  if (std::isinf(value)) return "overflow";
+  if (std::isnan(value)) return "none";
+  return StrFormat("%.4g", value);
 }
 
 // --check: the exact V_t, or a TD baseline learned from episodes sampled
@@ -212,9 +228,10 @@ std::string Check(const LoadedModel& model,
                     {"variance_of_mean",
                      NumberOrNull(estimate.total_variance / estimate.episodes)},
                     {"estimate", estimate.mean_s_a}});
-    table += StrFormat("  %-13s %12.4g %12.4g %14.4g %14.4g\n", name.c_str(),
-                       error, relative, estimate.total_variance,
-                       estimate.total_variance / estimate.episodes);
+    table += StrFormat(
+        "  %-13s %12s %12s %14s %14s\n", name.c_str(), Cell(error).c_str(),
+        Cell(relative).c_str(), Cell(estimate.total_variance).c_str(),
+        Cell(estimate.total_variance / estimate.episodes).c_str());
   }
   if (output.format == "json") {
     nlohmann::json json = ModelJson(model);
