@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -25,10 +26,15 @@ namespace {
 // The learning curve is printed at about this many points in text.
 constexpr int kCurveLines = 10;
 
+// The 2-norm, scaled by the largest entry so that gradients beyond 1e154,
+// whose squares overflow, still have one.
 double Norm(const std::vector<double>& v) {
+  double largest = 0.0;
+  for (const double x : v) largest = std::max(largest, std::abs(x));
+  if (largest == 0.0 || !std::isfinite(largest)) return largest;
   double sum = 0.0;
-  for (const double x : v) sum += x * x;
-  return std::sqrt(sum);
+  for (const double x : v) sum += (x / largest) * (x / largest);
+  return largest * std::sqrt(sum);
 }
 
 std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
@@ -38,6 +44,16 @@ std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
     rows.emplace_back(pi.begin(), pi.end());
   }
   return rows;
+}
+
+// A number of the --check table. Squares of large gradients can exceed a
+// double where the gradients do not: "inf" would read as an infinite
+// variance, so it says what happened instead; a relative error without an
+// exact gradient to divide by is none.
+std::string Cell(double value) {
+  if (std::isinf(value)) return "overflow";
+  if (std::isnan(value)) return "none";
+  return StrFormat("%.4g", value);
 }
 
 // --check: the exact V_t, or a TD baseline learned from episodes sampled
@@ -107,11 +123,14 @@ std::string TrainText(const LoadedModel& model,
     text += "Learned policy, most likely action (S start, H hole, G goal)\n" +
             RenderPolicyGrid(mdp, actions, ascii) + "\n";
   }
+  const double relative_gap =
+      (optimum - result.exact_objective) / std::abs(optimum);
   text += StrFormat(
-      "exact J of the learned policy %.6f; finite-horizon optimum %.6f; gap "
-      "%.2f%%\n",
+      "exact J of the learned policy %.6f; finite-horizon optimum %.6f; %s\n",
       result.exact_objective, optimum,
-      100.0 * (optimum - result.exact_objective) / std::abs(optimum));
+      std::isfinite(relative_gap)
+          ? StrFormat("gap %.2f%%", 100.0 * relative_gap).c_str()
+          : "no relative gap to an optimum of 0");
   text += result.summary.BriefReport() + "\n";
   return text;
 }
@@ -206,14 +225,16 @@ std::string Check(const LoadedModel& model,
     const double relative = exact_norm > 0.0 ? error / exact_norm : NAN;
     rows.push_back(
         {{"estimator", name},
-         {"error_norm", error},
+         {"error_norm", NumberOrNull(error)},
          {"relative_error", NumberOrNull(relative)},
-         {"total_variance", estimate.total_variance},
-         {"variance_of_mean", estimate.total_variance / estimate.episodes},
+         {"total_variance", NumberOrNull(estimate.total_variance)},
+         {"variance_of_mean",
+          NumberOrNull(estimate.total_variance / estimate.episodes)},
          {"estimate", ShownStates(mdp, estimate.mean_s_a, mdp.num_actions())}});
-    table += StrFormat("  %-13s %12.4g %12.4g %14.4g %14.4g\n", name.c_str(),
-                       error, relative, estimate.total_variance,
-                       estimate.total_variance / estimate.episodes);
+    table += StrFormat(
+        "  %-13s %12s %12s %14s %14s\n", name.c_str(), Cell(error).c_str(),
+        Cell(relative).c_str(), Cell(estimate.total_variance).c_str(),
+        Cell(estimate.total_variance / estimate.episodes).c_str());
   }
   if (output.format == "json") {
     nlohmann::json json = ModelJson(model);
@@ -388,6 +409,13 @@ int RunPg(const std::vector<std::string>& args) {
   }
   PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
+  if (!result.summary.answered()) {
+    throw InvalidInput(StrFormat("%s %s (--step-size %s, --step-limit %s)",
+                                 result.summary.algorithm.c_str(),
+                                 result.summary.message.c_str(),
+                                 FormatNumber(pg.step_size).c_str(),
+                                 FormatNumber(pg.step_limit).c_str()));
+  }
   // The gap is the command's answer, and it costs one evaluation, as the
   // optimum did: --exact-every 0 spares the curve's points, not this.
   if (std::isnan(result.exact_objective)) {
