@@ -29,9 +29,10 @@ std::string Printable(const std::string& word) {
 
 }  // namespace
 
-DeterministicPolicy ParsePolicy(const std::string& text,
+DeterministicPolicy ParsePolicy(const std::string& file_text,
                                 const std::string& path, int num_states,
                                 int num_actions) {
+  const std::string_view text = WithoutByteOrderMark(file_text);
   DeterministicPolicy policy;
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos &&
@@ -71,7 +72,7 @@ DeterministicPolicy ParsePolicy(const std::string& text,
       policy.push_back(entry.get<int>());
     }
   } else {
-    std::istringstream in(text);
+    std::istringstream in{std::string(text)};
     std::string word;
     while (in >> word) {
       size_t used = 0;

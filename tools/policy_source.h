@@ -10,7 +10,8 @@ namespace bellman {
 // A deterministic policy as a user writes it: one action per state (terminal
 // states included), as a JSON array, as a JSON object with a "policy" array
 // (what `bellman solve --format json` writes), or as whitespace-separated
-// integers. `source` names the text in messages (a path). Throws InvalidInput
+// integers; a UTF-8 byte order mark at the start is skipped. `source` names
+// the text in messages (a path). Throws InvalidInput
 // naming the entry at fault, or the count, against a model of `num_states`
 // states and `num_actions` actions.
 DeterministicPolicy ParsePolicy(const std::string& text,

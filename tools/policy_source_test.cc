@@ -28,6 +28,12 @@ TEST(ParsePolicyTest, ReadsEachFormat) {
       ParsePolicy("{\"policy\": [3, 1], \"world\": \"x\"}", "p.json", 2, 4),
       expected);
   EXPECT_EQ(ParsePolicy(" 3\n1 ", "p.txt", 2, 4), expected);
+  // As Windows editors save them: a byte order mark, CRLF.
+  EXPECT_EQ(ParsePolicy("\xEF\xBB\xBF[3,\r\n1]\r\n", "p.json", 2, 4), expected);
+  EXPECT_EQ(ParsePolicy("\xEF\xBB\xBF"
+                        "3\r\n1\r\n",
+                        "p.txt", 2, 4),
+            expected);
 }
 
 // Found by fuzz/policy_fuzzer.cc: a number that overflows a double is an

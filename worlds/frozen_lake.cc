@@ -42,6 +42,7 @@ std::string LakeMap::ToText() const {
 }
 
 LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
+  text = WithoutByteOrderMark(text);
   LakeMap map;
   int line_number = 0;
   int first_row_line = 0;

@@ -31,8 +31,9 @@ struct LakeMap {
 
   // Parses map text: one row per line; blank lines and everything from '#' to
   // the end of a line are ignored; spaces and tabs inside a row are ignored (so
-  // "S F F" reads as "SFF"). Errors name `source`, the line and the column:
-  // "lake.txt:3:5: unknown cell 'X' (expected S, F, H or G)".
+  // "S F F" reads as "SFF"); lines may end in CRLF, and a UTF-8 byte order
+  // mark before the first row is skipped. Errors name `source`, the line and
+  // the column: "lake.txt:3:5: unknown cell 'X' (expected S, F, H or G)".
   static LakeMap Parse(std::string_view text, const std::string& source);
   // Reads and parses a file; a missing or unreadable file names the path and
   // why.

@@ -460,6 +460,23 @@ TEST(LakeMapParseTest, CommentsBlankLinesSpacesTabsAndCrlfAreIgnored) {
   EXPECT_THAT(map.cells, ElementsAre('S', 'F', 'H', 'F', 'F', 'G'));
 }
 
+// Windows editors begin a UTF-8 file with a byte order mark; it is no cell and
+// takes no column.
+TEST(LakeMapParseTest, AByteOrderMarkIsSkipped) {
+  const LakeMap map = LakeMap::Parse("\xEF\xBB\xBFSFH\r\nFFG\r\n", "lake.txt");
+  EXPECT_EQ(map.rows, 2);
+  EXPECT_EQ(map.cols, 3);
+  EXPECT_THAT(map.cells, ElementsAre('S', 'F', 'H', 'F', 'F', 'G'));
+  EXPECT_THAT([] { LakeMap::Parse("\xEF\xBB\xBFSFX\nFFG\n", "lake.txt"); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::StartsWith("lake.txt:1:3: unknown cell 'X'")));
+  // Only at the start: elsewhere its bytes are no cells.
+  EXPECT_THROW(LakeMap::Parse("SFH\n\xEF\xBB\xBF"
+                              "FFG\n",
+                              "lake.txt"),
+               InvalidInput);
+}
+
 TEST(LakeMapParseTest, RectangularMapsAndNoFinalNewline) {
   const LakeMap map = LakeMap::Parse("SFFFF\nFHFHF\nFFFFG", "lake.txt");
   EXPECT_EQ(map.rows, 3);

@@ -169,6 +169,8 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
 
 Json ParseTree(std::string_view text, const std::string& source,
                std::string root_name) {
+  // nlohmann skips a byte order mark too, but counts it in the columns.
+  text = WithoutByteOrderMark(text);
   TreeBuilder builder(text, source, std::move(root_name));
   Json::sax_parse(text.begin(), text.end(), &builder);
   return std::move(builder).Take();
