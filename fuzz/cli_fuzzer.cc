@@ -11,8 +11,9 @@
 // - standard output and error go to a null stream while the command runs
 //   (libFuzzer's own reports still reach the terminal);
 // - every number written with two or more significant digits is skipped,
-//   except numbers of 20 or more that overflow every integer option (their
-//   refusal is worth fuzzing): worlds stay at most 9 x 9, sweeps at most 9;
+//   1e6 counted as 1000000, except numbers of 20 or more that overflow every
+//   integer option (their refusal is worth fuzzing): worlds stay at most
+//   9 x 9, sweeps at most 9;
 // - each subcommand gets the options of kBounds appended, which keep its work
 //   small whatever else the input asks: --lp-iteration-limit 0 stops an LP at
 //   once however long an --l1 path is, and the learning commands sample a
@@ -37,16 +38,32 @@
 
 namespace {
 
-// Significant digits of the longest run of digits in `word`, the leading
-// zeros of each run not counted.
+// Significant digits of the largest number in `word`, the leading zeros of
+// each run of digits not counted and a positive exponent counted as the zeros
+// it stands for: integer options read 1e6 as 1000000.
 size_t LongestNumber(std::string_view word) {
+  constexpr size_t kLargeEnough = 1000;
   size_t longest = 0;
   size_t run = 0;
-  for (const char c : word) {
+  for (size_t k = 0; k < word.size(); ++k) {
+    const char c = word[k];
     if (c >= '1' && c <= '9') {
       ++run;
     } else if (c == '0') {
       if (run > 0) ++run;
+    } else if ((c == 'e' || c == 'E') && run > 0) {
+      size_t exponent = 0;
+      size_t next = k + 1;
+      if (next < word.size() && word[next] == '+') ++next;
+      for (; next < word.size() && word[next] >= '0' && word[next] <= '9';
+           ++next) {
+        exponent = std::min(exponent * 10 + (word[next] - '0'), kLargeEnough);
+      }
+      run += exponent;
+      longest = std::max(longest, run);
+      run = 0;
+      k = next - 1;
+      continue;
     } else {
       run = 0;
     }

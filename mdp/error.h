@@ -18,6 +18,14 @@ class InvalidInput : public std::runtime_error {
       : std::runtime_error(message) {}
 };
 
+// A distribution (a row of P, the start distribution) that does not sum to 1
+// within the tolerance its builder was given: an InvalidInput that a tool
+// letting the user set the tolerance can recognise and name its option in.
+class ProbabilitySumError : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
 }  // namespace bellman
 
 #endif  // BELLMAN_MDP_ERROR_H_

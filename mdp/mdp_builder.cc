@@ -34,6 +34,11 @@ void MdpBuilder::Fail(const std::string& message) const {
   throw InvalidInput(context_.empty() ? message : context_ + ": " + message);
 }
 
+void MdpBuilder::FailSum(const std::string& message) const {
+  throw ProbabilitySumError(context_.empty() ? message
+                                             : context_ + ": " + message);
+}
+
 void MdpBuilder::Reserve(int64_t num_outcomes) {
   next_states_.reserve(num_outcomes);
   probabilities_.reserve(num_outcomes);
@@ -219,7 +224,7 @@ void MdpBuilder::CompactRows() {
       pr.push_back(weighted_reward);
     }
     if (!(std::abs(sum - 1.0) <= row_sum_tolerance_)) {
-      Fail(StrFormat(
+      FailSum(StrFormat(
           "state %d, action %d: probabilities sum to %s, not 1 (tolerance "
           "%s)",
           s, a, FormatNumber(sum).c_str(),
@@ -260,9 +265,9 @@ Mdp MdpBuilder::Build() && {
     start_sum += start_[s];
   }
   if (!(std::abs(start_sum - 1.0) <= row_sum_tolerance_)) {
-    Fail(StrFormat("start distribution sums to %s, not 1 (tolerance %s)",
-                   FormatNumber(start_sum).c_str(),
-                   FormatNumber(row_sum_tolerance_).c_str()));
+    FailSum(StrFormat("start distribution sums to %s, not 1 (tolerance %s)",
+                      FormatNumber(start_sum).c_str(),
+                      FormatNumber(row_sum_tolerance_).c_str()));
   }
   for (double& p : start_) p /= start_sum;
   if (!state_names_.empty() && static_cast<int>(state_names_.size()) != S) {

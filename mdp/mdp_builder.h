@@ -26,7 +26,8 @@ namespace bellman {
 // sum to 1 exactly), that terminal states have none, and that rho is a
 // distribution; AddTransition checks indices and that p and r are finite and p
 // >= 0. Each failure throws InvalidInput naming the state, the action and the
-// offending value, prefixed by the context.
+// offending value, prefixed by the context; a sum outside the row-sum
+// tolerance throws its subclass ProbabilitySumError.
 //
 // Memory: 20 bytes per outcome and 4 per (s, a) while building, when outcomes
 // come in row order (all of action 0 by state, then action 1, ...): they are
@@ -60,6 +61,7 @@ class MdpBuilder {
 
  private:
   [[noreturn]] void Fail(const std::string& message) const;
+  [[noreturn]] void FailSum(const std::string& message) const;
   void RecordRowsOfOutcomes();
   void SortIntoRowOrder();
   void CompactRows();

@@ -42,12 +42,11 @@ TEST_F(CliTest, EvaluateLstdOnTheModelIsTheClosedForm) {
   EXPECT_EQ(json["samples"], 0);
 }
 
-// The exact V^pi is judged under the uniform nu whatever --nu asks for; its
-// errors against itself are 0 and c = 0.
+// The exact V^pi is judged under the uniform nu (--nu, which draws samples,
+// does not apply to it); its errors against itself are 0 and c = 0.
 TEST_F(CliTest, EvaluateExactReportsTheUniformNu) {
   const CommandResult result =
-      Run("evaluate --world frozenlake4x4 --method exact --nu on-policy "
-          "--format json");
+      Run("evaluate --world frozenlake4x4 --method exact --format json");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_EQ(json["nu"], "uniform");
@@ -123,8 +122,8 @@ TEST_F(CliTest, EvaluateHelpTeachesTheMethods) {
 }
 
 TEST_F(CliTest, EvaluateRejectsBadInputWithOneLine) {
-  ExpectFailure("evaluate --samples 0", 1, "number of samples");
-  ExpectFailure("evaluate --samples -5", 1, "number of samples");
+  ExpectFailure("evaluate --samples 0", 1, "--samples must be an integer");
+  ExpectFailure("evaluate --samples -5", 1, "--samples must be an integer");
   ExpectFailure("evaluate --step-size 0", 1, "step size");
   ExpectFailure("evaluate --step-size -0.1", 1, "step size");
   ExpectFailure("evaluate --nu on-policy --horizon 0", 1, "horizon");

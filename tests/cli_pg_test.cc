@@ -156,13 +156,14 @@ TEST_F(CliTest, PgCheckComparesEstimatorsWithTheExactGradient) {
 }
 
 TEST_F(CliTest, PgRejectsBadInput) {
-  ExpectFailure("pg --horizon 0", 1, "horizon must be > 0");
-  ExpectFailure("pg --horizon -3", 1, "horizon must be > 0");
-  ExpectFailure("pg --episodes 0", 1, "episodes per step");
+  ExpectFailure("pg --horizon 0", 1, "--horizon must be an integer from 1");
+  ExpectFailure("pg --horizon -3", 1, "--horizon must be an integer from 1");
+  ExpectFailure("pg --episodes 0", 1, "--episodes must be an integer from 2");
   ExpectFailure("pg --step-size 0", 1, "step size must be a number > 0");
   ExpectFailure("pg --step-size -1", 1, "step size must be a number > 0");
   ExpectFailure("pg --step-decay -1", 1, "step decay");
-  ExpectFailure("pg --iterations -1", 1, "iterations must be >= 0");
+  ExpectFailure("pg --iterations -1", 1,
+                "--iterations must be an integer from 0 to 2^31 - 1");
   ExpectFailure("pg --gamma 1.5", 1, "gamma must be in (0, 1]");
   ExpectFailure("pg --estimator reinforce", 1, "unknown estimator");
   ExpectFailure("pg --baseline learned", 1, "unknown baseline");
@@ -170,7 +171,7 @@ TEST_F(CliTest, PgRejectsBadInput) {
   ExpectFailure("pg --ascent adam", 1, "unknown ascent");
   ExpectFailure("pg --check --check-episodes 1", 1, "--check-episodes");
   ExpectFailure("pg --format xml", 1, "format");
-  ExpectFailure("pg --horizon abc", 2, "horizon");
+  ExpectFailure("pg --horizon abc", 1, "--horizon must be an integer");
 }
 
 }  // namespace

@@ -293,7 +293,7 @@ TEST_F(CliTest, BadCommandLines) {
   ExpectFailure("solve --tolerance -1", 1,
                 "tolerance must be a positive number, got -1");
   ExpectFailure("solve --max-iterations 0", 1,
-                "max iterations must be at least 1");
+                "--max-iterations must be an integer from 1 to 2^31 - 1");
   ExpectFailure(
       "solve --world mars", 1,
       "unknown world 'mars'; available: frozenlake8x8, frozenlake4x4");
@@ -307,7 +307,8 @@ TEST_F(CliTest, BadCommandLines) {
                 "choose one model source, not --world and --random-size");
   ExpectFailure("solve --map-seed 3", 1,
                 "--map-seed applies only with --random-size");
-  ExpectFailure("solve --random-size 1", 1, "--random-size must be at least 2");
+  ExpectFailure("solve --random-size 1", 1,
+                "--random-size must be an integer from 2");
   ExpectFailure("solve --random-size 50 --hole-probability 0.99", 1,
                 "lower the hole probability");
   ExpectFailure("solve --success-probability 2", 1,

@@ -15,3 +15,6 @@ bellman_module(tools
   TEST_DEPS bellman::testing PkgConfig::Cairo pugixml::pugixml)
 add_executable(bellman bellman_main.cc)
 target_link_libraries(bellman PRIVATE bellman::tools)
+# `bellman --version` prints the project's version, set once in project().
+set_property(SOURCE subcommands.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             BELLMAN_VERSION="${PROJECT_VERSION}")

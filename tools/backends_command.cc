@@ -32,15 +32,17 @@ po::options_description LpDescription(LpCommandOptions& options) {
       "lp-backend", po::value(&options.backend)->default_value(options.backend),
       ("the LP solver, one of the backends compiled in: " +
        JoinNames(AvailableLpBackends()) + " (see `bellman backends`)")
-          .c_str())("lp-method",
-                    po::value(&options.method)->default_value(options.method),
-                    ("one of: " + JoinNames(MethodNames()) +
-                     "; automatic lets the backend choose")
-                        .c_str())(
-      "lp-iteration-limit",
-      po::value<int>()->value_name("N")->notifier(
-          [&options](int limit) { options.iteration_limit = limit; }),
-      "stop the LP after N simplex iterations (default: none)")(
+          .c_str())(
+      "lp-method", po::value(&options.method)->default_value(options.method),
+      ("one of: " + JoinNames(MethodNames()) +
+       "; automatic lets the backend choose")
+          .c_str())("lp-iteration-limit",
+                    IntegerValue<int>(nullptr, 0)
+                        ->value_name("N")
+                        ->notifier([&options](int limit) {
+                          options.iteration_limit = limit;
+                        }),
+                    "stop the LP after N simplex iterations (default: none)")(
       "lp-time-limit",
       po::value<double>()->value_name("SECONDS")->notifier(
           [&options](double limit) { options.time_limit = limit; }),
@@ -65,13 +67,7 @@ LpOptions ToLpOptions(const LpCommandOptions& options) {
     throw InvalidInput("unknown LP method '" + options.method +
                        "'; available: " + JoinNames(MethodNames()));
   }
-  if (options.iteration_limit) {
-    if (*options.iteration_limit < 0) {
-      throw InvalidInput(StrFormat("--lp-iteration-limit must be >= 0, got %d",
-                                   *options.iteration_limit));
-    }
-    lp.iteration_limit = *options.iteration_limit;
-  }
+  if (options.iteration_limit) lp.iteration_limit = *options.iteration_limit;
   if (options.time_limit) {
     if (!(*options.time_limit >= 0.0)) {
       throw InvalidInput("--lp-time-limit must be >= 0, got " +

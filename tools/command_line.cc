@@ -1,5 +1,6 @@
 #include "tools/command_line.h"
 
+#include <algorithm>
 #include <charconv>
 #include <iostream>
 #include <map>
@@ -56,21 +57,125 @@ class SafeMessage : public po::error_with_option_name {
 
 }  // namespace
 
-po::typed_value<std::string>* SeedValue(uint64_t* seed,
-                                        const std::string& option) {
-  return po::value<std::string>()
-      ->default_value(std::to_string(*seed))
-      ->notifier([seed, option](const std::string& text) {
-        uint64_t value = 0;
-        const auto [end, error] =
-            std::from_chars(text.data(), text.data() + text.size(), value);
-        if (error != std::errc() || end != text.data() + text.size()) {
-          throw InvalidInput("--" + option +
-                             " must be an integer from 0 to 2^64 - 1, got '" +
-                             text + "'");
-        }
-        *seed = value;
-      });
+namespace internal {
+
+std::optional<WrittenInteger> ParseWrittenInteger(std::string_view text) {
+  WrittenInteger written;
+  size_t k = 0;
+  if (k < text.size() && (text[k] == '+' || text[k] == '-')) {
+    written.negative = text[k++] == '-';
+  }
+  // The digits of the mantissa, the point left out, and how many of them
+  // follow the point.
+  std::string digits;
+  int64_t fraction_digits = 0;
+  bool point = false;
+  for (; k < text.size(); ++k) {
+    if (text[k] == '.' && !point) {
+      point = true;
+    } else if (text[k] >= '0' && text[k] <= '9') {
+      digits += text[k];
+      if (point) ++fraction_digits;
+    } else {
+      break;
+    }
+  }
+  if (digits.empty()) return std::nullopt;
+  int64_t exponent = 0;
+  if (k < text.size() && (text[k] == 'e' || text[k] == 'E')) {
+    ++k;
+    bool negative_exponent = false;
+    if (k < text.size() && (text[k] == '+' || text[k] == '-')) {
+      negative_exponent = text[k++] == '-';
+    }
+    const size_t exponent_begin = k;
+    for (; k < text.size() && text[k] >= '0' && text[k] <= '9'; ++k) {
+      // Beyond any digit count a string can hold; the value is then too large
+      // or zero either way.
+      exponent = std::min<int64_t>(exponent * 10 + (text[k] - '0'), 1 << 30);
+    }
+    if (k == exponent_begin) return std::nullopt;
+    if (negative_exponent) exponent = -exponent;
+  }
+  if (k != text.size()) return std::nullopt;
+  digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size()));
+  if (!digits.empty()) {
+    const int64_t shift = exponent - fraction_digits;
+    if (shift < 0) {
+      // An integer only when the digits shifted out are zeros.
+      const size_t dropped = static_cast<size_t>(-shift);
+      if (dropped > digits.size()) return std::nullopt;
+      if (digits.find_first_not_of('0', digits.size() - dropped) !=
+          std::string::npos) {
+        return std::nullopt;
+      }
+      digits.resize(digits.size() - dropped);
+    } else {
+      // 2^64 has 20 digits: a longer number is out of every range.
+      if (digits.size() + static_cast<size_t>(shift) > 20) return std::nullopt;
+      digits.append(static_cast<size_t>(shift), '0');
+    }
+  }
+  if (digits.empty()) return WrittenInteger{};  // zero, -0 included
+  const auto [end, error] = std::from_chars(
+      digits.data(), digits.data() + digits.size(), written.magnitude);
+  if (error != std::errc() || end != digits.data() + digits.size()) {
+    return std::nullopt;
+  }
+  return written;
+}
+
+bool Less(const WrittenInteger& a, const WrittenInteger& b) {
+  if (a.negative != b.negative) return a.negative;
+  return a.negative ? a.magnitude > b.magnitude : a.magnitude < b.magnitude;
+}
+
+IntegerOptionError::IntegerOptionError(const std::string& range,
+                                       const std::string& text)
+    : po::validation_error(po::validation_error::invalid_option_value) {
+  m_error_template =
+      "%canonical_option% must be an integer from " + range + ", got '%value%'";
+  set_substitute("value", text);
+}
+
+}  // namespace internal
+
+po::typed_value<uint64_t>* SeedValue(uint64_t* seed) {
+  return IntegerValue(seed)->default_value(*seed);
+}
+
+bool GivenOnCommandLine(const po::variables_map& variables,
+                        const std::string& name) {
+  const auto found = variables.find(name);
+  return found != variables.end() && !found->second.defaulted();
+}
+
+void OptionScopes::RestrictGroup(const po::options_description& group,
+                                 std::string rule,
+                                 std::function<bool()> applies) {
+  scopes_.push_back({&group, {}, std::move(rule), std::move(applies)});
+}
+
+void OptionScopes::Restrict(std::vector<std::string> options, std::string rule,
+                            std::function<bool()> applies) {
+  scopes_.push_back(
+      {nullptr, std::move(options), std::move(rule), std::move(applies)});
+}
+
+void OptionScopes::Check(const po::variables_map& variables) const {
+  for (const Scope& scope : scopes_) {
+    std::vector<std::string> names = scope.options;
+    if (scope.group != nullptr) {
+      for (const auto& option : scope.group->options()) {
+        names.push_back(option->long_name());
+      }
+    }
+    for (const std::string& name : names) {
+      if (GivenOnCommandLine(variables, name) && !scope.applies()) {
+        throw InvalidInput("--" + name + " " + scope.rule);
+      }
+    }
+  }
 }
 
 po::options_description OptionGroup(const std::string& caption) {
@@ -93,12 +198,15 @@ po::options_description FormatAndFile(OutputOptions& options,
 
 }  // namespace
 
-po::options_description OutputDescription(OutputOptions& options) {
+po::options_description OutputDescription(OutputOptions& options,
+                                          OptionScopes& scopes) {
   po::options_description output = FormatAndFile(options, "grids for people");
   output.add_options()(
       "timings", po::bool_switch(&options.timings),
       "add wall-clock times to JSON output (off by default, so the same "
       "command and seed give byte-identical JSON)");
+  scopes.Restrict({"timings"}, "applies only with --format json",
+                  [&options] { return options.format == "json"; });
   return output;
 }
 
@@ -113,6 +221,37 @@ void CheckOutputFormat(const OutputOptions& options) {
   }
 }
 
+void AddAsciiOption(po::options_description& group, bool& ascii,
+                    const std::string& drawn, const OutputOptions& output,
+                    OptionScopes& scopes) {
+  group.add_options()(
+      "ascii", po::bool_switch(&ascii),
+      ("draw " + drawn + " with < v > ^ instead of arrows (--format text)")
+          .c_str());
+  scopes.Restrict({"ascii"}, "applies only with --format text",
+                  [&output] { return output.format == "text"; });
+}
+
+namespace {
+
+// No option takes an empty or blank value: `--mdp "$FILE"` with FILE unset
+// must not read as "no --mdp". Checked on the words as given, in their order,
+// whatever the option's type.
+void RefuseBlankValues(const po::parsed_options& parsed) {
+  for (const po::option& option : parsed.options) {
+    for (const std::string& value : option.value) {
+      if (value.find_first_not_of(" \t\r\n\v\f") != std::string::npos) {
+        continue;
+      }
+      throw po::error("the argument ('" + value + "') for option '--" +
+                      option.string_key + "' is " +
+                      (value.empty() ? "empty" : "blank"));
+    }
+  }
+}
+
+}  // namespace
+
 bool ParseSubcommand(const std::vector<std::string>& args,
                      const po::options_description& options,
                      const std::string& usage, const std::string& about,
@@ -124,16 +263,24 @@ bool ParseSubcommand(const std::vector<std::string>& args,
     // No positional arguments: without this empty description Boost drops
     // them silently (`bellman solve foo`, or every option after a `--`).
     const po::positional_options_description no_positional_arguments;
-    po::store(po::command_line_parser(args)
-                  .options(all)
-                  .positional(no_positional_arguments)
-                  .run(),
-              variables);
+    const po::parsed_options parsed = po::command_line_parser(args)
+                                          .options(all)
+                                          .positional(no_positional_arguments)
+                                          .run();
+    RefuseBlankValues(parsed);
+    po::store(parsed, variables);
     if (variables.count("help")) {
-      std::cout << usage << "\n\n" << about << "\n" << all << "\n";
+      std::cout << usage << "\n\n"
+                << about << "\n"
+                << all
+                << "\nInteger options read 1000000, 1e6 and 1e+06 alike. An "
+                   "option given where it does\nnot apply to the choices made "
+                   "is an error that says where it applies.\n";
       return false;
     }
     po::notify(variables);
+  } catch (const internal::IntegerOptionError& error) {
+    throw InvalidInput(SafeMessage::Of(error));
   } catch (const po::error_with_option_name& error) {
     throw po::error(SafeMessage::Of(error));
   }

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <initializer_list>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -303,28 +305,34 @@ int RunEvaluate(const std::vector<std::string>& args) {
       po::value(&settings.policy_kind)->default_value(settings.policy_kind),
       "without --policy: optimal, or uniform (every action with probability "
       "1/A)");
-  po::options_description sampling = OptionGroup("Samples");
+  po::options_description sampling = OptionGroup(
+      "Samples (--method td, or fitted-td and lstd without --expected)");
   sampling.add_options()(
-      "samples", po::value(&online.samples)->default_value(online.samples),
+      "samples",
+      IntegerValue<int64_t>(&online.samples, 1, kMaxSamples)
+          ->default_value(online.samples),
       "N: transitions (td: consumed in N / batch updates; fitted-td, lstd: "
       "the buffer)")(
-      "seed", SeedValue(&online.seed, "seed"),
+      "seed", SeedValue(&online.seed),
       "seed of the samples (and of a network's initial weights)")(
       "nu", po::value(&nu)->default_value(nu),
       "where states come from: uniform (over non-terminal states), on-policy "
       "(running pi from rho), replay (a buffer filled by running pi, sampled "
       "uniformly; for fitted-td and lstd the same as on-policy)")(
-      "horizon", po::value(&online.horizon)->default_value(online.horizon),
+      "horizon",
+      IntegerValue(&online.horizon, 1)->default_value(online.horizon),
       "on-policy, replay: steps before an episode restarts from rho")(
       "buffer-size",
-      po::value(&online.buffer_size)->default_value(online.buffer_size),
+      IntegerValue<int64_t>(&online.buffer_size, 0, kMaxSamples)
+          ->default_value(online.buffer_size),
       "td with replay: transitions in the buffer (0: N)")(
       "expected", po::bool_switch(&settings.expected),
       "fitted-td, lstd: the model's expected transitions under the uniform nu "
       "instead of samples (model-based)");
   po::options_description td = OptionGroup("Online TD (--method td)");
   td.add_options()(
-      "batch", po::value(&online.batch_size)->default_value(online.batch_size),
+      "batch",
+      IntegerValue(&online.batch_size, 1)->default_value(online.batch_size),
       "B: transitions per semi-gradient step")(
       "step-size",
       po::value(&online.step_size)
@@ -338,11 +346,11 @@ int RunEvaluate(const std::vector<std::string>& args) {
           ->default_value(online.decay_updates,
                           FormatNumber(online.decay_updates)),
       "n_0 of the decaying schedule, in updates");
-  po::options_description batch = OptionGroup("Fitted TD and LSTD");
-  batch.add_options()("loss", po::value(&loss)->default_value(loss),
-                      ("fitted-td: rho of the regression, one of: " +
-                       JoinNames(RegressionLossNames()))
-                          .c_str())(
+  po::options_description batch = OptionGroup("Fitted TD (--method fitted-td)");
+  batch.add_options()(
+      "loss", po::value(&loss)->default_value(loss),
+      ("rho of the regression, one of: " + JoinNames(RegressionLossNames()))
+          .c_str())(
       "loss-scale",
       po::value(&fitted.loss_scale)
           ->default_value(fitted.loss_scale, FormatNumber(fitted.loss_scale)),
@@ -350,29 +358,78 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "tolerance",
       po::value(&fitted.tolerance)
           ->default_value(fitted.tolerance, FormatNumber(fitted.tolerance)),
-      "fitted-td: stop when the projected Bellman residual is below this")(
+      "stop when the projected Bellman residual is below this")(
       "max-outer-iterations",
-      po::value(&fitted.max_outer_iterations)
+      IntegerValue(&fitted.max_outer_iterations, 1)
           ->default_value(fitted.max_outer_iterations),
-      "fitted-td: outer steps (Ceres solves) at most")(
-
+      "outer steps (Ceres solves) at most");
+  po::options_description lstd_group = OptionGroup("LSTD (--method lstd)");
+  lstd_group.add_options()(
       "ridge",
       po::value(&lstd.ridge)
           ->default_value(lstd.ridge, FormatNumber(lstd.ridge)),
-      "lstd: solve (A + ridge I) theta = b");
+      "solve (A + ridge I) theta = b");
+  OptionScopes scopes;
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(what)
       .add(sampling)
       .add(td)
       .add(batch)
-      .add(OutputDescription(output));
+      .add(lstd_group)
+      .add(OutputDescription(output, scopes));
   std::string plot;
   po::options_description drawing = OptionGroup("Drawing");
   AddPlotOption(drawing, plot,
                 "the learned f(s) on the grid with the evaluated policy's "
                 "arrows (grid worlds only)");
   options.add(drawing).add(ProgressDescription(quiet));
+  const auto method_is = [&](std::initializer_list<std::string_view> any) {
+    return std::find(any.begin(), any.end(), settings.method) != any.end();
+  };
+  const auto sampled = [&] {
+    return method_is({"td"}) ||
+           (method_is({"fitted-td", "lstd"}) && !settings.expected);
+  };
+  scopes.Restrict({"features"},
+                  "applies only with --method td, fitted-td or lstd",
+                  [&] { return !method_is({"exact"}); });
+  scopes.Restrict({"policy-kind"}, "applies only without --policy",
+                  [&] { return settings.policy_file.empty(); });
+  scopes.Restrict({"expected"}, "applies only with --method fitted-td or lstd",
+                  [&] {
+                    return method_is({"fitted-td", "lstd"});
+                  });
+  scopes.Restrict({"seed"},
+                  "applies only where samples are drawn (--method td, or "
+                  "fitted-td and lstd without --expected) or a network is "
+                  "initialised (nn features)",
+                  [&] {
+                    return sampled() ||
+                           (!method_is({"exact"}) &&
+                            !ParseFeatureSpec(settings.features).linear());
+                  });
+  scopes.Restrict({"samples", "nu"},
+                  "applies only where samples are drawn (--method td, or "
+                  "fitted-td and lstd without --expected)",
+                  sampled);
+  scopes.Restrict({"horizon"},
+                  "applies only where samples come from episodes (--nu "
+                  "on-policy or replay)",
+                  [&] { return sampled() && nu != "uniform"; });
+  scopes.Restrict({"buffer-size"},
+                  "applies only with --method td and --nu replay",
+                  [&] { return method_is({"td"}) && nu == "replay"; });
+  scopes.RestrictGroup(td, "applies only with --method td",
+                       [&] { return method_is({"td"}); });
+  scopes.Restrict({"step-decay"}, "applies only with --step-schedule decaying",
+                  [&] { return schedule == "decaying"; });
+  scopes.RestrictGroup(batch, "applies only with --method fitted-td",
+                       [&] { return method_is({"fitted-td"}); });
+  scopes.Restrict({"loss-scale"}, "applies only with --loss huber or soft-l1",
+                  [&] { return loss == "huber" || loss == "soft-l1"; });
+  scopes.RestrictGroup(lstd_group, "applies only with --method lstd",
+                       [&] { return method_is({"lstd"}); });
 
   po::variables_map variables;
   if (!ParseSubcommand(
@@ -408,6 +465,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
   online.state_distribution = ParseStateDistribution(nu);
   online.schedule = ParseStepSchedule(schedule);
   fitted.loss = ParseRegressionLoss(loss);
+  scopes.Check(variables);
   fitted.gamma = lstd.gamma = online.gamma;
   fitted.seed = online.seed;
   std::string error;

@@ -368,9 +368,9 @@ int RunIrl(const std::vector<std::string>& args) {
       "the expert: one action per state, as a JSON array, `bellman solve "
       "--format json` output, or whitespace-separated text (default: value "
       "iteration at the course's defaults on the same world)");
+  OptionScopes scopes;
   po::options_description drawing = OptionGroup("Drawing");
-  drawing.add_options()("ascii", po::bool_switch(&ascii),
-                        "draw policies with < v > ^ instead of arrows");
+  AddAsciiOption(drawing, ascii, "policies", output, scopes);
   AddPlotOption(drawing, plot,
                 "the recovered reward with the re-planned policy (grid worlds "
                 "only), or with several --l1 values the path: objective and "
@@ -379,7 +379,7 @@ int RunIrl(const std::vector<std::string>& args) {
   options.add(ModelSourceDescription(source))
       .add(irl_group)
       .add(LpDescription(lp))
-      .add(OutputDescription(output))
+      .add(OutputDescription(output, scopes))
       .add(drawing)
       .add(ProgressDescription(quiet));
 
@@ -396,6 +396,7 @@ int RunIrl(const std::vector<std::string>& args) {
   }
   CheckModelSource(variables);
   CheckOutputFormat(output);
+  scopes.Check(variables);
   const std::vector<double> l1_values = ParseL1Values(l1_text);
   irl.formulation = ParseIrlFormulation(formulation);
   irl.l1 = l1_values.front();

@@ -38,7 +38,8 @@ boost::program_options::options_description LpDescription(
 std::unique_ptr<LpSolver> CreateSolver(const LpCommandOptions& options);
 
 // LpOptions from the command line. Throws InvalidInput for an unknown method
-// (listing the valid ones) or a negative limit.
+// (listing the valid ones) or a negative time limit (the iteration limit's
+// option takes integers from 0 only).
 LpOptions ToLpOptions(const LpCommandOptions& options);
 
 // The fields that describe an LP run in a command's JSON: lp_backend,

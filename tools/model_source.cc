@@ -26,10 +26,6 @@ const char* const kLakeOptions[] = {"success-probability", "reward-start",
                                     "reward-goal",         "holes-terminal"};
 const char* const kRandomOptions[] = {"hole-probability", "map-seed"};
 
-bool Given(const po::variables_map& variables, const char* name) {
-  return variables.count(name) > 0 && !variables[name].defaulted();
-}
-
 std::string FormatBytes(double bytes) {
   const char* const units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
   int unit = 0;
@@ -57,9 +53,6 @@ void CheckLakeFitsInMemory(int64_t rows, int64_t cols,
         FormatBytes(physical).c_str()));
   }
 }
-
-// Boost reads "-1" into an unsigned integer as 2^64 - 1; a seed is parsed here
-// instead, so that a negative one is refused rather than wrapped.
 
 void CheckRandomSize(int random_size) {
   if (random_size < 2) {
@@ -101,15 +94,14 @@ void AddLakeSources(po::options_description& group,
        " (see `bellman worlds`)")
           .c_str())("map", po::value(&options.map_file)->value_name("FILE"),
                     "a lake map file: rows of S F H G, '#' starts a comment")(
-      "random-size", po::value(&options.random_size)->value_name("N"),
+      "random-size", IntegerValue(&options.random_size, 2)->value_name("N"),
       "a random N x N lake, S top-left, G bottom-right, redrawn until "
       "solvable")("hole-probability",
                   po::value(&options.hole_probability)
                       ->default_value(options.hole_probability,
                                       FormatNumber(options.hole_probability)),
                   "random lakes: probability that a cell is a hole")(
-      "map-seed", SeedValue(&options.seed, "map-seed"),
-      "random lakes: seed of the map");
+      "map-seed", SeedValue(&options.seed), "random lakes: seed of the map");
 }
 
 }  // namespace
@@ -171,36 +163,29 @@ po::options_description ModelSourceDescription(ModelSourceOptions& options) {
 }
 
 void CheckModelSource(const po::variables_map& variables) {
+  const auto given = [&](const char* name) {
+    return GivenOnCommandLine(variables, name);
+  };
   std::vector<std::string> chosen;
   for (const char* name : kSourceOptions) {
-    if (Given(variables, name)) chosen.push_back(std::string("--") + name);
+    if (given(name)) chosen.push_back(std::string("--") + name);
   }
   if (chosen.size() > 1) {
     throw InvalidInput("choose one model source, not " + chosen[0] + " and " +
                        chosen[1]);
   }
-  // 0 is how the options say "no random lake", so a 0 given must be refused
-  // here, or it would quietly mean the default world.
-  if (Given(variables, "random-size")) {
-    CheckRandomSize(variables["random-size"].as<int>());
-  }
-  const bool file_model = Given(variables, "mdp") || Given(variables, "gym");
-  for (const char* name : kLakeOptions) {
-    if (file_model && Given(variables, name)) {
-      throw InvalidInput(std::string("--") + name +
-                         " applies to lakes, not to --mdp or --gym files");
-    }
-  }
-  for (const char* name : kRandomOptions) {
-    if (!Given(variables, "random-size") && Given(variables, name)) {
-      throw InvalidInput(std::string("--") + name +
-                         " applies only with --random-size");
-    }
-  }
-  if (Given(variables, "row-sum-tolerance") && !file_model) {
-    throw InvalidInput(
-        "--row-sum-tolerance applies only to --mdp and --gym files");
-  }
+  const bool file_model = given("mdp") || given("gym");
+  OptionScopes scopes;
+  scopes.Restrict({std::begin(kLakeOptions), std::end(kLakeOptions)},
+                  "applies to lakes, not to --mdp or --gym files",
+                  [&] { return !file_model; });
+  scopes.Restrict({std::begin(kRandomOptions), std::end(kRandomOptions)},
+                  "applies only with --random-size",
+                  [&] { return given("random-size"); });
+  scopes.Restrict({"row-sum-tolerance"},
+                  "applies only to --mdp and --gym files",
+                  [&] { return file_model; });
+  scopes.Check(variables);
 }
 
 LakeMap LoadLakeMap(const ModelSourceOptions& options) {
@@ -229,13 +214,21 @@ LoadedModel LoadModel(const ModelSourceOptions& options) {
     WarnIfNoGoalReachable(model);
     return model;
   };
+  // The files' sums are checked against --row-sum-tolerance, which the
+  // message then names: the model layer knows no options.
+  const auto read = [&](auto read_file, const std::string& path) {
+    try {
+      return read_file(path, options.row_sum_tolerance);
+    } catch (const ProbabilitySumError& error) {
+      throw InvalidInput(std::string(error.what()) +
+                         "; --row-sum-tolerance sets the tolerance");
+    }
+  };
   if (!options.mdp_file.empty()) {
-    return loaded(ReadMdpJson(options.mdp_file, options.row_sum_tolerance),
-                  options.mdp_file);
+    return loaded(read(ReadMdpJson, options.mdp_file), options.mdp_file);
   }
   if (!options.gym_file.empty()) {
-    return loaded(ReadGymJson(options.gym_file, options.row_sum_tolerance),
-                  options.gym_file);
+    return loaded(read(ReadGymJson, options.gym_file), options.gym_file);
   }
   if (!options.map_file.empty()) {
     const LakeMap map = LakeMap::FromFile(options.map_file);

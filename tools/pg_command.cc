@@ -260,16 +260,18 @@ int RunPg(const std::vector<std::string>& args) {
 
   po::options_description learning = OptionGroup("Policy gradient");
   learning.add_options()(
-      "horizon", po::value(&pg.horizon)->default_value(pg.horizon),
+      "horizon", IntegerValue(&pg.horizon, 1)->default_value(pg.horizon),
       "H: steps per episode at most (an episode also ends in a terminal "
       "state)")(
       "gamma",
       po::value(&pg.gamma)->default_value(pg.gamma, FormatNumber(pg.gamma)),
       "discount in (0, 1]; 1 is the course's undiscounted R(tau)")(
       "episodes",
-      po::value(&pg.episodes_per_step)->default_value(pg.episodes_per_step),
+      IntegerValue(&pg.episodes_per_step, 2)
+          ->default_value(pg.episodes_per_step),
       "K: episodes per gradient step (at least 2)")(
-      "iterations", po::value(&pg.iterations)->default_value(pg.iterations),
+      "iterations",
+      IntegerValue(&pg.iterations, 0)->default_value(pg.iterations),
       "gradient steps")(
       "step-size",
       po::value(&pg.step_size)
@@ -300,29 +302,42 @@ int RunPg(const std::vector<std::string>& args) {
           ->default_value(pg.step_limit, FormatNumber(pg.step_limit)),
       "largest change of one parameter per step (0: none)")(
       "exact-every",
-      po::value(&pg.exact_objective_every)
+      IntegerValue(&pg.exact_objective_every, 0)
           ->default_value(pg.exact_objective_every),
       "the learning curve's exact J every this many steps (and at the last; "
       "0: never, though the learned policy's J is still computed): one "
       "evaluation of the model each, so 1 doubles the run time")(
-      "seed", SeedValue(&pg.seed, "seed"), "seed of the sampled episodes")(
+      "seed", SeedValue(&pg.seed), "seed of the sampled episodes")(
       "check", po::bool_switch(&check),
       "instead of training: each estimator at theta = 0 against the exact "
       "gradient, on the same episodes")(
       "check-episodes",
-      po::value(&check_episodes)->default_value(check_episodes),
+      IntegerValue(&check_episodes, 2)->default_value(check_episodes),
       "--check: episodes to estimate from");
+  OptionScopes scopes;
+  scopes.Restrict({"plot"}, "draws the learning curve, which --check has not",
+                  [&] { return !check; });
+  scopes.Restrict(
+      {"episodes", "iterations", "step-size", "step-decay", "estimator",
+       "ascent", "probability-floor", "step-limit", "exact-every", "ascii"},
+      "applies only to training, not with --check", [&] { return !check; });
+  scopes.Restrict({"check-episodes"}, "applies only with --check",
+                  [&] { return check; });
+  scopes.Restrict({"baseline"},
+                  "applies only with --estimator baseline or --check",
+                  [&] { return check || estimator == "baseline"; });
+  scopes.Restrict({"probability-floor"}, "applies only with --ascent natural",
+                  [&] { return ascent == "natural"; });
   po::options_description drawing = OptionGroup("Drawing");
   std::string plot;
-  drawing.add_options()("ascii", po::bool_switch(&ascii),
-                        "draw the policy with < v > ^ instead of arrows");
+  AddAsciiOption(drawing, ascii, "the learned policy", output, scopes);
   AddPlotOption(drawing, plot,
                 "the learning curve (exact J against steps, with the optimum)");
   po::options_description options = OptionGroup("");
   bool quiet = false;
   options.add(ModelSourceDescription(source))
       .add(learning)
-      .add(OutputDescription(output))
+      .add(OutputDescription(output, scopes))
       .add(drawing)
       .add(ProgressDescription(quiet));
 
@@ -346,19 +361,10 @@ int RunPg(const std::vector<std::string>& args) {
   pg.estimator = ParseGradientEstimator(estimator);
   pg.baseline = ParseBaselineSource(baseline);
   pg.ascent = ParseAscent(ascent);
+  scopes.Check(variables);
   std::string error;
   if (!pg.IsValid(&error)) throw InvalidInput(error);
-  if (check_episodes < 2) {
-    throw InvalidInput(StrFormat(
-        "--check-episodes must be at least 2 (for a variance), got %d",
-        check_episodes));
-  }
-
   CheckPlotFile(plot);
-  if (!plot.empty() && check) {
-    throw InvalidInput(
-        "--plot draws the learning curve, which --check has not");
-  }
   if (!plot.empty() && pg.exact_objective_every == 0) {
     throw InvalidInput(
         "--plot draws the learning curve's exact J, which --exact-every 0 "

@@ -664,13 +664,14 @@ int RunReport(const std::vector<std::string>& args) {
       "gamma", po::value(&gamma)->default_value(gamma, FormatNumber(gamma)),
       "discount factor in [0, 1) of planning, IRL and TD (policy gradient "
       "is undiscounted over its horizon, as in the course)")(
-      "seed", SeedValue(&sample_seed, "seed"),
+      "seed", SeedValue(&sample_seed),
       "seed of the samples of TD and policy gradient: the same seed gives the "
       "same report")(
       "pictures",
       po::value(&pictures)->default_value(pictures)->value_name("png|svg"),
       "png (cairo) or svg (scales in the browser; every cell an element)")(
-      "pg-iterations", po::value(&pg_iterations)->default_value(pg_iterations),
+      "pg-iterations",
+      IntegerValue(&pg_iterations, 1)->default_value(pg_iterations),
       "gradient steps of each estimator's policy-gradient training (with "
       "the default the baseline estimator reaches within 5% of the 8x8 "
       "optimum; fewer for a quick look)");
@@ -698,10 +699,6 @@ int RunReport(const std::vector<std::string>& args) {
   }
   if (pictures != "png" && pictures != "svg") {
     throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
-  }
-  if (pg_iterations <= 0) {
-    throw InvalidInput(
-        StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
   }
   const fs::path target = CheckedReportTarget(out);
   PendingFolder folder(target.string());

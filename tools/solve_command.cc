@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -151,27 +153,54 @@ int RunSolve(const std::vector<std::string>& args) {
       po::value(&planning.tolerance)
           ->default_value(planning.tolerance, FormatNumber(planning.tolerance)),
       "stop after the first sweep whose sup-norm change is below this "
-      "(modified "
-      "policy iteration: whose Bellman residual is)")(
+      "(modified policy iteration: whose Bellman residual is; policy "
+      "iteration stops when no action changes, lp solves exactly)")(
       "max-iterations",
-      po::value(&planning.max_iterations)
+      IntegerValue(&planning.max_iterations, 1)
           ->default_value(planning.max_iterations),
       "sweeps (value iteration) or improvement steps (policy iteration) at "
-      "most")("evaluation-sweeps",
-              po::value(&planning.evaluation_sweeps)
-                  ->default_value(planning.evaluation_sweeps),
-              "modified policy iteration: sweeps of T_pi per improvement step");
+      "most; not for lp")(
+      "evaluation-sweeps",
+      IntegerValue(&planning.evaluation_sweeps, 1)
+          ->default_value(planning.evaluation_sweeps),
+      "modified policy iteration: sweeps of T_pi per improvement step");
+  OptionScopes scopes;
+  const auto algorithm_is = [&](std::initializer_list<PlanningAlgorithm> any) {
+    return std::find(any.begin(), any.end(), planning.algorithm) != any.end();
+  };
+  scopes.Restrict(
+      {"evaluation-sweeps"},
+      "applies only with --algorithm modified-policy-iteration", [&] {
+        return algorithm_is({PlanningAlgorithm::kModifiedPolicyIteration});
+      });
+  scopes.Restrict(
+      {"tolerance"},
+      "applies only with --algorithm value-iteration, "
+      "gauss-seidel or modified-policy-iteration",
+      [&] {
+        return algorithm_is({PlanningAlgorithm::kValueIteration,
+                             PlanningAlgorithm::kGaussSeidel,
+                             PlanningAlgorithm::kModifiedPolicyIteration});
+      });
+  scopes.Restrict(
+      {"max-iterations"},
+      "does not apply to --algorithm lp (--lp-iteration-limit "
+      "limits the LP)",
+      [&] { return !algorithm_is({PlanningAlgorithm::kLinearProgram}); });
+  const po::options_description lp_group = LpDescription(lp);
+  scopes.RestrictGroup(lp_group, "applies only with --algorithm lp", [&] {
+    return algorithm_is({PlanningAlgorithm::kLinearProgram});
+  });
   po::options_description drawing = OptionGroup("Drawing");
-  drawing.add_options()("ascii", po::bool_switch(&ascii),
-                        "draw the policy with < v > ^ instead of arrows");
+  AddAsciiOption(drawing, ascii, "the policy", output, scopes);
   AddPlotOption(drawing, plot,
                 "the values with the policy's arrows on the grid (grid worlds "
                 "only)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source))
       .add(solver)
-      .add(LpDescription(lp))
-      .add(OutputDescription(output))
+      .add(lp_group)
+      .add(OutputDescription(output, scopes))
       .add(drawing)
       .add(ProgressDescription(quiet));
 
@@ -193,6 +222,7 @@ int RunSolve(const std::vector<std::string>& args) {
   CheckModelSource(variables);
   CheckOutputFormat(output);
   planning.algorithm = ParsePlanningAlgorithm(algorithm);
+  scopes.Check(variables);
   std::string error;
   if (!planning.IsValid(&error)) throw InvalidInput(error);
   const bool by_lp = planning.algorithm == PlanningAlgorithm::kLinearProgram;

@@ -42,10 +42,26 @@ void PrintUsage(std::ostream& out) {
         << std::string(10 - std::string(command.name).size(), ' ')
         << command.summary << "\n";
   }
-  out << "\n`bellman COMMAND --help` lists a command's options and their "
-         "defaults.\n"
+  out << "\n`bellman COMMAND --help` (or `bellman help COMMAND`) lists a "
+         "command's options\nand their defaults; `bellman --version` prints "
+         "the version.\n"
          "Exit codes: 0 success, 1 bad input or failure, 2 bad command line,\n"
          "3 the iteration limit stopped an algorithm before convergence.\n";
+}
+
+const Subcommand* FindSubcommand(const std::string& name) {
+  for (const Subcommand& command : kSubcommands) {
+    if (name == command.name) return &command;
+  }
+  return nullptr;
+}
+
+int UnknownCommand(const std::string& name) {
+  std::vector<std::string> names;
+  for (const Subcommand& command : kSubcommands) names.push_back(command.name);
+  std::cerr << "bellman: error: unknown command '" << name
+            << "'; available: " << JoinNames(names) << "\n";
+  return kExitUsage;
 }
 
 }  // namespace
@@ -57,36 +73,50 @@ int RunBellman(const std::vector<std::string>& args) {
     PrintUsage(std::cerr);
     return kExitUsage;
   }
-  const std::string name = args.front();
-  if (name == "--help" || name == "-h" || name == "help") {
-    PrintUsage(std::cout);
+  const std::string& name = args.front();
+  if (name == "--version" || name == "-V") {
+    if (args.size() > 1) {
+      std::cerr << "bellman: error: " << name << " takes no arguments\n";
+      return kExitUsage;
+    }
+    std::cout << "bellman " << BELLMAN_VERSION << "\n";
     return kExitOk;
   }
-  const std::vector<std::string> command_args(args.begin() + 1, args.end());
-  for (const Subcommand& command : kSubcommands) {
-    if (name != command.name) continue;
-    try {
-      return command.run(command_args);
-    } catch (const boost::program_options::error& e) {
-      std::cerr << "bellman " << name << ": error: " << e.what()
-                << " (see `bellman " << name << " --help`)\n";
-      return kExitUsage;
-    } catch (const InvalidInput& e) {
-      std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
-      return kExitError;
-    } catch (const std::bad_alloc&) {
-      std::cerr << "bellman " << name << ": error: out of memory\n";
-      return kExitError;
-    } catch (const std::exception& e) {
-      std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
-      return kExitError;
+  if (name == "--help" || name == "-h" || name == "help") {
+    if (args.size() == 1) {
+      PrintUsage(std::cout);
+      return kExitOk;
     }
+    if (args.size() > 2) {
+      std::cerr << "bellman: error: " << name
+                << " takes one command, as in `bellman help solve`\n";
+      return kExitUsage;
+    }
+    // `bellman help CMD` is `bellman CMD --help`.
+    if (FindSubcommand(args[1]) != nullptr) {
+      return RunBellman({args[1], "--help"});
+    }
+    return UnknownCommand(args[1]);
   }
-  std::vector<std::string> names;
-  for (const Subcommand& command : kSubcommands) names.push_back(command.name);
-  std::cerr << "bellman: error: unknown command '" << name
-            << "'; available: " << JoinNames(names) << "\n";
-  return kExitUsage;
+  const Subcommand* command = FindSubcommand(name);
+  if (command == nullptr) return UnknownCommand(name);
+  const std::vector<std::string> command_args(args.begin() + 1, args.end());
+  try {
+    return command->run(command_args);
+  } catch (const boost::program_options::error& e) {
+    std::cerr << "bellman " << name << ": error: " << e.what()
+              << " (see `bellman " << name << " --help`)\n";
+    return kExitUsage;
+  } catch (const InvalidInput& e) {
+    std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
+    return kExitError;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bellman " << name << ": error: out of memory\n";
+    return kExitError;
+  } catch (const std::exception& e) {
+    std::cerr << "bellman " << name << ": error: " << e.what() << "\n";
+    return kExitError;
+  }
 }
 
 }  // namespace bellman
