@@ -47,8 +47,9 @@ TEST_F(CliTest, PgShowsProgressOnlyOnATerminal) {
   EXPECT_EQ(quiet.out, "");
 }
 
-// --plot draws the learning curve: an SVG with the curve of exact J and the
-// optimum's line; a file it cannot draw is refused before any work.
+// --plot draws the learning curve: an SVG with the curve of the exact J's gap
+// to the optimum (tests/cli_plot_test.cc checks its points); a file it cannot
+// draw is refused before any work.
 TEST_F(CliTest, PgPlotsTheLearningCurve) {
   const std::filesystem::path plot = dir_ / "curve.svg";
   const CommandResult result =
@@ -60,7 +61,7 @@ TEST_F(CliTest, PgPlotsTheLearningCurve) {
        at = svg.find("class=\"curve\"", at + 1)) {
     ++curves;
   }
-  EXPECT_EQ(curves, 2u);
+  EXPECT_EQ(curves, 1u);
   ExpectFailure(
       std::string(kSmallRun) + " --plot " + (dir_ / "curve.jpg").string(), 1,
       "a picture file must end in .png or .svg");

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
@@ -5,11 +7,13 @@
 #include <vector>
 
 #include "tests/cli_fixture.h"
+#include "tests/svg_points.h"
 
 // --plot on solve and irl, and the progress lines of solve, evaluate and irl.
 namespace bellman {
 namespace {
 
+using ::bellman::testing::SvgPoints;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -109,50 +113,217 @@ TEST_F(CliTest, SolveAndIrlRefusePlotsTheyCannotDraw) {
   EXPECT_TRUE(std::filesystem::exists(plot));
 }
 
-// irl --plot: the recovered reward as the cells' colour (brighter is larger),
-// the re-planned policy's arrows, and a frame on each state where it really
-// differs from the expert: as many as the agreement within ties leaves, and
-// only where the two actions differ.
-TEST_F(CliTest, IrlPlotsTheRewardAndFramesTheDisagreements) {
-  const std::filesystem::path plot = dir_ / "r.svg";
-  const CommandResult result =
-      Run("irl --world frozenlake4x4 --format json --plot " + plot.string());
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const nlohmann::json json = nlohmann::json::parse(result.out);
-  pugi::xml_document svg;
-  ASSERT_TRUE(svg.load_file(plot.c_str()));
-  EXPECT_EQ(svg.select_nodes("/svg/polygon[@class='arrow']").size(), 15u);
-  ExpectBrightnessFollows(json["reward"].get<std::vector<double>>(),
-                          CellLuminance(svg));
-  const auto expert = json["expert_policy"].get<std::vector<int>>();
-  const auto replanned = json["replanned_policy"].get<std::vector<int>>();
-  const double within_ties =
-      json["agreement"]["course_rerun"]["within_ties"].get<double>();
-  const pugi::xpath_node_set frames =
-      svg.select_nodes("/svg/rect[@class='framed']");
-  EXPECT_EQ(static_cast<double>(frames.size()),
-            std::round((1.0 - within_ties) * 15));
-  // The frames' cells, from their position among the cells'.
-  std::vector<std::pair<double, double>> cell_corners(16);
-  for (const pugi::xpath_node& cell :
-       svg.select_nodes("/svg/rect[@class='cell']")) {
-    cell_corners[cell.node().attribute("data-state").as_int()] = {
-        cell.node().attribute("x").as_double(),
-        cell.node().attribute("y").as_double()};
-  }
-  const double size = cell_corners[1].first - cell_corners[0].first;
-  for (const pugi::xpath_node& frame : frames) {
-    const double x = frame.node().attribute("x").as_double();
-    const double y = frame.node().attribute("y").as_double();
-    int state = -1;
-    for (int s = 0; s < 16; ++s) {
-      if (x >= cell_corners[s].first && x < cell_corners[s].first + size &&
-          y >= cell_corners[s].second && y < cell_corners[s].second + size) {
-        state = s;
+// The course's lake from a JSON "grid": for each state and action, the
+// outcomes (s', p): the intended move 0.5, each perpendicular one 0.25, a move
+// into a wall stays put; G is terminal. Written here from the course text,
+// sharing no code with worlds/.
+struct TestLake {
+  int rows = 0;
+  int cols = 0;
+  std::string cells;  // row-major
+  std::vector<std::array<std::vector<std::pair<int, double>>, 4>> outcomes;
+};
+TestLake LakeOfGrid(const nlohmann::json& grid) {
+  TestLake lake;
+  lake.rows = grid["rows"].get<int>();
+  lake.cols = grid["cols"].get<int>();
+  for (const auto& row : grid["cells"]) lake.cells += row.get<std::string>();
+  const int moves[4][2] = {{0, -1}, {1, 0}, {0, 1}, {-1, 0}};  // row, col
+  lake.outcomes.resize(lake.cells.size());
+  for (int s = 0; s < static_cast<int>(lake.cells.size()); ++s) {
+    for (int a = 0; a < 4; ++a) {
+      for (const auto& [direction, p] :
+           {std::pair{a, 0.5}, std::pair{(a + 3) % 4, 0.25},
+            std::pair{(a + 1) % 4, 0.25}}) {
+        const int row = s / lake.cols + moves[direction][0];
+        const int col = s % lake.cols + moves[direction][1];
+        const bool inside =
+            row >= 0 && row < lake.rows && col >= 0 && col < lake.cols;
+        lake.outcomes[s][a].push_back({inside ? row * lake.cols + col : s, p});
       }
     }
-    ASSERT_GE(state, 0);
-    EXPECT_NE(expert[state], replanned[state]) << state;
+  }
+  return lake;
+}
+
+// The actions within `tolerance` of the best Q(s, .) when R(s') is paid on
+// arrival (the course's re-run), by value iteration run until the values
+// stop changing beyond 1e-14.
+std::vector<std::vector<int>> TiedActions(const TestLake& lake,
+                                          const std::vector<double>& reward,
+                                          double gamma, double tolerance) {
+  const int n = static_cast<int>(lake.cells.size());
+  const auto q = [&](const std::vector<double>& v, int s, int a) {
+    double sum = 0.0;
+    for (const auto& [next, p] : lake.outcomes[s][a]) {
+      sum += p * (reward[next] + gamma * v[next]);
+    }
+    return sum;
+  };
+  std::vector<double> v(n, 0.0);
+  for (double change = 1.0; change > 1e-14;) {
+    change = 0.0;
+    std::vector<double> next(n, 0.0);
+    for (int s = 0; s < n; ++s) {
+      if (lake.cells[s] == 'G') continue;
+      next[s] = q(v, s, 0);
+      for (int a = 1; a < 4; ++a) next[s] = std::max(next[s], q(v, s, a));
+      change = std::max(change, std::abs(next[s] - v[s]));
+    }
+    v = std::move(next);
+  }
+  std::vector<std::vector<int>> tied(n);
+  for (int s = 0; s < n; ++s) {
+    if (lake.cells[s] == 'G') continue;
+    double best = q(v, s, 0);
+    for (int a = 1; a < 4; ++a) best = std::max(best, q(v, s, a));
+    for (int a = 0; a < 4; ++a) {
+      if (q(v, s, a) >= best - tolerance) tied[s].push_back(a);
+    }
+  }
+  return tied;
+}
+
+// The state whose cell holds the point (x, y), from the cells' rectangles.
+int StateAt(const pugi::xml_document& svg, double x, double y) {
+  for (const pugi::xpath_node& cell :
+       svg.select_nodes("/svg/rect[@class='cell']")) {
+    const pugi::xml_node node = cell.node();
+    const double left = node.attribute("x").as_double();
+    const double top = node.attribute("y").as_double();
+    const double size = node.attribute("width").as_double();
+    if (x >= left && x < left + size && y >= top && y < top + size) {
+      return node.attribute("data-state").as_int();
+    }
+  }
+  return -1;
+}
+
+// irl --plot on the 4x4 lake and on a random 12x12 one: the recovered reward
+// on a signed scale (R = 0, and the round-off the text shows as 0, in RdBu's
+// middle #f7f7f7; R > 0 blue, R < 0 red, darker for larger |R| on either
+// side); exactly one arrow per non-terminal cell, pointing the re-planned
+// policy's way; and a frame on exactly the states where the expert's action
+// is not among the best under R (so the re-planned one beats it), from an
+// independent value iteration over the JSON's reward and map, as many as the
+// JSON's agreement within ties leaves.
+TEST_F(CliTest, IrlPlotsTheRewardAndFramesTheDisagreements) {
+  const std::filesystem::path map = dir_ / "lake.txt";
+  ASSERT_EQ(
+      Run("map --random-size 12 --map-seed 5 -o " + map.string()).exit_code, 0);
+  for (const std::string& lake :
+       {std::string("--world frozenlake4x4"), "--map " + map.string()}) {
+    SCOPED_TRACE(lake);
+    const std::filesystem::path plot = dir_ / "r.svg";
+    const CommandResult result =
+        Run("irl " + lake + " --format json --plot " + plot.string());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json json = nlohmann::json::parse(result.out);
+    pugi::xml_document svg;
+    ASSERT_TRUE(svg.load_file(plot.c_str()));
+    const TestLake test_lake = LakeOfGrid(json["grid"]);
+    const int num_states = static_cast<int>(test_lake.cells.size());
+    const auto reward = json["reward"].get<std::vector<double>>();
+    const double tolerance = json["tolerance"].get<double>();
+    const double rmax = json["rmax"].get<double>();
+
+    // Colours.
+    std::vector<std::string> fill(num_states);
+    for (const pugi::xpath_node& cell :
+         svg.select_nodes("/svg/rect[@class='cell']")) {
+      fill.at(cell.node().attribute("data-state").as_int()) =
+          cell.node().attribute("fill").as_string();
+    }
+    const auto channels = [](const std::string& hex) {
+      unsigned r = 0, g = 0, b = 0;
+      std::sscanf(hex.c_str(), "#%02x%02x%02x", &r, &g, &b);
+      return std::array<double, 3>{double(r), double(g), double(b)};
+    };
+    const auto luminance = [&](int s) {
+      const auto c = channels(fill[s]);
+      return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    };
+    double largest = 0.0;
+    for (const double r : reward) largest = std::max(largest, std::abs(r));
+    // 1e-2 of the range is beyond the 8-bit channels' rounding.
+    const double resolved = 1e-2 * largest;
+    int positive = 0;
+    int negative = 0;
+    for (int s = 0; s < num_states; ++s) {
+      const auto c = channels(fill[s]);
+      if (std::abs(reward[s]) <= tolerance * rmax) {
+        EXPECT_EQ(fill[s], "#f7f7f7") << s;
+      } else if (reward[s] > resolved) {
+        ++positive;
+        EXPECT_GT(c[2], c[0]) << s;
+      } else if (reward[s] < -resolved) {
+        ++negative;
+        EXPECT_GT(c[0], c[2]) << s;
+      }
+      for (int t = 0; t < num_states; ++t) {
+        if (reward[s] * reward[t] > 0 &&
+            std::abs(reward[s]) > std::abs(reward[t]) + resolved) {
+          EXPECT_LT(luminance(s), luminance(t)) << s << " " << t;
+        }
+      }
+    }
+    EXPECT_GT(positive, 0);
+    EXPECT_GT(negative, 0);
+
+    // One arrow per non-terminal cell, the re-planned policy's: its tip (the
+    // fourth point) lies from the cell's centre in the action's direction.
+    const auto replanned = json["replanned_policy"].get<std::vector<int>>();
+    const auto expert = json["expert_policy"].get<std::vector<int>>();
+    std::vector<int> arrows(num_states, 0);
+    for (const pugi::xpath_node& arrow :
+         svg.select_nodes("/svg/polygon[@class='arrow']")) {
+      const auto points = SvgPoints(arrow.node());
+      ASSERT_EQ(points.size(), 7u);
+      const auto [tail_x, tail_y] = points[0];
+      const auto [tip_x, tip_y] = points[3];
+      const int s = StateAt(svg, (tail_x + tip_x) / 2, (tail_y + tip_y) / 2);
+      ASSERT_GE(s, 0);
+      ++arrows[s];
+      const double dx = tip_x - (tail_x + points[6].first) / 2;
+      const double dy = tip_y - (tail_y + points[6].second) / 2;
+      const int direction =
+          std::abs(dx) > std::abs(dy) ? (dx < 0 ? 0 : 2) : (dy > 0 ? 1 : 3);
+      EXPECT_EQ(direction, replanned[s]) << s;
+    }
+    int non_terminal = 0;
+    for (int s = 0; s < num_states; ++s) {
+      const bool terminal = test_lake.cells[s] == 'G';
+      non_terminal += !terminal;
+      EXPECT_EQ(arrows[s], terminal ? 0 : 1) << s;
+    }
+
+    // Frames.
+    const std::vector<std::vector<int>> tied =
+        TiedActions(test_lake, reward, json["gamma"].get<double>(), tolerance);
+    std::vector<int> expected;
+    for (int s = 0; s < num_states; ++s) {
+      if (test_lake.cells[s] != 'G' && std::find(tied[s].begin(), tied[s].end(),
+                                                 expert[s]) == tied[s].end()) {
+        expected.push_back(s);
+      }
+    }
+    std::vector<int> framed;
+    for (const pugi::xpath_node& frame :
+         svg.select_nodes("/svg/rect[@class='framed']")) {
+      const pugi::xml_node node = frame.node();
+      framed.push_back(StateAt(svg,
+                               node.attribute("x").as_double() +
+                                   node.attribute("width").as_double() / 2,
+                               node.attribute("y").as_double() +
+                                   node.attribute("height").as_double() / 2));
+    }
+    std::sort(framed.begin(), framed.end());
+    EXPECT_EQ(framed, expected);
+    EXPECT_FALSE(framed.empty());
+    const double within_ties =
+        json["agreement"]["course_rerun"]["within_ties"].get<double>();
+    EXPECT_EQ(static_cast<double>(framed.size()),
+              std::round((1.0 - within_ties) * non_terminal));
   }
 }
 
@@ -174,6 +345,64 @@ TEST_F(CliTest, IrlPlotsTheL1Path) {
     const std::string points = curve.node().attribute("points").as_string();
     EXPECT_EQ(std::count(points.begin(), points.end(), ','), 5) << points;
   }
+}
+
+// pg --plot draws the gap J* - J on a log axis: every point with an exact J
+// in the JSON is on the curve at height log10(J* - J), read back through the
+// axis' decade labels ("1e-2" and so on), or a triangle on the bottom edge
+// if the gap is <= 0; none is left out.
+TEST_F(CliTest, PgPlotsTheGapToTheOptimum) {
+  const std::filesystem::path plot = dir_ / "gap.svg";
+  const CommandResult result = Run(
+      "pg --world frozenlake4x4 --horizon 20 --iterations 200 --episodes 10 "
+      "--exact-every 10 --format json --plot " +
+      plot.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  const double optimum = json["optimum"].get<double>();
+  std::vector<double> gaps;
+  int at_or_below_zero = 0;
+  for (const auto& point : json["learning_curve"]) {
+    if (point["exact_objective"].is_null()) continue;
+    const double gap = optimum - point["exact_objective"].get<double>();
+    if (gap > 0.0) {
+      gaps.push_back(gap);
+    } else {
+      ++at_or_below_zero;
+    }
+  }
+  ASSERT_EQ(gaps.size() + at_or_below_zero, 21u);
+  pugi::xml_document svg;
+  ASSERT_TRUE(svg.load_file(plot.c_str()));
+  // Each decade label is centred 4 px below its tick.
+  std::vector<std::pair<double, double>> decades;  // (log10 value, pixel y)
+  for (const pugi::xpath_node& label :
+       svg.select_nodes("/svg/text[@text-anchor='end']")) {
+    const std::string text = label.node().child_value();
+    ASSERT_EQ(text.substr(0, 2), "1e") << text;
+    decades.emplace_back(std::stod(text.substr(2)),
+                         label.node().attribute("y").as_double() - 4.0);
+  }
+  ASSERT_GE(decades.size(), 2u);
+  const double pixels_per_decade =
+      (decades.front().second - decades.back().second) /
+      (decades.back().first - decades.front().first);
+  const pugi::xpath_node_set curves =
+      svg.select_nodes("/svg/polyline[@class='curve']");
+  ASSERT_EQ(curves.size(), 1u);
+  const auto points = SvgPoints(curves[0].node());
+  ASSERT_EQ(points.size(), gaps.size());
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    // The SVG writes 6 significant digits: 1e-3 px here.
+    EXPECT_NEAR(
+        points[i].second,
+        decades.front().second -
+            (std::log10(gaps[i]) - decades.front().first) * pixels_per_decade,
+        2e-3)
+        << i;
+  }
+  EXPECT_EQ(svg.select_nodes("/svg/polygon[@class='at-or-below-zero']").size(),
+            static_cast<size_t>(at_or_below_zero));
 }
 
 // Long runs show a progress line on a terminal and clear it at the end; with

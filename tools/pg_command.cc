@@ -392,7 +392,7 @@ int RunPg(const std::vector<std::string>& args) {
                                  .objective;
   }
   if (!plot.empty()) {
-    const LearningRun run{"exact J of the policy", &result};
+    const LearningRun run{"the policy's exact J* − J", &result};
     const CurvePicture picture = LearningCurvePicture(
         "Policy gradient on " + model.name, {&run, 1}, optimum);
     WritePicture(plot, [&](PictureFormat format) {

@@ -328,6 +328,22 @@ class SvgCanvas final : public Canvas {
   std::string svg_;
 };
 
+// The colour at t in [0, 1] (clamped; NaN as 0) of a map given by evenly
+// spaced anchors (0xRRGGBB), interpolated linearly in sRGB.
+Rgb InterpolatedColor(std::span<const uint32_t> anchors, double t) {
+  const auto rgb = [](uint32_t hex) {
+    return Rgb{(hex >> 16 & 0xFF) / 255.0, (hex >> 8 & 0xFF) / 255.0,
+               (hex & 0xFF) / 255.0};
+  };
+  const double position =
+      std::clamp(std::isnan(t) ? 0.0 : t, 0.0, 1.0) * (anchors.size() - 1);
+  const size_t k = std::min(static_cast<size_t>(position), anchors.size() - 2);
+  const double w = position - k;
+  const Rgb a = rgb(anchors[k]);
+  const Rgb b = rgb(anchors[k + 1]);
+  return {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b)};
+}
+
 constexpr Rgb kBlack{0.0, 0.0, 0.0};
 constexpr Rgb kWhite{1.0, 1.0, 1.0};
 constexpr Rgb kPaper{1.0, 1.0, 1.0};
@@ -352,6 +368,10 @@ Rgb KindColor(char kind) {
   }
 }
 
+// Holes in small cells coloured by values: black is darker than either
+// palette's darkest end (viridis #440154, RdBu #67001f and #053061).
+constexpr Rgb kHoleFill{0.0, 0.0, 0.0};
+
 // Sizes in pixels. Cells are as large as fits a grid of about kGridPixels,
 // within [1, kMaxCellPixels]; a grid of more than kGridPixels cells a side gets
 // one pixel per cell.
@@ -368,10 +388,10 @@ constexpr double kKeyIcon = 20.0;
 constexpr double kMinArrowCellPixels = 10.0;
 constexpr double kMinLetterCellPixels = 24.0;
 constexpr double kMinNumberCellPixels = 44.0;
+constexpr double kMinFramePixels = 8.0;
 
-// Okabe and Ito's colour-blind-safe pair, for what differs.
+// Okabe and Ito's colour-blind-safe vermillion, for what differs.
 constexpr Rgb kVermillion{0.835, 0.369, 0.0};
-constexpr Rgb kBlue{0.0, 0.447, 0.698};
 
 // One entry of the key under a grid: an icon drawn in a kKeyIcon square, and
 // its meaning.
@@ -431,22 +451,23 @@ struct Layout {
   int height = 0;
 };
 
+// The side of a cell: as large as fits a grid of about kGridPixels.
+double LayOutCell(const GridLayout& grid) {
+  return std::clamp(std::floor(kGridPixels / std::max(grid.rows, grid.cols)),
+                    1.0, kMaxCellPixels);
+}
+
 Layout LayOut(const GridLayout& grid, const std::string& title, bool has_legend,
               std::span<const KeyEntry> key) {
   const bool has_title = !title.empty();
   Layout layout;
-  layout.cell =
-      std::clamp(std::floor(kGridPixels / std::max(grid.rows, grid.cols)), 1.0,
-                 kMaxCellPixels);
+  layout.cell = LayOutCell(grid);
   layout.grid_x = kMargin;
   layout.grid_y = kMargin + (has_title ? kTitleHeight : 0.0);
   const double grid_width = grid.cols * layout.cell;
   const double grid_height = grid.rows * layout.cell;
   const double legend = has_legend ? kLegendWidth : 0.0;
-  const double key_height =
-      layout.cell >= kMinVectorCellPixels
-          ? kKeyRowHeight * KeyRows(key, grid_width + legend)
-          : 0.0;
+  const double key_height = kKeyRowHeight * KeyRows(key, grid_width + legend);
   const double body =
       std::max(grid_height + key_height, has_legend ? kMinLegendHeight : 0.0);
   // As wide as the title too (15 px bold), which small grids would cut off.
@@ -482,8 +503,42 @@ std::array<Point, 7> ArrowShape(int action, Point centre, double length) {
   return shape;
 }
 
+// Values to colours: viridis over [low, high], or RdBu over [low, high] =
+// [-m, m], where t = 0.5 is 0.
+struct ColorScale {
+  double low = 0.0;
+  double high = 1.0;
+  bool diverging = false;
+
+  Rgb ColorAt(double t) const {
+    return diverging ? DivergingColor(t) : ViridisColor(t);
+  }
+  Rgb ColorOf(double value) const {
+    return ColorAt((value - low) / (high - low));
+  }
+};
+
+ColorScale FitColorScale(std::span<const double> values, ValueScale scale) {
+  if (scale == ValueScale::kSigned) {
+    double largest = 0.0;
+    for (const double value : values) {
+      largest = std::max(largest, std::abs(value));
+    }
+    // All zero: any symmetric range puts them in the middle.
+    if (!(largest > 0.0)) largest = 1.0;
+    return {-largest, largest, true};
+  }
+  const auto [min, max] = std::minmax_element(values.begin(), values.end());
+  if (*max > *min) return {*min, *max, false};
+  // One value: in the middle of a bar whose labels differ.
+  const double half = std::max(0.5, 0.5 * std::abs(*min));
+  return {*min - half, *min + half, false};
+}
+
+// The colour bar beside the grid: its label on top, five ticks from the low
+// end to the high one (the middle one is 0 on a signed scale).
 void DrawLegend(const Layout& layout, const GridLayout& grid,
-                const std::string& label, double low, double high,
+                const std::string& label, const ColorScale& scale,
                 Canvas& canvas) {
   const double x = layout.grid_x + grid.cols * layout.cell + 20.0;
   const double top = layout.grid_y + 14.0;
@@ -494,16 +549,18 @@ void DrawLegend(const Layout& layout, const GridLayout& grid,
   for (int k = 0; k < kStrips; ++k) {
     const double t = 1.0 - (k + 0.5) / kStrips;
     canvas.Rect(x, top + height * k / kStrips, kLegendBarWidth,
-                height / kStrips + 0.5, ViridisColor(t));
+                height / kStrips + 0.5, scale.ColorAt(t));
   }
   constexpr int kTicks = 5;
   for (int k = 0; k < kTicks; ++k) {
     const double t = static_cast<double>(k) / (kTicks - 1);
     const double y = top + height * (1.0 - t);
+    const double value = k == kTicks / 2 && scale.diverging
+                             ? 0.0
+                             : scale.low + t * (scale.high - scale.low);
     canvas.Rect(x + kLegendBarWidth, y - 0.5, 4.0, 1.0, kInk);
-    canvas.Text({x + kLegendBarWidth + 6.0, y + 4.0},
-                StrFormat("%.3g", low + t * (high - low)), 11.0, kInk,
-                TextAnchor::kStart, false);
+    canvas.Text({x + kLegendBarWidth + 6.0, y + 4.0}, StrFormat("%.3g", value),
+                11.0, kInk, TextAnchor::kStart, false);
   }
 }
 
@@ -531,18 +588,36 @@ void DrawMark(char kind, bool terminal, double x, double y, double cell,
   }
 }
 
-// The key entries of the cell marks, drawn on a frozen cell.
-std::vector<KeyEntry> MarkKey() {
-  std::vector<KeyEntry> key;
-  for (const auto& [kind, meaning] :
-       {std::pair{'S', "start"}, std::pair{'H', "hole"},
-        std::pair{'G', "goal (terminal)"}}) {
+// Whether holes are filled with kHoleFill rather than their value's colour.
+bool HolesFilled(bool has_values, double cell) {
+  return has_values && cell < kMinHoleDotCellPixels;
+}
+
+// The key entries of the cell marks as the grid shows them, in cells of
+// `cell` pixels: vector cells carry marks; the heat map shows only colours.
+std::vector<KeyEntry> MarkKey(bool has_values, double cell) {
+  const bool marked = cell >= kMinVectorCellPixels;
+  const auto entry = [marked](char kind, Rgb fill, std::string text) {
     // An init-capture: clang before 16 cannot capture a structured binding.
-    key.push_back({[kind = kind](double x, double y, Canvas& canvas) {
-                     canvas.Rect(x, y, kKeyIcon, kKeyIcon, KindColor('F'));
-                     DrawMark(kind, false, x, y, kKeyIcon, kBlack, canvas);
-                   },
-                   meaning});
+    return KeyEntry{[kind, fill, marked](double x, double y, Canvas& canvas) {
+                      canvas.Rect(x, y, kKeyIcon, kKeyIcon, fill);
+                      if (marked) {
+                        DrawMark(kind, false, x, y, kKeyIcon,
+                                 ContrastColor(fill), canvas);
+                      }
+                    },
+                    std::move(text)};
+  };
+  std::vector<KeyEntry> key;
+  if (marked) key.push_back(entry('S', KindColor('F'), "start"));
+  if (HolesFilled(has_values, cell)) {
+    key.push_back(entry('H', kHoleFill, "hole (its value not shown)"));
+  } else {
+    key.push_back(entry('H', marked ? KindColor('F') : KindColor('H'), "hole"));
+  }
+  if (marked || !has_values) {
+    key.push_back(entry('G', marked ? KindColor('F') : KindColor('G'),
+                        "goal (terminal)"));
   }
   return key;
 }
@@ -554,7 +629,8 @@ using CellContent = std::function<void(int s, double x, double y, double cell,
 
 // The picture every grid shares: title, cells filled by `fill_of`, marks,
 // `content` per cell, grid lines, and the key; cells too small for vector
-// shapes become one raster image without marks or content.
+// shapes become one raster image without marks, and `content` draws over it
+// what stays visible at any size.
 void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
               const std::function<Rgb(int)>& fill_of,
               const CellContent& content, std::span<const KeyEntry> key,
@@ -572,17 +648,22 @@ void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
     for (int s = 0; s < num_cells; ++s) colors[s] = fill_of(s);
     canvas.Raster(layout.grid_x, layout.grid_y, grid.cols, grid.rows, cell,
                   colors);
-    return;
-  }
-  for (int s = 0; s < num_cells; ++s) {
-    const double x = layout.grid_x + (s % grid.cols) * cell;
-    const double y = layout.grid_y + (s / grid.cols) * cell;
-    const Rgb fill = fill_of(s);
-    const Rgb mark = ContrastColor(fill);
-    canvas.Cell(s, x, y, cell, fill);
-    DrawMark(grid.cell_of_state(s), mdp.is_terminal(s), x, y, cell, mark,
-             canvas);
-    content(s, x, y, cell, mark, canvas);
+    for (int s = 0; s < num_cells; ++s) {
+      content(s, layout.grid_x + (s % grid.cols) * cell,
+              layout.grid_y + (s / grid.cols) * cell, cell,
+              ContrastColor(colors[s]), canvas);
+    }
+  } else {
+    for (int s = 0; s < num_cells; ++s) {
+      const double x = layout.grid_x + (s % grid.cols) * cell;
+      const double y = layout.grid_y + (s / grid.cols) * cell;
+      const Rgb fill = fill_of(s);
+      const Rgb mark = ContrastColor(fill);
+      canvas.Cell(s, x, y, cell, fill);
+      DrawMark(grid.cell_of_state(s), mdp.is_terminal(s), x, y, cell, mark,
+               canvas);
+      content(s, x, y, cell, mark, canvas);
+    }
   }
   if (cell >= 12.0) {
     for (int row = 1; row < grid.rows; ++row) {
@@ -644,6 +725,12 @@ void CheckArrows(const Mdp& mdp, const DeterministicPolicy& policy) {
           action));
     }
   }
+}
+
+// A marker for a value a log axis cannot show: a triangle pointing down with
+// its tip at `tip`.
+std::array<Point, 3> DownTriangle(Point tip) {
+  return {{{tip.x - 4.5, tip.y - 8.0}, {tip.x + 4.5, tip.y - 8.0}, tip}};
 }
 
 // Curves: the plot area, its axes and a legend of the curves' names.
@@ -778,22 +865,19 @@ PictureFormat PictureFormatOfPath(const std::string& path) {
 
 Rgb ViridisColor(double t) {
   // Viridis at t = 0, 1/9, ..., 1 (the colours of R's viridis(10), from
-  // matplotlib's map), interpolated linearly in sRGB: between these anchors
-  // the map is close to straight.
+  // matplotlib's map): between these anchors the map is close to straight.
   static constexpr std::array<uint32_t, 10> kAnchors = {
       0x440154, 0x482878, 0x3E4A89, 0x31688E, 0x26828E,
       0x1F9E89, 0x35B779, 0x6DCD59, 0xB4DE2C, 0xFDE725};
-  const auto rgb = [](uint32_t hex) {
-    return Rgb{(hex >> 16 & 0xFF) / 255.0, (hex >> 8 & 0xFF) / 255.0,
-               (hex & 0xFF) / 255.0};
-  };
-  const double position =
-      std::clamp(std::isnan(t) ? 0.0 : t, 0.0, 1.0) * (kAnchors.size() - 1);
-  const size_t k = std::min(static_cast<size_t>(position), kAnchors.size() - 2);
-  const double w = position - k;
-  const Rgb a = rgb(kAnchors[k]);
-  const Rgb b = rgb(kAnchors[k + 1]);
-  return {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b)};
+  return InterpolatedColor(kAnchors, t);
+}
+
+Rgb DivergingColor(double t) {
+  // ColorBrewer's 11-class RdBu, its middle class #f7f7f7 at t = 0.5.
+  static constexpr std::array<uint32_t, 11> kAnchors = {
+      0x67001F, 0xB2182B, 0xD6604D, 0xF4A582, 0xFDDBC7, 0xF7F7F7,
+      0xD1E5F0, 0x92C5DE, 0x4393C3, 0x2166AC, 0x053061};
+  return InterpolatedColor(kAnchors, t);
 }
 
 std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
@@ -808,19 +892,20 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
   const std::vector<uint8_t> framed =
       StateFlags(mdp, picture.framed_states, "framed");
   const bool has_values = !picture.values.empty();
-  double low = 0.0;
-  double high = 1.0;
-  if (has_values) {
-    const auto [min, max] =
-        std::minmax_element(picture.values.begin(), picture.values.end());
-    low = *min;
-    high = *max;
-  }
+  const ColorScale scale =
+      has_values ? FitColorScale(picture.values, picture.scale) : ColorScale{};
   const GridLayout& grid = *mdp.grid();
+  std::vector<KeyEntry> key = MarkKey(has_values, LayOutCell(grid));
+  if (!picture.framed_label.empty()) {
+    key.push_back(FrameKey(kVermillion, picture.framed_label));
+  }
+  const Layout layout = LayOut(grid, picture.title, has_values, key);
+  const bool holes_filled = HolesFilled(has_values, layout.cell);
   const auto fill_of = [&](int s) {
-    if (!has_values) return KindColor(grid.cell_of_state(s));
-    return ViridisColor(high > low ? (picture.values[s] - low) / (high - low)
-                                   : 0.5);
+    const char kind = grid.cell_of_state(s);
+    if (!has_values) return KindColor(kind);
+    if (holes_filled && kind == 'H') return kHoleFill;
+    return scale.ColorOf(picture.values[s]);
   };
   const auto content = [&](int s, double x, double y, double cell, Rgb mark,
                            Canvas& canvas) {
@@ -839,68 +924,19 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                   TextAnchor::kMiddle, false);
     }
     if (framed[s]) {
-      canvas.Frame(x, y, cell, cell, FrameWidth(cell), kVermillion, "framed");
+      // Centred on its cell and never smaller than kMinFramePixels, so that
+      // it stays visible on cells of a few pixels.
+      const double side = std::max(cell, kMinFramePixels);
+      const double inset = (cell - side) / 2;
+      canvas.Frame(x + inset, y + inset, side, side, FrameWidth(side),
+                   kVermillion, "framed");
     }
   };
-  std::vector<KeyEntry> key = MarkKey();
-  if (!picture.framed_label.empty()) {
-    key.push_back(FrameKey(kVermillion, picture.framed_label));
-  }
-  const Layout layout = LayOut(grid, picture.title, has_values, key);
   return Render(layout, format, [&](Canvas& canvas) {
     DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
     if (has_values) {
-      DrawLegend(layout, grid, picture.value_label, low, high, canvas);
+      DrawLegend(layout, grid, picture.value_label, scale, canvas);
     }
-  });
-}
-
-std::string DrawPolicyComparison(const Mdp& mdp,
-                                 const PolicyComparisonPicture& picture,
-                                 PictureFormat format) {
-  CheckGrid(mdp);
-  if (picture.first == nullptr || picture.second == nullptr) {
-    throw InvalidInput("a policy comparison needs two policies");
-  }
-  CheckArrows(mdp, *picture.first);
-  CheckArrows(mdp, *picture.second);
-  const DeterministicPolicy& first = *picture.first;
-  const DeterministicPolicy& second = *picture.second;
-  const std::vector<uint8_t> differs_for_real =
-      StateFlags(mdp, picture.disagreeing_states, "disagreeing");
-  const GridLayout& grid = *mdp.grid();
-  const auto fill_of = [&](int s) { return KindColor(grid.cell_of_state(s)); };
-  const auto content = [&](int s, double x, double y, double cell, Rgb mark,
-                           Canvas& canvas) {
-    if (mdp.is_terminal(s) || cell < kMinArrowCellPixels) return;
-    const Point centre{x + cell / 2, y + cell / 2};
-    canvas.Polygon(ArrowShape(first[s], centre, 0.56 * cell), mark, "arrow");
-    if (first[s] == second[s]) return;
-    canvas.Polygon(ArrowShape(second[s], centre, 0.4 * cell), kVermillion,
-                   "second-arrow");
-    const double line = FrameWidth(cell);
-    if (differs_for_real[s]) {
-      canvas.Frame(x, y, cell, cell, line, kVermillion, "differs");
-    } else {
-      canvas.Frame(x, y, cell, cell, line, kBlue, "tie");
-    }
-  };
-  std::vector<KeyEntry> key = MarkKey();
-  const auto arrow_icon = [](Rgb color, double length) {
-    return [color, length](double x, double y, Canvas& canvas) {
-      canvas.Polygon(ArrowShape(2, {x + kKeyIcon / 2, y + kKeyIcon / 2},
-                                length * kKeyIcon),
-                     color);
-    };
-  };
-  key.push_back({arrow_icon(kBlack, 0.8), picture.first_label});
-  key.push_back({arrow_icon(kVermillion, 0.6),
-                 picture.second_label + " where it differs"});
-  key.push_back(FrameKey(kBlue, "a tie: both actions are best"));
-  key.push_back(FrameKey(kVermillion, "a real disagreement"));
-  const Layout layout = LayOut(grid, picture.title, false, key);
-  return Render(layout, format, [&](Canvas& canvas) {
-    DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
   });
 }
 
@@ -993,25 +1029,43 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
     canvas.Text({kMargin, top - 6.0}, picture.y_label, 12.0, kInk,
                 TextAnchor::kStart, false);
     std::vector<std::vector<Point>> lines(picture.curves.size());
+    // A log axis has no place for values <= 0: each is a triangle on the
+    // bottom edge pointing down, so that none is left out unseen.
+    std::vector<std::vector<Point>> below(picture.curves.size());
     for (size_t k = 0; k < picture.curves.size(); ++k) {
       const Curve& curve = picture.curves[k];
       const Rgb color = kCurveColors[k % kCurveColors.size()];
       for (size_t i = 0; i < curve.x.size(); ++i) {
-        if (x_axis.Shows(curve.x[i]) && y_axis.Shows(curve.y[i])) {
+        if (!x_axis.Shows(curve.x[i])) continue;
+        if (y_axis.Shows(curve.y[i])) {
           lines[k].push_back(to_pixel(curve.x[i], curve.y[i]));
+        } else if (y_axis.log && curve.y[i] <= 0.0) {
+          below[k].push_back({to_pixel(curve.x[i], 1.0).x, top + kPlotHeight});
         }
       }
       canvas.Polyline(lines[k], color, 2.0, "curve");
       if (lines[k].size() == 1) canvas.Disc(lines[k][0], 3.0, color);
+      for (const Point& point : below[k]) {
+        canvas.Polygon(DownTriangle(point), color, "at-or-below-zero");
+      }
     }
-    // The legend is as wide as its longest name, on a box of paper in the
+    const bool any_below = std::any_of(
+        below.begin(), below.end(),
+        [](const std::vector<Point>& points) { return !points.empty(); });
+    // The legend is as wide as its longest line, on a box of paper in the
     // corner it hides least of.
-    double longest_name = 0.0;
+    const std::string below_text = "≤ 0, below the log axis";
+    double longest_name = any_below ? TextWidth(below_text, 11.0, false) : 0.0;
     for (const Curve& curve : picture.curves) {
       longest_name = std::max(longest_name, TextWidth(curve.name, 11.0, false));
     }
+    const size_t rows = picture.curves.size() + (any_below ? 1 : 0);
     const double box_width = 30.0 + longest_name + 12.0;
-    const double box_height = 18.0 * picture.curves.size() + 6.0;
+    const double box_height = 18.0 * rows + 6.0;
+    for (std::vector<Point>& points : below) {
+      // A dot's weight each, as the corner's choice counts them.
+      for (const Point& point : points) lines.push_back({point});
+    }
     const Point corner =
         LeastCoveredCorner(lines, {left + 6.0, top + 6.0},
                            {left + kPlotWidth - 6.0 - box_width,
@@ -1020,14 +1074,20 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
     canvas.Rect(corner.x, corner.y, box_width, box_height, kPaper);
     canvas.Frame(corner.x, corner.y, box_width, box_height, 1.0, kGridLine,
                  "legend");
+    const double key_x = corner.x + 6.0;
     for (size_t k = 0; k < picture.curves.size(); ++k) {
       const Rgb color = kCurveColors[k % kCurveColors.size()];
       const double key_y = corner.y + 16.0 + 18.0 * k;
-      const double key_x = corner.x + 6.0;
       const std::array<Point, 2> sample = {
           {{key_x, key_y - 4.0}, {key_x + 24.0, key_y - 4.0}}};
       canvas.Polyline(sample, color, 2.0);
       canvas.Text({key_x + 30.0, key_y}, picture.curves[k].name, 11.0, kInk,
+                  TextAnchor::kStart, false);
+    }
+    if (any_below) {
+      const double key_y = corner.y + 16.0 + 18.0 * picture.curves.size();
+      canvas.Polygon(DownTriangle({key_x + 12.0, key_y}), kInk);
+      canvas.Text({key_x + 30.0, key_y}, below_text, 11.0, kInk,
                   TextAnchor::kStart, false);
     }
   });

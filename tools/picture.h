@@ -34,17 +34,32 @@ struct Rgb {
 // [0, 1]. Its lightness rises with t, so brighter always means larger.
 Rgb ViridisColor(double t);
 
+// ColorBrewer's RdBu (diverging, colour-blind-safe, light in the middle):
+// t = 0 dark red, 0.5 near white (#f7f7f7), 1 dark blue, t clamped to [0, 1].
+// Its lightness falls from the middle towards both ends.
+Rgb DivergingColor(double t);
+
+// How values become colours. kSequential: viridis from the smallest value to
+// the largest, for quantities whose order matters (values). kSigned: RdBu
+// from -m to +m, m = max |x|, so that 0 is the light middle, negative cells
+// red and positive blue, for quantities whose sign matters (a reward).
+enum class ValueScale { kSequential, kSigned };
+
 // What a grid picture shows. `values` (one per state, or empty for the map
-// alone) colours the cells, with a legend giving the scale; `policy` (or null)
-// draws an arrow per non-terminal cell for the lake actions 0 left, 1 down,
-// 2 right, 3 up; holes, the start and goals are marked. Numbers and arrows drop
-// out by themselves when cells get too small to hold them, and grids whose
-// cells would be smaller than kMinVectorCellPixels are drawn as a heat map
-// image.
+// alone) colours the cells on `scale`, with a colour bar giving the scale;
+// `policy` (or null) draws an arrow per non-terminal cell for the lake actions
+// 0 left, 1 down, 2 right, 3 up; holes, the start and goals are marked.
+// Numbers and arrows drop out by themselves when cells get too small to hold
+// them, and grids whose cells would be smaller than kMinVectorCellPixels are
+// drawn as a heat map image. Holes stay visible at every size: in cells of
+// kMinHoleDotCellPixels and more they keep their value's colour and carry a
+// dot; in smaller cells (and in the heat map) they are filled black, a colour
+// neither palette uses, and the key says so.
 struct GridPicture {
   std::string title;
   std::string value_label = "V(s)";
   std::span<const double> values;
+  ValueScale scale = ValueScale::kSequential;
   const DeterministicPolicy* policy = nullptr;
   bool numbers = true;  // the value in each cell, where it fits
   // States framed in vermillion, e.g. where a re-planned policy differs from
@@ -55,6 +70,8 @@ struct GridPicture {
 
 // Cells smaller than this (in pixels) are drawn as one raster image.
 inline constexpr int kMinVectorCellPixels = 4;
+// Holes in cells smaller than this (in pixels) are filled black.
+inline constexpr int kMinHoleDotCellPixels = 30;
 
 // The picture of `picture` over `mdp`'s grid as the bytes of a PNG or SVG file.
 // Throws InvalidInput when the model has no grid, `values` / `policy` do not
@@ -62,28 +79,13 @@ inline constexpr int kMinVectorCellPixels = 4;
 std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
                             PictureFormat format);
 
-// Two policies on one grid: the first's arrows in the contrast colour, the
-// second's in vermillion where it differs. A differing cell is framed in
-// vermillion when the difference is real (listed in `disagreeing_states`, as
-// PolicyAgreement gives them) and in blue when it is a tie (both actions are
-// best within the tie tolerance).
-struct PolicyComparisonPicture {
-  std::string title;
-  std::string first_label = "first policy";
-  std::string second_label = "second policy";
-  const DeterministicPolicy* first = nullptr;
-  const DeterministicPolicy* second = nullptr;
-  std::span<const int> disagreeing_states;
-};
-std::string DrawPolicyComparison(const Mdp& mdp,
-                                 const PolicyComparisonPicture& picture,
-                                 PictureFormat format);
-
 // Curves on shared axes, e.g. the sup-norm change per iteration of several
-// planners on a log scale. Points that the axes cannot show (non-finite, or
-// <= 0 on a log axis) are left out. Each curve gets a colour of Okabe and
-// Ito's colour-blind-safe palette and a line in the legend; in SVG each curve
-// is one <polyline class="curve">.
+// planners on a log scale. Non-finite points, and points <= 0 on a log x
+// axis, are left out; a point <= 0 on a log y axis is a triangle on the
+// bottom edge at its x (<polygon class="at-or-below-zero"> in SVG), which the
+// legend explains. Each curve gets a colour of Okabe and Ito's
+// colour-blind-safe palette and a line in the legend; in SVG each curve is
+// one <polyline class="curve"> through its other points.
 struct Curve {
   std::string name;
   std::vector<double> x;

@@ -3,24 +3,28 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <pugixml.hpp>
 #include <random>
-#include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
-#include "algorithms/greedy.h"
 #include "algorithms/planning.h"
 #include "mdp/error.h"
 #include "mdp/random.h"
 #include "mdp/strings.h"
 #include "tests/random_mdp.h"
+#include "tests/svg_points.h"
+#include "tools/study_pictures.h"
 #include "worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {
+
+using ::bellman::testing::SvgPoints;
 
 struct ReadState {
   const std::string* bytes;
@@ -90,6 +94,190 @@ TEST(ViridisColor, LightnessRisesWithTheValue) {
   }
   EXPECT_EQ(Luminance(ViridisColor(-3.0)), Luminance(ViridisColor(0.0)));
   EXPECT_EQ(Luminance(ViridisColor(7.0)), Luminance(ViridisColor(1.0)));
+}
+
+// ColorBrewer's published RdBu, 11 classes, as the oracle: its classes sit at
+// t = k / 10, the middle one (#f7f7f7) at 0.5.
+TEST(DivergingColor, IsColorBrewersRdBuLightestInTheMiddle) {
+  const std::vector<std::string> rdbu = {
+      "#67001f", "#b2182b", "#d6604d", "#f4a582", "#fddbc7", "#f7f7f7",
+      "#d1e5f0", "#92c5de", "#4393c3", "#2166ac", "#053061"};
+  for (int k = 0; k <= 10; ++k) {
+    const Rgb c = DivergingColor(k / 10.0);
+    EXPECT_EQ(
+        StrFormat("#%02x%02x%02x", static_cast<int>(std::lround(c.r * 255)),
+                  static_cast<int>(std::lround(c.g * 255)),
+                  static_cast<int>(std::lround(c.b * 255))),
+        rdbu[k])
+        << k;
+  }
+  // Lightness falls from the middle outwards on both sides; red below the
+  // middle, blue above it.
+  for (int k = 1; k <= 50; ++k) {
+    const double out = k / 100.0;
+    const double in = (k - 1) / 100.0;
+    EXPECT_LT(Luminance(DivergingColor(0.5 + out)),
+              Luminance(DivergingColor(0.5 + in)))
+        << k;
+    EXPECT_LT(Luminance(DivergingColor(0.5 - out)),
+              Luminance(DivergingColor(0.5 - in)))
+        << k;
+    EXPECT_GT(DivergingColor(0.5 - out).r, DivergingColor(0.5 - out).b);
+    EXPECT_GT(DivergingColor(0.5 + out).b, DivergingColor(0.5 + out).r);
+  }
+}
+
+// The fill of each <rect class="cell">, by state, of the SVG picture of
+// `values` on `scale` over `mdp`.
+std::vector<std::string> CellFills(const Mdp& mdp,
+                                   std::span<const double> values,
+                                   ValueScale scale,
+                                   pugi::xml_document& document) {
+  GridPicture picture;
+  picture.values = values;
+  picture.scale = scale;
+  EXPECT_TRUE(document.load_string(
+      DrawGridPicture(mdp, picture, PictureFormat::kSvg).c_str()));
+  std::vector<std::string> fills(mdp.num_states());
+  for (const pugi::xpath_node& cell :
+       document.select_nodes("/svg/rect[@class='cell']")) {
+    fills.at(cell.node().attribute("data-state").as_int()) =
+        cell.node().attribute("fill").as_string();
+  }
+  return fills;
+}
+
+// A signed scale runs from -m to m, m = max |x| = 2 here: 0 is RdBu's middle
+// class, +-m its ends, +-m/5 the classes next to the middle; the colour bar's
+// labels are symmetric with 0 in the middle. Holes in 72 px cells keep their
+// value's colour (the 8x8 lake's holes are states 19, 29, 35, 41, 42, 46, 49,
+// 52, 54, 59).
+TEST(GridPicture, SignedValuesAreCentredOnZero) {
+  const Course course;
+  std::vector<double> reward(64, 0.0);
+  reward[1] = 2.0;
+  reward[2] = -2.0;
+  reward[3] = 0.4;
+  reward[4] = -0.4;
+  reward[19] = -0.8;  // a hole
+  reward[5] = 1e-300;
+  pugi::xml_document document;
+  const std::vector<std::string> fills =
+      CellFills(course.mdp, reward, ValueScale::kSigned, document);
+  EXPECT_EQ(fills[0], "#f7f7f7");
+  EXPECT_EQ(fills[5], "#f7f7f7");
+  EXPECT_EQ(fills[1], "#053061");
+  EXPECT_EQ(fills[2], "#67001f");
+  EXPECT_EQ(fills[3], "#d1e5f0");
+  EXPECT_EQ(fills[4], "#fddbc7");
+  EXPECT_EQ(fills[19], "#f4a582");
+  std::vector<std::string> labels;
+  for (const pugi::xpath_node& text :
+       document.select_nodes("/svg/text[@text-anchor='start']")) {
+    labels.push_back(text.node().child_value());
+  }
+  for (const char* label : {"-2", "-1", "0", "1", "2"}) {
+    EXPECT_NE(std::find(labels.begin(), labels.end(), label), labels.end())
+        << label;
+  }
+}
+
+// All zero: every cell in the middle colour, no division by zero.
+TEST(GridPicture, ASignedScaleOfZerosIsTheMiddleColour) {
+  const Course course;
+  const std::vector<double> zeros(64, 0.0);
+  pugi::xml_document document;
+  for (const std::string& fill :
+       CellFills(course.mdp, zeros, ValueScale::kSigned, document)) {
+    EXPECT_EQ(fill, "#f7f7f7");
+  }
+}
+
+// Holes stay visible at every size. On 32x32 (18 px cells) each hole cell is
+// filled black and carries its dot; on 256x256 (2 px cells, a heat map) each
+// hole's pixels are black, and no other cell's are: neither palette reaches
+// black. The key says what black means in both.
+TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
+  for (const int side : {32, 256}) {
+    SCOPED_TRACE(side);
+    const LakeMap map = RandomLakeMap(side, side, 0.2, 7);
+    const Mdp mdp = BuildFrozenLake(map);
+    const GridLayout& grid = *mdp.grid();
+    int holes = 0;
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      holes += grid.cell_of_state(s) == 'H';
+    }
+    ASSERT_GT(holes, side * side / 10);
+    for (const ValueScale scale :
+         {ValueScale::kSequential, ValueScale::kSigned}) {
+      // Values of both signs, holes the lowest as on the lake.
+      std::vector<double> values(mdp.num_states());
+      for (int s = 0; s < mdp.num_states(); ++s) {
+        values[s] = grid.cell_of_state(s) == 'H' ? -1.0 : (s % 7) / 6.0;
+      }
+      pugi::xml_document document;
+      const std::vector<std::string> fills =
+          CellFills(mdp, values, scale, document);
+      EXPECT_TRUE(
+          document.select_node("/svg/text[.='hole (its value not shown)']"));
+      const double cell = std::floor(576.0 / side);
+      if (side == 32) {
+        for (int s = 0; s < mdp.num_states(); ++s) {
+          EXPECT_EQ(fills[s] == "#000000", grid.cell_of_state(s) == 'H') << s;
+        }
+        // One dot per hole, and one in the key.
+        EXPECT_EQ(document.select_nodes("/svg/circle[@class='hole']").size(),
+                  static_cast<size_t>(holes + 1));
+        continue;
+      }
+      GridPicture picture;
+      picture.values = values;
+      picture.scale = scale;
+      const DecodedPng png(DrawGridPicture(mdp, picture, PictureFormat::kPng));
+      ASSERT_TRUE(png.ok());
+      int black = 0;
+      for (int s = 0; s < mdp.num_states(); ++s) {
+        const Rgb pixel = png.Pixel(kMargin + (s % side + 0.5) * cell,
+                                    kMargin + (s / side + 0.5) * cell);
+        const bool is_black =
+            pixel.r == 0.0 && pixel.g == 0.0 && pixel.b == 0.0;
+        EXPECT_EQ(is_black, grid.cell_of_state(s) == 'H') << s;
+        black += is_black;
+      }
+      EXPECT_EQ(black, holes);
+    }
+  }
+}
+
+// Frames stay visible on cells of a few pixels: at least 8 px wide, centred
+// on their cell, one per framed state, over the heat map too.
+TEST(GridPicture, FramesStayVisibleOnSmallCells) {
+  const Mdp mdp = BuildFrozenLake(RandomLakeMap(256, 256, 0.1, 3));
+  std::vector<double> values(mdp.num_states(), 0.5);
+  const std::vector<int> framed = {0, 1000, 65535};
+  GridPicture picture;
+  picture.values = values;
+  picture.framed_states = framed;
+  picture.framed_label = "framed";
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(
+      DrawGridPicture(mdp, picture, PictureFormat::kSvg).c_str()));
+  const pugi::xpath_node_set frames =
+      document.select_nodes("/svg/rect[@class='framed']");
+  ASSERT_EQ(frames.size(), framed.size());
+  constexpr double kCell = 2.0;  // 576 / 256, rounded down
+  for (size_t k = 0; k < framed.size(); ++k) {
+    const pugi::xml_node frame = frames[k].node();
+    const double width = frame.attribute("width").as_double() +
+                         frame.attribute("stroke-width").as_double();
+    EXPECT_GE(width, 8.0);
+    const double centre_x = frame.attribute("x").as_double() +
+                            frame.attribute("width").as_double() / 2;
+    const double centre_y = frame.attribute("y").as_double() +
+                            frame.attribute("height").as_double() / 2;
+    EXPECT_NEAR(centre_x, kMargin + (framed[k] % 256 + 0.5) * kCell, 1e-6);
+    EXPECT_NEAR(centre_y, kMargin + (framed[k] / 256 + 0.5) * kCell, 1e-6);
+  }
 }
 
 // The cells' colours follow the order of the values: a brighter cell centre
@@ -221,8 +409,15 @@ TEST(GridPicture, LargeGridsBecomeAHeatMap) {
   const DecodedPng png(DrawGridPicture(mdp, picture, PictureFormat::kPng));
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png.width(), static_cast<int>(2 * kMargin + 600 + kLegend));
-  EXPECT_GT(Luminance(png.Pixel(kMargin + 599.5, kMargin + 10.5)),
-            Luminance(png.Pixel(kMargin + 0.5, kMargin + 10.5)));
+  // Along a row whose two ends are no holes (holes are black).
+  const GridLayout& grid = *mdp.grid();
+  int row = 0;
+  while (grid.cell_of_state(row * 600) == 'H' ||
+         grid.cell_of_state(row * 600 + 599) == 'H') {
+    ++row;
+  }
+  EXPECT_GT(Luminance(png.Pixel(kMargin + 599.5, kMargin + row + 0.5)),
+            Luminance(png.Pixel(kMargin + 0.5, kMargin + row + 0.5)));
   const std::string svg = DrawGridPicture(mdp, picture, PictureFormat::kSvg);
   pugi::xml_document document;
   ASSERT_TRUE(document.load_string(svg.c_str()));
@@ -230,71 +425,9 @@ TEST(GridPicture, LargeGridsBecomeAHeatMap) {
   EXPECT_EQ(document.select_nodes("/svg/rect[@class='cell']").size(), 0u);
 }
 
-// On a lake symmetric about its diagonal, states off the diagonal's mirror
-// have exact ties (right and down are equally good from the start). The second
-// policy takes the highest-index greedy action (so it differs from the first,
-// which takes the lowest, exactly at the ties) and a non-greedy action in two
-// states. The picture frames the ties in blue and the two real disagreements in
-// vermillion, and draws the second's arrow in every cell that differs.
-TEST(PolicyComparison, FramesTiesAndRealDisagreementsApart) {
-  const Mdp mdp =
-      BuildFrozenLake(LakeMap::FromRows({"SFFF", "FHFF", "FFHF", "FFFG"}));
-  PlanningOptions exact;
-  exact.algorithm = PlanningAlgorithm::kPolicyIteration;
-  const PlanningResult planned = Plan(mdp, exact);
-  const double gamma = exact.gamma;
-  const std::vector<double>& v = planned.values;
-  DeterministicPolicy first = planned.policy;
-  DeterministicPolicy second = first;
-  int ties = 0;
-  for (int s = 0; s < mdp.num_states(); ++s) {
-    if (mdp.is_terminal(s)) continue;
-    const std::vector<int> best = GreedyActions(mdp, v, gamma, s);
-    first[s] = best.front();
-    second[s] = best.back();
-    if (second[s] != first[s]) ++ties;
-  }
-  ASSERT_GT(ties, 0);
-  int flipped = 0;
-  for (int s = 0; s < mdp.num_states() && flipped < 2; ++s) {
-    const std::vector<int> best = GreedyActions(mdp, v, gamma, s);
-    if (mdp.is_terminal(s) || best.size() > 1) continue;
-    second[s] = (best.front() + 2) % 4;
-    ++flipped;
-  }
-  const PolicyAgreement agreement =
-      ComparePolicies(mdp, second, first, v, gamma, kDefaultTieTolerance);
-  ASSERT_EQ(agreement.disagreeing_states.size(), 2u);
-  PolicyComparisonPicture picture;
-  picture.first = &first;
-  picture.second = &second;
-  picture.disagreeing_states = agreement.disagreeing_states;
-  pugi::xml_document document;
-  ASSERT_TRUE(document.load_string(
-      DrawPolicyComparison(mdp, picture, PictureFormat::kSvg).c_str()));
-  EXPECT_EQ(document.select_nodes("/svg/rect[@class='differs']").size(), 2u);
-  // The flipped states had a single best action, so they were not among the
-  // ties: `ties` cells differ by a tie, and 2 more for real.
-  EXPECT_EQ(document.select_nodes("/svg/rect[@class='tie']").size(),
-            static_cast<size_t>(ties));
-  EXPECT_EQ(document.select_nodes("/svg/polygon[@class='second-arrow']").size(),
-            static_cast<size_t>(ties + 2));
-}
-
-// The points of an SVG polyline, as (x, y) pairs.
-std::vector<std::pair<double, double>> PolylinePoints(
-    const pugi::xml_node& node) {
-  std::vector<std::pair<double, double>> points;
-  std::istringstream in(node.attribute("points").as_string());
-  double x = 0.0;
-  double y = 0.0;
-  char comma = 0;
-  while (in >> x >> comma >> y) points.emplace_back(x, y);
-  return points;
-}
-
 // On a log axis each decade takes the same height and larger is higher;
-// points a log axis cannot show (0, negative, NaN) are left out.
+// NaN is left out, and 0 and negative values are triangles on the bottom
+// edge, at their x, that the legend explains.
 TEST(Curves, LogAxisSpacesDecadesEvenly) {
   CurvePicture picture;
   picture.log_y = true;
@@ -307,7 +440,7 @@ TEST(Curves, LogAxisSpacesDecadesEvenly) {
   const pugi::xpath_node_set curves =
       document.select_nodes("/svg/polyline[@class='curve']");
   ASSERT_EQ(curves.size(), 2u);
-  const auto decades = PolylinePoints(curves[0].node());
+  const auto decades = SvgPoints(curves[0].node());
   ASSERT_EQ(decades.size(), 4u);
   for (size_t i = 1; i < decades.size(); ++i) {
     EXPECT_GT(decades[i].first, decades[i - 1].first);
@@ -317,7 +450,31 @@ TEST(Curves, LogAxisSpacesDecadesEvenly) {
     EXPECT_NEAR(decades[i].second - decades[i - 1].second,
                 decades[1].second - decades[0].second, 2e-3);
   }
-  EXPECT_EQ(PolylinePoints(curves[1].node()).size(), 1u);
+  const auto with_gaps = SvgPoints(curves[1].node());
+  ASSERT_EQ(with_gaps.size(), 1u);
+  const pugi::xpath_node_set below =
+      document.select_nodes("/svg/polygon[@class='at-or-below-zero']");
+  ASSERT_EQ(below.size(), 2u);
+  const pugi::xml_node frame =
+      document.select_node("/svg/rect[not(@class)][@fill='none']").node();
+  // The frame's stroke is 1 px wide, drawn inside the plot's edge.
+  const double bottom = frame.attribute("y").as_double() +
+                        frame.attribute("height").as_double() + 0.5;
+  // x = 2 and 3, as far right of the point at x = 1 as the decades' points.
+  for (size_t k = 0; k < below.size(); ++k) {
+    const auto tip = SvgPoints(below[k].node()).back();
+    EXPECT_NEAR(tip.first, decades[k + 1].first, 1e-3);
+    EXPECT_NEAR(tip.second, bottom, 1e-3);
+  }
+  EXPECT_NE(document.select_node("/svg/text[.='≤ 0, below the log axis']"),
+            pugi::xpath_node());
+  // Without such values, no triangle and no legend line for them.
+  picture.curves.pop_back();
+  pugi::xml_document positive;
+  ASSERT_TRUE(
+      positive.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+  EXPECT_TRUE(positive.select_nodes("/svg/polygon").empty());
+  EXPECT_FALSE(positive.select_node("/svg/text[.='≤ 0, below the log axis']"));
   const DecodedPng png(DrawCurves(picture, PictureFormat::kPng));
   EXPECT_TRUE(png.ok());
 }
@@ -338,7 +495,7 @@ TEST(Curves, TheLegendAvoidsTheCurves) {
     double low = 1e300;
     double high = -1e300;
     for (const pugi::xpath_node& curve : curves) {
-      for (const auto& [x, y] : PolylinePoints(curve.node())) {
+      for (const auto& [x, y] : SvgPoints(curve.node())) {
         low = std::min(low, y);
         high = std::max(high, y);
       }
@@ -422,6 +579,41 @@ TEST(Curves, ValueTicksAreRoundAndCoverTheData) {
     EXPECT_GE(ticks.back(), high - rounding);
     EXPECT_LT(ticks.back(), high + step);
   }
+}
+
+// The learning curve is the gap J* - J on a log axis, one point per recorded
+// exact J (NaN: not recorded, no point); a J at the optimum or above it by
+// round-off has a gap <= 0, drawn as a triangle on the bottom edge.
+TEST(LearningCurvePicture, PlotsTheGapToTheOptimum) {
+  constexpr double kOptimum = 0.8;
+  PolicyGradientResult result;
+  const std::vector<double> exact = {-10.6, 0.5,      std::nan(""),
+                                     0.79,  kOptimum, kOptimum + 1e-15};
+  for (size_t i = 0; i < exact.size(); ++i) {
+    result.learning_curve.push_back({static_cast<int>(100 * i), 0.0, exact[i]});
+  }
+  const LearningRun run{"run", &result};
+  const CurvePicture picture = LearningCurvePicture("t", {&run, 1}, kOptimum);
+  EXPECT_TRUE(picture.log_y);
+  ASSERT_EQ(picture.curves.size(), 1u);
+  EXPECT_EQ(picture.curves[0].x, (std::vector<double>{0, 100, 300, 400, 500}));
+  const std::vector<double>& gap = picture.curves[0].y;
+  ASSERT_EQ(gap.size(), 5u);
+  EXPECT_DOUBLE_EQ(gap[0], 11.4);
+  EXPECT_DOUBLE_EQ(gap[1], kOptimum - 0.5);
+  EXPECT_DOUBLE_EQ(gap[2], kOptimum - 0.79);
+  EXPECT_EQ(gap[3], 0.0);
+  EXPECT_LT(gap[4], 0.0);
+  pugi::xml_document document;
+  ASSERT_TRUE(
+      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
+  EXPECT_EQ(
+      SvgPoints(document.select_node("/svg/polyline[@class='curve']").node())
+          .size(),
+      3u);
+  EXPECT_EQ(
+      document.select_nodes("/svg/polygon[@class='at-or-below-zero']").size(),
+      2u);
 }
 
 TEST(Curves, MismatchedLengthsAreRefused) {

@@ -188,15 +188,14 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
     values.policy = &pi.policy;
     report.Picture("pi_values", "Policy iteration values and policy",
                    DrawGridPicture(mdp, values, report.format()));
-    PolicyComparisonPicture comparison;
-    comparison.title = "Value iteration against policy iteration";
-    comparison.first_label = "policy iteration";
-    comparison.second_label = "value iteration";
-    comparison.first = &pi.policy;
-    comparison.second = &vi.policy;
-    comparison.disagreeing_states = agreement.disagreeing_states;
+    GridPicture comparison;
+    comparison.title = "Value iteration's policy against policy iteration's";
+    comparison.policy = &vi.policy;
+    comparison.framed_states = agreement.disagreeing_states;
+    comparison.framed_label =
+        "the VI action is not among the best under PI's values";
     report.Picture("vi_vs_pi", "Value iteration against policy iteration",
-                   DrawPolicyComparison(mdp, comparison, report.format()));
+                   DrawGridPicture(mdp, comparison, report.format()));
   }
   report.Text("Values by value iteration:\n\n");
   report.StateTable(vi.values);
@@ -285,18 +284,6 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       pictures.push_back({"irl_reward_" + backend,
                           "Recovered reward (" + backend + ")",
                           DrawGridPicture(mdp, reward, report.format())});
-      PolicyComparisonPicture comparison;
-      comparison.title =
-          "Expert against the policy re-planned on R, " + backend;
-      comparison.first_label = "expert (value iteration)";
-      comparison.second_label = "re-planned on R";
-      comparison.first = &expert;
-      comparison.second = &replanned_policy;
-      comparison.disagreeing_states = agreement.disagreeing_states;
-      pictures.push_back(
-          {"irl_replanned_" + backend,
-           "Expert against the re-planned policy (" + backend + ")",
-           DrawPolicyComparison(mdp, comparison, report.format())});
     }
   }
   report.Text("\n");
@@ -564,11 +551,11 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
   report.results()["policy_gradient"]["training"] = training;
   report.Picture(
       "pg_learning", "Policy-gradient learning curves",
-      DrawCurves(LearningCurvePicture(
-                     "Policy gradient: the start value during training, by "
-                     "estimator",
-                     runs, optimum),
-                 report.format()));
+      DrawCurves(
+          LearningCurvePicture("Policy gradient: the gap to the optimum during "
+                               "training, by estimator",
+                               runs, optimum),
+          report.format()));
   if (report.has_grid()) {
     const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
     GridPicture learned_policy;

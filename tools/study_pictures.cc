@@ -1,7 +1,8 @@
 #include "tools/study_pictures.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "mdp/strings.h"
 
 namespace bellman {
 
@@ -10,28 +11,23 @@ CurvePicture LearningCurvePicture(const std::string& title,
                                   double optimum) {
   // Initialised whole: assigning the labels one by one makes GCC 12 warn,
   // wrongly, of an overlapping copy (-Wrestrict).
-  CurvePicture picture{.title = title,
-                       .x_label = "gradient steps",
-                       .y_label = "J",
-                       .log_x = false,
-                       .log_y = false,
-                       .curves = {}};
-  double last = 0.0;
+  CurvePicture picture{
+      .title = title,
+      .x_label = "gradient steps",
+      .y_label = StrFormat(
+          "J* − J, the gap to the finite-horizon optimum J* = %.4g", optimum),
+      .log_x = false,
+      .log_y = true,
+      .curves = {}};
   for (const LearningRun& run : runs) {
-    Curve learned{run.name, {}, {}};
+    Curve gap{run.name, {}, {}};
     for (const LearningCurvePoint& point : run.result->learning_curve) {
       if (std::isnan(point.exact_objective)) continue;
-      learned.x.push_back(point.iteration);
-      learned.y.push_back(point.exact_objective);
+      gap.x.push_back(point.iteration);
+      gap.y.push_back(optimum - point.exact_objective);
     }
-    if (!run.result->learning_curve.empty()) {
-      last =
-          std::max<double>(last, run.result->learning_curve.back().iteration);
-    }
-    picture.curves.push_back(std::move(learned));
+    picture.curves.push_back(std::move(gap));
   }
-  picture.curves.push_back(
-      {"finite-horizon optimum", {0.0, last}, {optimum, optimum}});
   return picture;
 }
 
@@ -43,9 +39,10 @@ GridPicture IrlRewardPicture(const std::string& title,
   picture.title = title;
   picture.value_label = "R(s)";
   picture.values = reward;
+  picture.scale = ValueScale::kSigned;
   picture.policy = &replanned;
   picture.framed_states = agreement.disagreeing_states;
-  picture.framed_label = "re-planned action differs from the expert's";
+  picture.framed_label = "the expert's action is not best under R (no tie)";
   return picture;
 }
 
@@ -62,6 +59,7 @@ CurvePicture IrlPathPicture(const std::string& title,
   CurvePicture picture;
   picture.title = title;
   picture.x_label = "lambda, the weight of ‖R‖₁";
+  picture.y_label = "LP objective and ‖R‖₁";
   picture.curves = {std::move(objective), std::move(norm)};
   return picture;
 }

@@ -14,9 +14,12 @@ namespace bellman {
 // The pictures that both a command's --plot and the report draw, made in one
 // place so that the two show the same thing.
 
-// Policy-gradient training runs on one plot, e.g. one per estimator: the exact
-// J at the points where each run recorded it, against the finite-horizon
-// optimum as a line over the same steps.
+// Policy-gradient training runs on one plot, e.g. one per estimator: the gap
+// J* - J of the exact J to the finite-horizon optimum J* at the points where
+// each run recorded it, on a log axis, where the last percent of the climb
+// takes as much room as the first steps. The gap of an exact J cannot be
+// negative; one at or below 0 (the optimum within round-off) is drawn on the
+// bottom edge.
 struct LearningRun {
   std::string name;
   const PolicyGradientResult* result = nullptr;
@@ -25,9 +28,12 @@ CurvePicture LearningCurvePicture(const std::string& title,
                                   std::span<const LearningRun> runs,
                                   double optimum);
 
-// IRL's recovered reward as the cells' colour, the policy re-planned on it as
-// arrows, and the states where that policy really (beyond ties) differs from
-// the expert's framed. The picture keeps pointers into its arguments.
+// IRL's recovered reward as the cells' colour on a signed scale (0 in the
+// middle), the policy re-planned on it as one arrow per cell, and a frame on
+// each of `agreement.disagreeing_states`: where the expert's action is not
+// among the best actions under R, so that the re-planned action beats it and
+// no tie explains the difference. Their number is (1 - within_ties) times the
+// non-terminal states. The picture keeps pointers into its arguments.
 GridPicture IrlRewardPicture(const std::string& title,
                              std::span<const double> reward,
                              const DeterministicPolicy& replanned,
