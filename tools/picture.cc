@@ -368,9 +368,11 @@ Rgb KindColor(char kind) {
   }
 }
 
-// Holes in small cells coloured by values: black is darker than either
-// palette's darkest end (viridis #440154, RdBu #67001f and #053061).
-constexpr Rgb kHoleFill{0.0, 0.0, 0.0};
+// Holes in small cells coloured by values, in a colour their palette does
+// not use: black below viridis' darkest #440154, and for RdBu, whose ends
+// (#67001f, #053061) are near black, a mid grey without hue.
+constexpr Rgb kSequentialHoleFill{0.0, 0.0, 0.0};
+constexpr Rgb kSignedHoleFill{0.5, 0.5, 0.5};
 
 // Sizes in pixels. Cells are as large as fits a grid of about kGridPixels,
 // within [1, kMaxCellPixels]; a grid of more than kGridPixels cells a side gets
@@ -516,6 +518,9 @@ struct ColorScale {
   Rgb ColorOf(double value) const {
     return ColorAt((value - low) / (high - low));
   }
+  Rgb HoleFill() const {
+    return diverging ? kSignedHoleFill : kSequentialHoleFill;
+  }
 };
 
 ColorScale FitColorScale(std::span<const double> values, ValueScale scale) {
@@ -588,14 +593,15 @@ void DrawMark(char kind, bool terminal, double x, double y, double cell,
   }
 }
 
-// Whether holes are filled with kHoleFill rather than their value's colour.
+// Whether holes are filled with their scale's hole fill rather than their
+// value's colour.
 bool HolesFilled(bool has_values, double cell) {
   return has_values && cell < kMinHoleDotCellPixels;
 }
 
 // The key entries of the cell marks as the grid shows them, in cells of
 // `cell` pixels: vector cells carry marks; the heat map shows only colours.
-std::vector<KeyEntry> MarkKey(bool has_values, double cell) {
+std::vector<KeyEntry> MarkKey(bool has_values, double cell, Rgb hole_fill) {
   const bool marked = cell >= kMinVectorCellPixels;
   const auto entry = [marked](char kind, Rgb fill, std::string text) {
     // An init-capture: clang before 16 cannot capture a structured binding.
@@ -611,7 +617,7 @@ std::vector<KeyEntry> MarkKey(bool has_values, double cell) {
   std::vector<KeyEntry> key;
   if (marked) key.push_back(entry('S', KindColor('F'), "start"));
   if (HolesFilled(has_values, cell)) {
-    key.push_back(entry('H', kHoleFill, "hole (its value not shown)"));
+    key.push_back(entry('H', hole_fill, "hole (its value not shown)"));
   } else {
     key.push_back(entry('H', marked ? KindColor('F') : KindColor('H'), "hole"));
   }
@@ -895,7 +901,8 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
   const ColorScale scale =
       has_values ? FitColorScale(picture.values, picture.scale) : ColorScale{};
   const GridLayout& grid = *mdp.grid();
-  std::vector<KeyEntry> key = MarkKey(has_values, LayOutCell(grid));
+  std::vector<KeyEntry> key =
+      MarkKey(has_values, LayOutCell(grid), scale.HoleFill());
   if (!picture.framed_label.empty()) {
     key.push_back(FrameKey(kVermillion, picture.framed_label));
   }
@@ -904,7 +911,7 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
   const auto fill_of = [&](int s) {
     const char kind = grid.cell_of_state(s);
     if (!has_values) return KindColor(kind);
-    if (holes_filled && kind == 'H') return kHoleFill;
+    if (holes_filled && kind == 'H') return scale.HoleFill();
     return scale.ColorOf(picture.values[s]);
   };
   const auto content = [&](int s, double x, double y, double cell, Rgb mark,

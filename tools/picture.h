@@ -53,8 +53,9 @@ enum class ValueScale { kSequential, kSigned };
 // them, and grids whose cells would be smaller than kMinVectorCellPixels are
 // drawn as a heat map image. Holes stay visible at every size: in cells of
 // kMinHoleDotCellPixels and more they keep their value's colour and carry a
-// dot; in smaller cells (and in the heat map) they are filled black, a colour
-// neither palette uses, and the key says so.
+// dot; in smaller cells (and in the heat map) they are filled with a colour
+// their palette does not use (black on viridis, mid grey #808080 on RdBu),
+// and the key says so.
 struct GridPicture {
   std::string title;
   std::string value_label = "V(s)";
@@ -70,7 +71,7 @@ struct GridPicture {
 
 // Cells smaller than this (in pixels) are drawn as one raster image.
 inline constexpr int kMinVectorCellPixels = 4;
-// Holes in cells smaller than this (in pixels) are filled black.
+// Holes in cells smaller than this (in pixels) are filled in one colour.
 inline constexpr int kMinHoleDotCellPixels = 30;
 
 // The picture of `picture` over `mdp`'s grid as the bytes of a PNG or SVG file.

@@ -194,9 +194,10 @@ TEST(GridPicture, ASignedScaleOfZerosIsTheMiddleColour) {
 }
 
 // Holes stay visible at every size. On 32x32 (18 px cells) each hole cell is
-// filled black and carries its dot; on 256x256 (2 px cells, a heat map) each
-// hole's pixels are black, and no other cell's are: neither palette reaches
-// black. The key says what black means in both.
+// filled with its scale's hole colour (black for viridis, #808080 for RdBu)
+// and carries its dot; on 256x256 (2 px cells, a heat map) each hole's pixels
+// have that colour, and no other cell's: the palette never reaches it. The
+// key says what the colour means in both.
 TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
   for (const int side : {32, 256}) {
     SCOPED_TRACE(side);
@@ -208,8 +209,9 @@ TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
       holes += grid.cell_of_state(s) == 'H';
     }
     ASSERT_GT(holes, side * side / 10);
-    for (const ValueScale scale :
-         {ValueScale::kSequential, ValueScale::kSigned}) {
+    for (const auto& [scale, hole] :
+         {std::pair{ValueScale::kSequential, "#000000"},
+          std::pair{ValueScale::kSigned, "#808080"}}) {
       // Values of both signs, holes the lowest as on the lake.
       std::vector<double> values(mdp.num_states());
       for (int s = 0; s < mdp.num_states(); ++s) {
@@ -223,7 +225,7 @@ TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
       const double cell = std::floor(576.0 / side);
       if (side == 32) {
         for (int s = 0; s < mdp.num_states(); ++s) {
-          EXPECT_EQ(fills[s] == "#000000", grid.cell_of_state(s) == 'H') << s;
+          EXPECT_EQ(fills[s] == hole, grid.cell_of_state(s) == 'H') << s;
         }
         // One dot per hole, and one in the key.
         EXPECT_EQ(document.select_nodes("/svg/circle[@class='hole']").size(),
@@ -235,16 +237,18 @@ TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
       picture.scale = scale;
       const DecodedPng png(DrawGridPicture(mdp, picture, PictureFormat::kPng));
       ASSERT_TRUE(png.ok());
-      int black = 0;
+      int marked = 0;
       for (int s = 0; s < mdp.num_states(); ++s) {
         const Rgb pixel = png.Pixel(kMargin + (s % side + 0.5) * cell,
                                     kMargin + (s / side + 0.5) * cell);
-        const bool is_black =
-            pixel.r == 0.0 && pixel.g == 0.0 && pixel.b == 0.0;
-        EXPECT_EQ(is_black, grid.cell_of_state(s) == 'H') << s;
-        black += is_black;
+        const bool is_hole_colour =
+            StrFormat("#%02x%02x%02x", static_cast<int>(pixel.r * 255 + 0.5),
+                      static_cast<int>(pixel.g * 255 + 0.5),
+                      static_cast<int>(pixel.b * 255 + 0.5)) == hole;
+        EXPECT_EQ(is_hole_colour, grid.cell_of_state(s) == 'H') << s;
+        marked += is_hole_colour;
       }
-      EXPECT_EQ(black, holes);
+      EXPECT_EQ(marked, holes);
     }
   }
 }
