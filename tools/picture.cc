@@ -604,7 +604,6 @@ bool HolesFilled(bool has_values, double cell) {
 std::vector<KeyEntry> MarkKey(bool has_values, double cell, Rgb hole_fill) {
   const bool marked = cell >= kMinVectorCellPixels;
   const auto entry = [marked](char kind, Rgb fill, std::string text) {
-    // An init-capture: clang before 16 cannot capture a structured binding.
     return KeyEntry{[kind, fill, marked](double x, double y, Canvas& canvas) {
                       canvas.Rect(x, y, kKeyIcon, kKeyIcon, fill);
                       if (marked) {
@@ -614,16 +613,21 @@ std::vector<KeyEntry> MarkKey(bool has_values, double cell, Rgb hole_fill) {
                     },
                     std::move(text)};
   };
+  // Each icon on its cell's fill: the kind's colour on the map alone; with
+  // values, a frozen cell's.
+  const auto fill = [has_values](char kind) {
+    return KindColor(has_values ? 'F' : kind);
+  };
   std::vector<KeyEntry> key;
-  if (marked) key.push_back(entry('S', KindColor('F'), "start"));
+  if (marked) key.push_back(entry('S', fill('S'), "start"));
   if (HolesFilled(has_values, cell)) {
     key.push_back(entry('H', hole_fill, "hole (its value not shown)"));
   } else {
-    key.push_back(entry('H', marked ? KindColor('F') : KindColor('H'), "hole"));
+    key.push_back(entry('H', fill('H'), "hole"));
   }
+  // The heat map of values shows no goal.
   if (marked || !has_values) {
-    key.push_back(entry('G', marked ? KindColor('F') : KindColor('G'),
-                        "goal (terminal)"));
+    key.push_back(entry('G', fill('G'), "goal (terminal)"));
   }
   return key;
 }
@@ -635,12 +639,13 @@ using CellContent = std::function<void(int s, double x, double y, double cell,
 
 // The picture every grid shares: title, cells filled by `fill_of`, marks,
 // `content` per cell, grid lines, and the key; cells too small for vector
-// shapes become one raster image without marks, and `content` draws over it
-// what stays visible at any size.
+// shapes become one raster image without marks, over which `content` draws
+// only for `overlaid_states` (what stays visible at any size, such as
+// frames), so that a million cells cost no million calls.
 void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
               const std::function<Rgb(int)>& fill_of,
-              const CellContent& content, std::span<const KeyEntry> key,
-              Canvas& canvas) {
+              const CellContent& content, std::span<const int> overlaid_states,
+              std::span<const KeyEntry> key, Canvas& canvas) {
   const GridLayout& grid = *mdp.grid();
   canvas.Rect(0, 0, layout.width, layout.height, kPaper);
   if (!title.empty()) {
@@ -654,7 +659,7 @@ void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
     for (int s = 0; s < num_cells; ++s) colors[s] = fill_of(s);
     canvas.Raster(layout.grid_x, layout.grid_y, grid.cols, grid.rows, cell,
                   colors);
-    for (int s = 0; s < num_cells; ++s) {
+    for (const int s : overlaid_states) {
       content(s, layout.grid_x + (s % grid.cols) * cell,
               layout.grid_y + (s / grid.cols) * cell, cell,
               ContrastColor(colors[s]), canvas);
@@ -940,7 +945,8 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
     }
   };
   return Render(layout, format, [&](Canvas& canvas) {
-    DrawGrid(mdp, layout, picture.title, fill_of, content, key, canvas);
+    DrawGrid(mdp, layout, picture.title, fill_of, content,
+             picture.framed_states, key, canvas);
     if (has_values) {
       DrawLegend(layout, grid, picture.value_label, scale, canvas);
     }
