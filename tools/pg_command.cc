@@ -317,7 +317,8 @@ int RunPg(const std::vector<std::string>& args) {
   drawing.add_options()("ascii", po::bool_switch(&ascii),
                         "draw the policy with < v > ^ instead of arrows");
   AddPlotOption(drawing, plot,
-                "the learning curve (exact J against steps, with the optimum)");
+                "the learning curve: the gap J* - J of the exact J to the "
+                "optimum against steps, on a log axis");
   po::options_description options = OptionGroup("");
   bool quiet = false;
   options.add(ModelSourceDescription(source))

@@ -10,6 +10,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "algorithms/planning.h"
@@ -249,6 +250,33 @@ TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
         marked += is_hole_colour;
       }
       EXPECT_EQ(marked, holes);
+    }
+  }
+}
+
+// The key shows each mark on the fill the grid gives its cells: on the map
+// alone, the hole's and the goal's kind colours; with values on 18 px cells,
+// the holes' fill.
+TEST(GridPicture, TheKeyShowsMarksOnTheGridsFills) {
+  const Course course;
+  const Mdp large = BuildFrozenLake(RandomLakeMap(32, 32, 0.2, 7));
+  const std::vector<double> values(large.num_states(), 0.25);
+  for (const auto& [mdp, shown, kinds] :
+       {std::tuple{&course.mdp, std::span<const double>(), "HG"},
+        std::tuple{&large, std::span<const double>(values), "H"}}) {
+    pugi::xml_document document;
+    const std::vector<std::string> fills =
+        CellFills(*mdp, shown, ValueScale::kSequential, document);
+    std::vector<std::string> icons;
+    for (const pugi::xpath_node& rect :
+         document.select_nodes("/svg/rect[not(@class)][@width='20']")) {
+      icons.push_back(rect.node().attribute("fill").as_string());
+    }
+    for (const char kind : std::string(kinds)) {
+      int s = 0;
+      while (mdp->grid()->cell_of_state(s) != kind) ++s;
+      EXPECT_NE(std::find(icons.begin(), icons.end(), fills[s]), icons.end())
+          << kind << " " << fills[s];
     }
   }
 }
