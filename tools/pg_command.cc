@@ -357,7 +357,8 @@ int RunPg(const std::vector<std::string>& args) {
   std::string plot;
   AddAsciiOption(drawing, ascii, "the learned policy", output, scopes);
   AddPlotOption(drawing, plot,
-                "the learning curve (exact J against steps, with the optimum)");
+                "the learning curve: the gap J* - J of the exact J to the "
+                "optimum against steps, on a log axis");
   po::options_description options = OptionGroup("");
   bool quiet = false;
   options.add(ModelSourceDescription(source))
@@ -430,7 +431,7 @@ int RunPg(const std::vector<std::string>& args) {
                                  .objective;
   }
   if (!plot.empty()) {
-    const LearningRun run{"exact J of the policy", &result};
+    const LearningRun run{"the policy's exact J* − J", &result};
     const CurvePicture picture = LearningCurvePicture(
         "Policy gradient on " + model.name, {&run, 1}, optimum);
     WritePicture(plot, [&](PictureFormat format) {
