@@ -223,5 +223,26 @@ TEST_F(ReportTest, RefusesOutputsItCannotOwn) {
   EXPECT_TRUE(NoPartialFolderIn(dir_));
 }
 
+// --out a link to a report: the link stays, the folder it leads to is
+// replaced, and the new report was made beside that folder, not beside the
+// link.
+TEST_F(ReportTest, ReplacesTheFolderALinkLeadsTo) {
+  const fs::path real = dir_ / "reports" / "real";
+  fs::create_directories(real);
+  Write("reports/real/results.json", "{}");
+  Write("reports/real/old.txt", "old");
+  const fs::path link = dir_ / "report";
+  fs::create_directory_symlink("reports/real", link);
+  const CommandResult result = RunQuickReport(link);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(fs::read_symlink(link), "reports/real");
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(real / "results.json"))
+                  .contains("model"));
+  EXPECT_FALSE(fs::exists(real / "old.txt"));
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+  EXPECT_TRUE(NoPartialFolderIn(dir_ / "reports"));
+}
+
 }  // namespace
 }  // namespace bellman

@@ -2,9 +2,14 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <linux/magic.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/vfs.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,6 +20,7 @@
 #include <iostream>
 #include <iterator>
 #include <optional>
+#include <stdexcept>
 
 #include "mdp/error.h"
 
@@ -26,14 +32,18 @@ namespace {
 }
 
 constexpr int kCleanedUpSignals[] = {SIGINT, SIGTERM, SIGHUP};
+constexpr int kNumCleanedUpSignals = std::size(kCleanedUpSignals);
 
-// What a signal handler must remove: the temporary file, and the pending
+// More than any command writes at once (its outputs, and a report's file).
+constexpr int kMaxPendingTemporaries = 16;
+
+// What a signal handler must remove: the temporary files, and the pending
 // folder with the files recorded in it. A signal handler may only read memory
 // that no other code changes under it: the names and counts are written while
 // these signals are blocked, the flags are sig_atomic_t, and the handler
 // reads nothing else.
-char pending_temporary[PATH_MAX];
-volatile sig_atomic_t temporary_pending = 0;
+char pending_temporaries[kMaxPendingTemporaries][PATH_MAX];
+volatile sig_atomic_t temporary_pending[kMaxPendingTemporaries] = {};
 char pending_folder[PATH_MAX];
 int pending_folder_fd = -1;
 char pending_folder_files[kMaxPendingFolderFiles][NAME_MAX + 1];
@@ -48,7 +58,9 @@ extern "C" void RemovePending(int signal_number) {
     [[maybe_unused]] const ssize_t ignored =
         write(STDERR_FILENO, kErase, sizeof(kErase) - 1);
   }
-  if (temporary_pending) unlink(pending_temporary);
+  for (int k = 0; k < kMaxPendingTemporaries; ++k) {
+    if (temporary_pending[k]) unlink(pending_temporaries[k]);
+  }
   if (folder_pending) {
     for (int k = 0; k < pending_folder_file_count; ++k) {
       unlinkat(pending_folder_fd, pending_folder_files[k], 0);
@@ -58,6 +70,11 @@ extern "C" void RemovePending(int signal_number) {
   signal(signal_number, SIG_DFL);
   raise(signal_number);
 }
+
+// The handlers in place before the first HandlersInstalled, and how many of
+// those live: the last one to end puts them back, whatever the order.
+int handlers_installed = 0;
+struct sigaction previous_handlers[kNumCleanedUpSignals];
 
 }  // namespace
 
@@ -69,30 +86,28 @@ class HandlersInstalled {
   // shell): the user asked for the run to survive it. While the handler runs
   // the other two wait, so that it is not entered twice.
   HandlersInstalled() {
+    if (handlers_installed++ > 0) return;
     struct sigaction action = {};
     action.sa_handler = RemovePending;
     sigemptyset(&action.sa_mask);
     for (const int signal_number : kCleanedUpSignals) {
       sigaddset(&action.sa_mask, signal_number);
     }
-    for (int k = 0; k < kNumSignals; ++k) {
-      sigaction(kCleanedUpSignals[k], nullptr, &previous_[k]);
-      if (previous_[k].sa_handler != SIG_IGN) {
+    for (int k = 0; k < kNumCleanedUpSignals; ++k) {
+      sigaction(kCleanedUpSignals[k], nullptr, &previous_handlers[k]);
+      if (previous_handlers[k].sa_handler != SIG_IGN) {
         sigaction(kCleanedUpSignals[k], &action, nullptr);
       }
     }
   }
   ~HandlersInstalled() {
-    for (int k = 0; k < kNumSignals; ++k) {
-      sigaction(kCleanedUpSignals[k], &previous_[k], nullptr);
+    if (--handlers_installed > 0) return;
+    for (int k = 0; k < kNumCleanedUpSignals; ++k) {
+      sigaction(kCleanedUpSignals[k], &previous_handlers[k], nullptr);
     }
   }
   HandlersInstalled(const HandlersInstalled&) = delete;
   HandlersInstalled& operator=(const HandlersInstalled&) = delete;
-
- private:
-  static constexpr int kNumSignals = std::size(kCleanedUpSignals);
-  struct sigaction previous_[kNumSignals];
 };
 
 namespace {
@@ -116,20 +131,25 @@ class SignalsBlocked {
   sigset_t previous_;
 };
 
-// A temporary file next to `path`, registered with the signal handler from its
-// creation until Release().
+// A temporary file next to `target`, registered with the signal handler from
+// its creation until it is renamed into place or removed. `shown` names the
+// output in messages.
 class PendingTemporary {
  public:
-  explicit PendingTemporary(const std::string& path)
-      : name_(path + ".tmp.XXXXXX") {
-    if (name_.size() >= sizeof(pending_temporary)) {
-      FailWriting(path, ENAMETOOLONG);
-    }
+  PendingTemporary(const std::string& shown, const std::string& target)
+      : name_(target + ".tmp.XXXXXX") {
+    if (name_.size() >= PATH_MAX) FailWriting(shown, ENAMETOOLONG);
     const SignalsBlocked blocked;
+    while (slot_ < kMaxPendingTemporaries && temporary_pending[slot_]) ++slot_;
+    if (slot_ == kMaxPendingTemporaries) {
+      throw InvalidInput("cannot write " + shown + ": more than " +
+                         std::to_string(kMaxPendingTemporaries) +
+                         " files at once");
+    }
     fd_ = mkstemp(name_.data());
-    if (fd_ < 0) FailWriting(path, errno);
-    std::memcpy(pending_temporary, name_.c_str(), name_.size() + 1);
-    temporary_pending = 1;
+    if (fd_ < 0) FailWriting(shown, errno);
+    std::memcpy(pending_temporaries[slot_], name_.c_str(), name_.size() + 1);
+    temporary_pending[slot_] = 1;
     handlers_.emplace();
   }
   // Removes the file unless it was renamed into place.
@@ -137,7 +157,7 @@ class PendingTemporary {
     if (fd_ >= 0) close(fd_);
     if (!renamed_) unlink(name_.c_str());
     const SignalsBlocked blocked;
-    temporary_pending = 0;
+    temporary_pending[slot_] = 0;
     handlers_.reset();
   }
   PendingTemporary(const PendingTemporary&) = delete;
@@ -154,47 +174,346 @@ class PendingTemporary {
   int RenameTo(const std::string& path) {
     if (std::rename(name_.c_str(), path.c_str()) != 0) return errno;
     renamed_ = true;
-    temporary_pending = 0;
+    temporary_pending[slot_] = 0;
     return 0;
   }
 
  private:
   std::string name_;
+  int slot_ = 0;
   int fd_ = -1;
   bool renamed_ = false;
   std::optional<HandlersInstalled> handlers_;
 };
 
-}  // namespace
-
-void WriteFileAtomically(const std::string& path, std::string_view contents) {
-  struct stat existing;
-  if (stat(path.c_str(), &existing) == 0 && S_ISDIR(existing.st_mode)) {
-    FailWriting(path, EISDIR);
+// SIGPIPE held back for the lifetime of the object, in this thread: a write
+// to a pipe without a reader then fails with EPIPE, which is reported, rather
+// than ending the process without a word. A SIGPIPE raised meanwhile is
+// discarded, unless one was already pending before.
+class PipeSignalHeld {
+ public:
+  PipeSignalHeld() {
+    sigemptyset(&pipe_);
+    sigaddset(&pipe_, SIGPIPE);
+    sigset_t pending;
+    sigpending(&pending);
+    was_pending_ = sigismember(&pending, SIGPIPE) == 1;
+    pthread_sigmask(SIG_BLOCK, &pipe_, &previous_);
   }
-  PendingTemporary temporary(path);
+  ~PipeSignalHeld() {
+    if (!was_pending_) {
+      const timespec no_wait = {};
+      while (sigtimedwait(&pipe_, nullptr, &no_wait) == SIGPIPE) {
+      }
+    }
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  PipeSignalHeld(const PipeSignalHeld&) = delete;
+  PipeSignalHeld& operator=(const PipeSignalHeld&) = delete;
+
+ private:
+  sigset_t pipe_;
+  sigset_t previous_;
+  bool was_pending_ = false;
+};
+
+// Writes all of `contents` to `fd`, through short writes, interruptions and
+// a descriptor left non-blocking by the caller's caller; returns 0 or the
+// error. A write that takes nothing is an I/O error, not a loop.
+int WriteAll(int fd, std::string_view contents) {
+  const PipeSignalHeld held;
   size_t written = 0;
   while (written < contents.size()) {
-    const ssize_t n = write(temporary.fd(), contents.data() + written,
-                            contents.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      FailWriting(path, errno);
+    const ssize_t n =
+        write(fd, contents.data() + written, contents.size() - written);
+    if (n > 0) {
+      written += static_cast<size_t>(n);
+    } else if (n == 0) {
+      return EIO;
+    } else if (errno == EAGAIN || errno == EWOULDBLOCK) {
+      pollfd ready = {fd, POLLOUT, 0};
+      poll(&ready, 1, -1);
+    } else if (errno != EINTR) {
+      return errno;
     }
-    written += static_cast<size_t>(n);
   }
-  // mkstemp creates the file 0600; an output file should be as readable as any
-  // other file the user creates.
+  return 0;
+}
+
+// The folder that holds `path`, as a path.
+std::string FolderOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+// Where a path leads once its symbolic links are followed. A link of /proc
+// (/proc/self/fd/1, which /dev/stdout leads to) names an open descriptor,
+// not a path: the chain ends there, at the link.
+struct PathEnd {
+  std::string path;
+  bool exists = false;      // `status` is then lstat's of `path`
+  bool descriptor = false;  // a link of /proc; `status` is stat's
+  struct stat status = {};
+};
+
+// Follows the links from `path` (at most 40, the system's own limit);
+// returns 0 or the error.
+int FollowLinks(const std::string& path, PathEnd* end) {
+  constexpr int kMaxLinks = 40;
+  end->path = path;
+  for (int links = 0;; ++links) {
+    if (lstat(end->path.c_str(), &end->status) != 0) {
+      if (errno != ENOENT) return errno;
+      end->exists = false;
+      return 0;
+    }
+    end->exists = true;
+    if (!S_ISLNK(end->status.st_mode)) return 0;
+    if (links == kMaxLinks) return ELOOP;
+    const std::string folder = FolderOf(end->path);
+    struct statfs filesystem;
+    if (statfs(folder.c_str(), &filesystem) == 0 &&
+        filesystem.f_type == PROC_SUPER_MAGIC) {
+      end->descriptor = true;
+      return stat(end->path.c_str(), &end->status) == 0 ? 0 : errno;
+    }
+    char link[PATH_MAX];
+    const ssize_t size = readlink(end->path.c_str(), link, sizeof(link));
+    if (size < 0) return errno;
+    if (static_cast<size_t>(size) == sizeof(link)) return ENAMETOOLONG;
+    std::string next(link, static_cast<size_t>(size));
+    while (next.size() > 1 && next.back() == '/') next.pop_back();
+    // Relative to the folder of the link, as the system reads it; no
+    // lexical clean-up, which would read "dir/.." wrongly where dir is a
+    // link itself.
+    end->path = next.front() == '/' ? next : folder + "/" + next;
+  }
+}
+
+mode_t CurrentUmask() {
   const mode_t mask = umask(0);
   umask(mask);
-  fchmod(temporary.fd(), 0666 & ~mask);
-  if (fsync(temporary.fd()) != 0) FailWriting(path, errno);
-  if (const int error = temporary.Close(); error != 0) {
+  return mask;
+}
+
+// The null device keeps nothing: any number of outputs may go there.
+bool IsNullDevice(const struct stat& status) {
+  return S_ISCHR(status.st_mode) && status.st_rdev == makedev(1, 3);
+}
+
+}  // namespace
+
+// Where an output goes and how it is written, found by Resolve().
+struct OutputFiles::Output {
+  enum class Kind {
+    kFile,            // a regular file or a new one: staged and renamed
+    kDirect,          // a device or a FIFO, opened and written
+    kStandardOutput,  // "-" or no path
+  };
+  std::string option;
+  std::string path;  // as given
+  std::string contents;
+  bool set = false;
+
+  // Filled by Resolve().
+  Kind kind = Kind::kFile;
+  std::string target;  // `path` with its links followed
+  bool exists = false;
+  bool descriptor = false;  // a descriptor of /proc: written at its end
+  // The file's, or the standard output's; for a new file its folder's, and
+  // its `name` in that folder.
+  struct stat status = {};
+  std::string name;
+
+  // How a message about two outputs calls it.
+  std::string Described() const {
+    return kind == Kind::kStandardOutput ? "the standard output"
+                                         : option + " " + path;
+  }
+  [[noreturn]] void Fail(int error) const {
+    if (kind == Kind::kStandardOutput) {
+      throw InvalidInput(std::string("cannot write to standard output: ") +
+                         std::strerror(error));
+    }
     FailWriting(path, error);
   }
-  if (const int error = temporary.RenameTo(path); error != 0) {
-    FailWriting(path, error);
+  bool SameFileAs(const Output& other) const {
+    return status.st_dev == other.status.st_dev &&
+           status.st_ino == other.status.st_ino && name == other.name &&
+           !IsNullDevice(status);
   }
+
+  // Finds the target and checks that it can be written.
+  void Resolve() {
+    if (path.empty() || path == "-") {
+      kind = Kind::kStandardOutput;
+      const int flags = fcntl(STDOUT_FILENO, F_GETFL);
+      if (flags < 0) Fail(errno);
+      if ((flags & O_ACCMODE) == O_RDONLY) Fail(EBADF);
+      if (fstat(STDOUT_FILENO, &status) != 0) Fail(errno);
+      return;
+    }
+    PathEnd end;
+    if (const int error = FollowLinks(path, &end); error != 0) Fail(error);
+    target = end.path;
+    exists = end.exists;
+    descriptor = end.descriptor;
+    status = end.status;
+    name.clear();
+    const std::string folder = FolderOf(target);
+    if (!exists) {
+      kind = Kind::kFile;
+      name = target.substr(target.find_last_of('/') + 1);
+      if (stat(folder.c_str(), &status) != 0) Fail(errno);
+      if (!S_ISDIR(status.st_mode)) Fail(ENOTDIR);
+      if (faccessat(AT_FDCWD, folder.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+        Fail(errno);
+      }
+      return;
+    }
+    if (S_ISDIR(status.st_mode)) Fail(EISDIR);
+    if (S_ISSOCK(status.st_mode)) {
+      throw InvalidInput("cannot write " + path +
+                         ": a socket, not a file, device or pipe");
+    }
+    kind = S_ISREG(status.st_mode) && !descriptor ? Kind::kFile : Kind::kDirect;
+    if (faccessat(AT_FDCWD, target.c_str(), W_OK, AT_EACCESS) != 0) {
+      Fail(errno);
+    }
+    if (kind == Kind::kFile &&
+        faccessat(AT_FDCWD, folder.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+      Fail(errno);
+    }
+  }
+
+  // Writes the contents to a temporary file beside the target, with the
+  // mode (and owner) the target will have, flushed to disk and closed.
+  std::unique_ptr<PendingTemporary> Stage() const {
+    auto temporary = std::make_unique<PendingTemporary>(path, target);
+    const int fd = temporary->fd();
+    if (exists) {
+      // Best effort: a user who is not root cannot give a file away.
+      if (fchown(fd, status.st_uid, status.st_gid) != 0) {
+        [[maybe_unused]] const int ignored = fchown(fd, -1, status.st_gid);
+      }
+      fchmod(fd, status.st_mode & 0777);
+    } else {
+      // mkstemp creates the file 0600; an output file should be as readable
+      // as any other file the user creates.
+      fchmod(fd, 0666 & ~CurrentUmask());
+    }
+    if (const int error = WriteAll(fd, contents); error != 0) Fail(error);
+    if (fsync(fd) != 0) Fail(errno);
+    if (const int error = temporary->Close(); error != 0) Fail(error);
+    return temporary;
+  }
+
+  // Opens the device, FIFO or descriptor and writes the contents.
+  void WriteDirectly() const {
+    int fd = -1;
+    do {
+      fd = open(target.c_str(),
+                O_WRONLY | O_NOCTTY | O_CLOEXEC | (descriptor ? O_APPEND : 0));
+    } while (fd < 0 && errno == EINTR);
+    if (fd < 0) Fail(errno);
+    const int write_error = WriteAll(fd, contents);
+    // After EINTR the descriptor is closed all the same (Linux).
+    const int close_error = close(fd) == 0 || errno == EINTR ? 0 : errno;
+    if (write_error != 0) Fail(write_error);
+    if (close_error != 0) Fail(close_error);
+  }
+
+  // Through std::cout, which a caller may have pointed elsewhere, after what
+  // the command printed there before; a failed write leaves its reason in
+  // errno.
+  void WriteStandardOutput() const {
+    const PipeSignalHeld held;
+    errno = 0;
+    std::cout.write(contents.data(),
+                    static_cast<std::streamsize>(contents.size()));
+    std::cout.flush();
+    if (!std::cout) Fail(errno != 0 ? errno : EIO);
+  }
+};
+
+OutputFiles::OutputFiles() = default;
+OutputFiles::~OutputFiles() = default;
+
+void OutputFiles::Add(const std::string& option, const std::string& path) {
+  for (const Output& output : outputs_) {
+    if (output.option == option) {
+      throw std::logic_error("output " + option + " added twice");
+    }
+  }
+  Output output;
+  output.option = option;
+  output.path = path;
+  output.Resolve();
+  for (const Output& other : outputs_) {
+    if (output.SameFileAs(other)) {
+      throw InvalidInput(other.Described() + " and " + output.Described() +
+                         " are the same file; give each output its own");
+    }
+  }
+  outputs_.push_back(std::move(output));
+}
+
+size_t OutputFiles::IndexOf(const std::string& option) const {
+  for (size_t k = 0; k < outputs_.size(); ++k) {
+    if (outputs_[k].option == option) return k;
+  }
+  throw std::logic_error("output " + option + " was not added");
+}
+
+const std::string& OutputFiles::path(const std::string& option) const {
+  return outputs_[IndexOf(option)].path;
+}
+
+void OutputFiles::Set(const std::string& option, std::string contents) {
+  Output& output = outputs_[IndexOf(option)];
+  output.contents = std::move(contents);
+  output.set = true;
+}
+
+void OutputFiles::Write() {
+  // Resolved again: a link, a file or a FIFO may have come or gone during
+  // the work.
+  for (Output& output : outputs_) {
+    if (!output.set) {
+      throw std::logic_error("output " + output.option + " was not set");
+    }
+    output.Resolve();
+  }
+  std::vector<std::unique_ptr<PendingTemporary>> staged(outputs_.size());
+  for (size_t k = 0; k < outputs_.size(); ++k) {
+    if (outputs_[k].kind == Output::Kind::kFile)
+      staged[k] = outputs_[k].Stage();
+  }
+  for (const Output& output : outputs_) {
+    if (output.kind == Output::Kind::kDirect) output.WriteDirectly();
+  }
+  for (const Output& output : outputs_) {
+    if (output.kind == Output::Kind::kStandardOutput) {
+      output.WriteStandardOutput();
+    }
+  }
+  const SignalsBlocked blocked;
+  for (size_t k = 0; k < outputs_.size(); ++k) {
+    if (!staged[k]) continue;
+    if (const int error = staged[k]->RenameTo(outputs_[k].target); error != 0) {
+      outputs_[k].Fail(error);
+    }
+  }
+}
+
+void WriteOutput(const std::string& option, const std::string& path,
+                 std::string_view contents) {
+  OutputFiles outputs;
+  outputs.Add(option, path);
+  outputs.Set(option, std::string(contents));
+  outputs.Write();
 }
 
 namespace {
@@ -248,7 +567,11 @@ void RemoveAbandonedStaging(const std::filesystem::path& target,
 
 PendingFolder::PendingFolder(const std::string& target) {
   namespace fs = std::filesystem;
-  const fs::path target_path(target);
+  PathEnd end;
+  if (const int error = FollowLinks(target, &end); error != 0) {
+    throw InvalidInput(target + ": cannot follow: " + std::strerror(error));
+  }
+  const fs::path target_path(end.path);
   if (target_path.filename().empty()) {
     throw InvalidInput("'" + target + "' has no folder name at its end");
   }
@@ -281,9 +604,7 @@ PendingFolder::PendingFolder(const std::string& target) {
   }
   // mkdtemp makes the folder 0700; a report should be as readable as any
   // other folder the user creates.
-  const mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0777 & ~mask);
+  fchmod(fd, 0777 & ~CurrentUmask());
   path_ = path;
   pending_folder_fd = fd;
   std::memcpy(pending_folder, path.c_str(), path.size() + 1);
@@ -327,7 +648,7 @@ void PendingFolder::Write(const std::string& name, std::string_view contents) {
                 name.size() + 1);
     pending_folder_file_count = pending_folder_file_count + 1;
   }
-  WriteFileAtomically(path_ + "/" + name, contents);
+  WriteOutput(name, path_ + "/" + name, contents);
 }
 
 void PendingFolder::Keep() {
@@ -382,16 +703,6 @@ TerminalLineCleanup::~TerminalLineCleanup() {
 
 void TerminalLineCleanup::MarkDrawn(bool drawn) {
   terminal_line_drawn = drawn ? 1 : 0;
-}
-
-void WriteOutput(const std::string& path, std::string_view contents) {
-  if (path.empty() || path == "-") {
-    std::cout << contents;
-    std::cout.flush();
-    if (!std::cout) throw InvalidInput("cannot write to standard output");
-    return;
-  }
-  WriteFileAtomically(path, contents);
 }
 
 }  // namespace bellman

@@ -123,7 +123,7 @@ int RunBackends(const std::vector<std::string>& args) {
       text += name + (name == backends.front() ? "  (default)\n" : "\n");
     }
   }
-  WriteOutput(output.output, text);
+  WriteOutput("--output", output.output, text);
   return kExitOk;
 }
 

@@ -423,6 +423,9 @@ int RunEvaluate(const std::vector<std::string>& args) {
   }
 
   CheckPlotFile(plot);
+  OutputFiles outputs;
+  outputs.Add("--output", output.output);
+  if (!plot.empty()) outputs.Add("--plot", plot);
 
   ProgressLine progress(quiet);
   progress.Show("building the model...");
@@ -440,15 +443,16 @@ int RunEvaluate(const std::vector<std::string>& args) {
     if (!evaluation.deterministic_policy.empty()) {
       picture.policy = &evaluation.deterministic_policy;
     }
-    WritePicture(plot, [&](PictureFormat format) {
+    SetPicture(outputs, "--plot", [&](PictureFormat format) {
       return DrawGridPicture(model.mdp, picture, format);
     });
   }
-  WriteOutput(output.output,
+  outputs.Set("--output",
               output.format == "json"
                   ? EvaluateJson(model, settings, online, fitted, evaluation,
                                  output.timings)
                   : EvaluateText(model, settings, online, evaluation));
+  outputs.Write();
   const Summary& summary = evaluation.result.summary;
   if (summary.termination == Termination::kIterationLimit) {
     std::cerr << "bellman: warning: " << summary.algorithm << " "

@@ -35,7 +35,7 @@ int RunWorlds(const std::vector<std::string>& args) {
                         world.description.c_str());
     }
   }
-  WriteOutput(output.output, text);
+  WriteOutput("--output", output.output, text);
   return kExitOk;
 }
 
@@ -59,7 +59,10 @@ int RunMap(const std::vector<std::string>& args) {
     return kExitOk;
   }
   CheckModelSource(variables);
-  WriteOutput(output_file, LoadLakeMap(source).ToText());
+  OutputFiles outputs;
+  outputs.Add("--output", output_file);
+  outputs.Set("--output", LoadLakeMap(source).ToText());
+  outputs.Write();
   return kExitOk;
 }
 

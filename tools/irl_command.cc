@@ -305,7 +305,7 @@ void WarnIfNeeded(const IrlRun& run) {
 
 // One l1 value's picture: the recovered reward with the re-planned policy
 // (grid worlds only); several values' picture: the path.
-void Plot(const std::string& plot, const Setting& setting,
+void Plot(OutputFiles& outputs, const Setting& setting,
           const std::vector<IrlRun>& runs) {
   const Mdp& mdp = setting.model.mdp;
   if (runs.size() == 1) {
@@ -318,7 +318,7 @@ void Plot(const std::string& plot, const Setting& setting,
                   run.result.lp_backend.c_str()),
         shown, run.replanning.course_rerun.plan.policy,
         run.replanning.course_rerun.agreement);
-    WritePicture(plot, [&](PictureFormat format) {
+    SetPicture(outputs, "--plot", [&](PictureFormat format) {
       return DrawGridPicture(mdp, picture, format);
     });
     return;
@@ -331,8 +331,8 @@ void Plot(const std::string& plot, const Setting& setting,
       StrFormat("%s: the l1 path of IRL (%s)", setting.model.name.c_str(),
                 runs.front().result.lp_backend.c_str()),
       path);
-  WritePicture(
-      plot, [&](PictureFormat format) { return DrawCurves(picture, format); });
+  SetPicture(outputs, "--plot",
+             [&](PictureFormat format) { return DrawCurves(picture, format); });
 }
 
 }  // namespace
@@ -405,6 +405,9 @@ int RunIrl(const std::vector<std::string>& args) {
   const std::unique_ptr<LpSolver> solver = CreateSolver(lp);
 
   CheckPlotFile(plot);
+  OutputFiles outputs;
+  outputs.Add("--output", output.output);
+  if (!plot.empty()) outputs.Add("--plot", plot);
 
   ProgressLine progress(quiet);
   progress.Show("building the model...");
@@ -447,15 +450,16 @@ int RunIrl(const std::vector<std::string>& args) {
   if (runs.size() > 1 && !threshold.found()) {
     throw InvalidInput("the l1 threshold's LP: " + threshold.message);
   }
-  if (!plot.empty()) Plot(plot, setting, runs);
+  if (!plot.empty()) Plot(outputs, setting, runs);
   const bool json = output.format == "json";
   if (runs.size() == 1) {
-    WriteOutput(output.output, json ? RunJsonText(setting, runs.front())
-                                    : RunText(setting, runs.front(), ascii));
-    return kExitOk;
+    outputs.Set("--output", json ? RunJsonText(setting, runs.front())
+                                 : RunText(setting, runs.front(), ascii));
+  } else {
+    outputs.Set("--output", json ? PathJsonText(setting, runs, threshold)
+                                 : PathText(setting, runs, threshold));
   }
-  WriteOutput(output.output, json ? PathJsonText(setting, runs, threshold)
-                                  : PathText(setting, runs, threshold));
+  outputs.Write();
   return kExitOk;
 }
 

@@ -364,12 +364,16 @@ int RunPg(const std::vector<std::string>& args) {
         "--plot draws the learning curve's exact J, which --exact-every 0 "
         "does not compute");
   }
+  OutputFiles outputs;
+  outputs.Add("--output", output.output);
+  if (!plot.empty()) outputs.Add("--plot", plot);
 
   const LoadedModel model = LoadModel(source);
   if (check) {
     PolicyGradientOptions check_options = pg;
     check_options.episodes_per_step = check_episodes;
-    WriteOutput(output.output, Check(model, check_options, baseline, output));
+    outputs.Set("--output", Check(model, check_options, baseline, output));
+    outputs.Write();
     return kExitOk;
   }
   const double optimum =
@@ -395,15 +399,16 @@ int RunPg(const std::vector<std::string>& args) {
     const LearningRun run{"exact J of the policy", &result};
     const CurvePicture picture = LearningCurvePicture(
         "Policy gradient on " + model.name, {&run, 1}, optimum);
-    WritePicture(plot, [&](PictureFormat format) {
+    SetPicture(outputs, "--plot", [&](PictureFormat format) {
       return DrawCurves(picture, format);
     });
   }
-  WriteOutput(
-      output.output,
+  outputs.Set(
+      "--output",
       output.format == "json"
           ? TrainJson(model, pg, result, optimum, output.timings).dump(2) + "\n"
           : TrainText(model, pg, result, optimum, ascii));
+  outputs.Write();
   return kExitOk;
 }
 

@@ -1033,9 +1033,9 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
   });
 }
 
-void WritePicture(const std::string& path,
-                  const std::function<std::string(PictureFormat)>& draw) {
-  WriteFileAtomically(path, draw(PictureFormatOfPath(path)));
+void SetPicture(OutputFiles& outputs, const std::string& option,
+                const std::function<std::string(PictureFormat)>& draw) {
+  outputs.Set(option, draw(PictureFormatOfPath(outputs.path(option))));
 }
 
 }  // namespace bellman

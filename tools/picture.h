@@ -100,12 +100,13 @@ struct CurvePicture {
 // Throws InvalidInput for no curves or a curve whose x and y differ in length.
 std::string DrawCurves(const CurvePicture& picture, PictureFormat format);
 
-// Writes the bytes `draw` makes in the format of `path`'s extension,
-// atomically; e.g. WritePicture(path, [&](PictureFormat f) { return
-// DrawGridPicture(mdp, picture, f); }). Throws InvalidInput for an unknown
-// extension before drawing anything.
-void WritePicture(const std::string& path,
-                  const std::function<std::string(PictureFormat)>& draw);
+class OutputFiles;
+// Sets the output `option` of `outputs`, a picture file, to the bytes `draw`
+// makes in the format of its path's extension; e.g. SetPicture(outputs,
+// "--plot", [&](PictureFormat f) { return DrawGridPicture(mdp, picture, f);
+// }). Throws InvalidInput for an unknown extension before drawing anything.
+void SetPicture(OutputFiles& outputs, const std::string& option,
+                const std::function<std::string(PictureFormat)>& draw);
 
 }  // namespace bellman
 

@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -736,7 +735,8 @@ int RunReport(const std::vector<std::string>& args) {
                                              "Bellman report: " + model->name));
   folder.Write("results.json", report.results().dump(2) + "\n");
   folder.Keep();
-  std::cout << "wrote " << (target / "report.html").string() << "\n";
+  WriteOutput("--out", "-",
+              "wrote " + (target / "report.html").string() + "\n");
   return kExitOk;
 }
 

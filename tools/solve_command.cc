@@ -201,6 +201,9 @@ int RunSolve(const std::vector<std::string>& args) {
       by_lp ? CreateSolver(lp) : nullptr;
 
   CheckPlotFile(plot);
+  OutputFiles outputs;
+  outputs.Add("--output", output.output);
+  if (!plot.empty()) outputs.Add("--plot", plot);
 
   ProgressLine progress(quiet);
   progress.Show("building the model...");
@@ -229,14 +232,15 @@ int RunSolve(const std::vector<std::string>& args) {
     picture.title = model.name + ": " + result.summary.algorithm;
     picture.values = result.values;
     picture.policy = &result.policy;
-    WritePicture(plot, [&](PictureFormat format) {
+    SetPicture(outputs, "--plot", [&](PictureFormat format) {
       return DrawGridPicture(model.mdp, picture, format);
     });
   }
-  WriteOutput(output.output, output.format == "json"
-                                 ? SolveJson(std::move(model), planning, result,
-                                             lp_fields, output.timings)
-                                 : SolveText(model, planning, result, ascii));
+  outputs.Set("--output", output.format == "json"
+                              ? SolveJson(std::move(model), planning, result,
+                                          lp_fields, output.timings)
+                              : SolveText(model, planning, result, ascii));
+  outputs.Write();
   if (!result.summary.converged()) {
     std::cerr << "bellman: warning: " << result.summary.algorithm << " "
               << result.summary.message << "\n";
