@@ -237,11 +237,27 @@ TEST_F(ReportTest, ReplacesTheFolderALinkLeadsTo) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   ASSERT_TRUE(fs::is_symlink(link));
   EXPECT_EQ(fs::read_symlink(link), "reports/real");
-  EXPECT_TRUE(nlohmann::json::parse(ReadFile(real / "results.json"))
-                  .contains("model"));
+  EXPECT_TRUE(
+      nlohmann::json::parse(ReadFile(real / "results.json")).contains("model"));
   EXPECT_FALSE(fs::exists(real / "old.txt"));
   EXPECT_TRUE(NoPartialFolderIn(dir_));
   EXPECT_TRUE(NoPartialFolderIn(dir_ / "reports"));
+}
+
+// A map kept in the report folder would go with the folder: refused, and
+// the map is still there.
+TEST_F(ReportTest, RefusesToReplaceItsOwnInput) {
+  fs::create_directories(dir_ / "report");
+  Write("report/results.json", "{}");
+  const fs::path map = Write("report/lake.txt", "SF\nFG\n");
+  ExpectFailure(
+      "report --map " + map.string() + " --out " + (dir_ / "report").string(),
+      1,
+      "error: --map " + map.string() + " is inside --out " +
+          (dir_ / "report").string() +
+          ", which the report replaces; move it or choose another "
+          "--out\n");
+  EXPECT_EQ(ReadFile(map), "SF\nFG\n");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -131,13 +132,25 @@ class SignalsBlocked {
   sigset_t previous_;
 };
 
+// The name of a temporary file beside `target`: its name, cut short where
+// the suffix would take it past the system's limit on a name, + ".tmp." + 6
+// characters for mkstemp.
+std::string TemporaryName(const std::string& target) {
+  constexpr std::string_view kSuffix = ".tmp.XXXXXX";
+  const size_t slash = target.find_last_of('/');
+  const size_t name_start = slash == std::string::npos ? 0 : slash + 1;
+  const size_t name_size =
+      std::min(target.size() - name_start, NAME_MAX - kSuffix.size());
+  return target.substr(0, name_start + name_size) + std::string(kSuffix);
+}
+
 // A temporary file next to `target`, registered with the signal handler from
 // its creation until it is renamed into place or removed. `shown` names the
 // output in messages.
 class PendingTemporary {
  public:
   PendingTemporary(const std::string& shown, const std::string& target)
-      : name_(target + ".tmp.XXXXXX") {
+      : name_(TemporaryName(target)) {
     if (name_.size() >= PATH_MAX) FailWriting(shown, ENAMETOOLONG);
     const SignalsBlocked blocked;
     while (slot_ < kMaxPendingTemporaries && temporary_pending[slot_]) ++slot_;
@@ -363,6 +376,7 @@ struct OutputFiles::Output {
     status = end.status;
     name.clear();
     const std::string folder = FolderOf(target);
+    if (TemporaryName(target).size() >= PATH_MAX) Fail(ENAMETOOLONG);
     if (!exists) {
       kind = Kind::kFile;
       name = target.substr(target.find_last_of('/') + 1);

@@ -26,7 +26,8 @@ namespace bellman {
 // them in place:
 // 1. every regular file (and every path that does not exist yet) is written
 //    to a temporary file in its folder (its name + ".tmp." + 6 random
-//    characters), flushed to disk (fsync) and closed;
+//    characters, the name cut short if the whole would be too long), flushed
+//    to disk (fsync) and closed;
 // 2. then the outputs that are written directly, in the order they were
 //    added: devices (/dev/null stays a device), FIFOs (opened as a shell's
 //    redirection opens them: the writer waits for a reader), and the
@@ -50,7 +51,8 @@ namespace bellman {
 // A replaced file keeps its permission bits (a result made private with
 // chmod 600 stays private; setuid, setgid and sticky bits are not kept: the
 // file holds data) and its owner and group where the system allows it (root
-// does; another user keeps their own). A new file is 0666 less the umask. A
+// does; another user keeps their own), but not its ACLs or extended
+// attributes. A new file is 0666 less the umask. A
 // hard-linked file is replaced like any other: the name given gets the new
 // bytes, and its other names keep the old ones (writing it in place instead
 // could leave it half written).

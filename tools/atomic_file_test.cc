@@ -258,6 +258,15 @@ TEST_F(OutputFilesTest, WritesThroughAChainOfLinks) {
             (std::vector<std::string>{"b", "real.json"}));
 }
 
+// A name as long as the system allows leaves no room for the temporary
+// file's suffix: the temporary name is cut short, and the file is written.
+TEST_F(OutputFilesTest, WritesANameOfTheLongestLength) {
+  const std::string name(NAME_MAX, 'n');
+  WriteOutput("--output", (root_ / name).string(), "long");
+  EXPECT_EQ(ReadFile(root_ / name), "long");
+  EXPECT_EQ(Entries(), std::vector<std::string>{name});
+}
+
 // A dangling link's target is created, in the target's folder; a target in
 // a missing folder is refused, and nothing is made.
 TEST_F(OutputFilesTest, CreatesTheTargetOfADanglingLink) {

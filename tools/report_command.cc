@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "algorithms/greedy.h"
@@ -645,6 +646,29 @@ fs::path CheckedReportTarget(const std::string& out) {
   return target;
 }
 
+// An input file in the folder the report replaces would be gone after the
+// run: refused, before any work.
+void CheckInputsOutside(const ModelSourceOptions& source,
+                        const fs::path& target) {
+  std::error_code error;
+  const fs::path folder = fs::canonical(target, error);
+  if (error) return;  // no folder yet: nothing in it
+  for (const auto& [option, file] : {std::pair{"--map", &source.map_file},
+                                     {"--mdp", &source.mdp_file},
+                                     {"--gym", &source.gym_file}}) {
+    if (file->empty()) continue;
+    const fs::path input = fs::canonical(*file, error);
+    if (error) continue;  // reading it will say what is wrong
+    const fs::path inside = input.lexically_relative(folder);
+    if (!inside.empty() && *inside.begin() != "..") {
+      throw InvalidInput(std::string(option) + " " + *file +
+                         " is inside --out " + target.string() +
+                         ", which the report replaces; move it or choose "
+                         "another --out");
+    }
+  }
+}
+
 }  // namespace
 
 int RunReport(const std::vector<std::string>& args) {
@@ -703,6 +727,7 @@ int RunReport(const std::vector<std::string>& args) {
         StrFormat("--pg-iterations must be > 0, got %d", pg_iterations));
   }
   const fs::path target = CheckedReportTarget(out);
+  CheckInputsOutside(source, target);
   PendingFolder folder(target.string());
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
