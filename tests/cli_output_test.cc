@@ -17,6 +17,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The names in `folder`, sorted.
+std::vector<std::string> Names(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 // Every command that writes a result and a picture refuses to put both on
 // one file, before any work: the lake it names does not exist, and that is
 // not what it says.
@@ -55,13 +65,8 @@ TEST_F(CliTest, AFailedOutputWritesNoPicture) {
                     (dir_ / "full.svg").string() + " --output " +
                     (dir_ / "result.txt").string(),
                 1, "No space left on device");
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir_)) {
-    names.push_back(entry.path().filename().string());
-  }
-  std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"full.svg", "stderr", "stdout",
-                                             "values.svg"}));
+  EXPECT_EQ(Names(dir_), (std::vector<std::string>{"full.svg", "stderr",
+                                                   "stdout", "values.svg"}));
 }
 
 // The null device is written in place: it is still the null device after.
@@ -113,6 +118,25 @@ TEST_F(CliTest, FifosAndDevStdoutAreWrittenInPlace) {
   const CommandResult through_stdout = Run("worlds --output /dev/stdout");
   EXPECT_EQ(through_stdout.exit_code, 0) << through_stdout.err;
   EXPECT_EQ(through_stdout.out, listing.out);
+}
+
+// SIGTERM while the result waits for a FIFO's reader, with the picture
+// staged: the signal ends the run, the picture's temporary file goes with
+// it, and the previous picture stays.
+TEST_F(CliTest, ASignalWhileWaitingForAReaderChangesNoFile) {
+  Write("values.svg", "previous");
+  const std::string solve = std::string(BELLMAN_BINARY) +
+                            " solve --world frozenlake4x4 --plot values.svg "
+                            "--output fifo";
+  const CommandResult interrupted = RunShell(
+      "cd " + dir_.string() + " && mkfifo fifo && (" + solve +
+      " & pid=$!; tries=0; until ls values.svg.tmp.* >/dev/null 2>&1 || "
+      "[ $tries -ge 600 ]; do sleep 0.05; tries=$((tries + 1)); done; "
+      "kill -TERM $pid; wait $pid; echo $?)");
+  EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
+  EXPECT_EQ(ReadFile(dir_ / "values.svg"), "previous");
+  EXPECT_EQ(Names(dir_), (std::vector<std::string>{"fifo", "stderr", "stdout",
+                                                   "values.svg"}));
 }
 
 }  // namespace

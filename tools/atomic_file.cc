@@ -502,8 +502,9 @@ void OutputFiles::Write() {
   }
   std::vector<std::unique_ptr<PendingTemporary>> staged(outputs_.size());
   for (size_t k = 0; k < outputs_.size(); ++k) {
-    if (outputs_[k].kind == Output::Kind::kFile)
+    if (outputs_[k].kind == Output::Kind::kFile) {
       staged[k] = outputs_[k].Stage();
+    }
   }
   for (const Output& output : outputs_) {
     if (output.kind == Output::Kind::kDirect) output.WriteDirectly();
