@@ -68,6 +68,19 @@ class CliTest : public ::testing::Test {
     return result;
   }
 
+  // Runs `command_line` in dir_, in the background, and sends it SIGTERM
+  // once a file matching the shell pattern `appears` exists (looked for
+  // every 50 ms, for at most 30 s): `out` is then its exit status, "143\n"
+  // when the signal ended it.
+  CommandResult TerminateOnceExists(const std::string& command_line,
+                                    const std::string& appears) {
+    return RunShell("cd " + dir_.string() + " && (" + command_line +
+                    " & pid=$!; tries=0; until ls " + appears +
+                    " >/dev/null 2>&1 || [ $tries -ge 600 ]; do sleep 0.05; "
+                    "tries=$((tries + 1)); done; kill -TERM $pid; wait $pid; "
+                    "echo $?)");
+  }
+
   // Runs `bellman ARGS` with stderr on a pseudo-terminal (script(1), from
   // util-linux), as a person at a terminal would: what the terminal showed,
   // stdout and stderr together, comes back in `out`. ARGS must not contain a

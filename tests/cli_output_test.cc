@@ -128,11 +128,9 @@ TEST_F(CliTest, ASignalWhileWaitingForAReaderChangesNoFile) {
   const std::string solve = std::string(BELLMAN_BINARY) +
                             " solve --world frozenlake4x4 --plot values.svg "
                             "--output fifo";
-  const CommandResult interrupted = RunShell(
-      "cd " + dir_.string() + " && mkfifo fifo && (" + solve +
-      " & pid=$!; tries=0; until ls values.svg.tmp.* >/dev/null 2>&1 || "
-      "[ $tries -ge 600 ]; do sleep 0.05; tries=$((tries + 1)); done; "
-      "kill -TERM $pid; wait $pid; echo $?)");
+  ASSERT_EQ(mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  const CommandResult interrupted =
+      TerminateOnceExists(solve, "values.svg.tmp.*");
   EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
   EXPECT_EQ(ReadFile(dir_ / "values.svg"), "previous");
   EXPECT_EQ(Names(dir_), (std::vector<std::string>{"fifo", "stderr", "stdout",

@@ -195,11 +195,8 @@ TEST_F(ReportTest, InterruptedLeavesThePreviousReport) {
                              " report --world frozenlake4x4 "
                              "--pg-iterations 1000000 --out " +
                              out.string();
-  const CommandResult interrupted = RunShell(
-      "cd " + dir_.string() + " && (" + report +
-      " & pid=$!; tries=0; until ls .report.partial-*/vi_values.png "
-      ">/dev/null 2>&1 || [ $tries -ge 600 ]; do sleep 0.05; "
-      "tries=$((tries + 1)); done; kill -TERM $pid; wait $pid; echo $?)");
+  const CommandResult interrupted =
+      TerminateOnceExists(report, ".report.partial-*/vi_values.png");
   EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
   EXPECT_EQ(ReadFile(out / "results.json"), before);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
