@@ -729,6 +729,9 @@ int RunReport(const std::vector<std::string>& args) {
   const fs::path target = CheckedReportTarget(out);
   CheckInputsOutside(source, target);
   PendingFolder folder(target.string());
+  // The line that says where the report is, on standard output.
+  OutputFiles where;
+  where.Add("-", "-");
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
   const auto stage = [&](const std::string& name, const auto& run) {
@@ -759,9 +762,11 @@ int RunReport(const std::vector<std::string>& args) {
   folder.Write("report.html", MarkdownToHtml(report.markdown(),
                                              "Bellman report: " + model->name));
   folder.Write("results.json", report.results().dump(2) + "\n");
+  // As with every command's outputs: standard output before the renaming,
+  // so that a closed pipe leaves the previous report.
+  where.Set("-", "wrote " + (target / "report.html").string() + "\n");
+  where.Write();
   folder.Keep();
-  WriteOutput("--out", "-",
-              "wrote " + (target / "report.html").string() + "\n");
   return kExitOk;
 }
 
