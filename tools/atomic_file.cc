@@ -396,9 +396,18 @@ struct OutputFiles::Output {
     if (faccessat(AT_FDCWD, target.c_str(), W_OK, AT_EACCESS) != 0) {
       Fail(errno);
     }
-    if (kind == Kind::kFile &&
-        faccessat(AT_FDCWD, folder.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+    if (kind != Kind::kFile) return;
+    if (faccessat(AT_FDCWD, folder.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
       Fail(errno);
+    }
+    // In a sticky folder (/tmp) only the file's owner, the folder's or root
+    // may rename over a file.
+    struct stat folder_status;
+    if (stat(folder.c_str(), &folder_status) != 0) Fail(errno);
+    const uid_t user = geteuid();
+    if ((folder_status.st_mode & S_ISVTX) != 0 && user != 0 &&
+        status.st_uid != user && folder_status.st_uid != user) {
+      Fail(EPERM);
     }
   }
 

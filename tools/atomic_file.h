@@ -17,7 +17,9 @@ namespace bellman {
 // - the folder a new or replaced file goes into must exist and be writable
 //   (not on a read-only filesystem), and an existing file or device must be
 //   writable by this process (a file the user made read-only is not
-//   replaced behind their back; root writes what the shell would let it);
+//   replaced behind their back; root writes what the shell would let it),
+//   and another user's file in a sticky folder such as /tmp, which the
+//   renaming could not replace, is refused;
 // - two outputs that reach the same file are refused: the same spelling,
 //   ./x and x, a link and its target, two hard links to one file, or a file
 //   and the standard output the shell redirected to it. The null device

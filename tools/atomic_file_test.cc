@@ -1,6 +1,7 @@
 #include "tools/atomic_file.h"
 
 #include <fcntl.h>
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -187,6 +189,37 @@ class OutputFilesTest : public TempFolderTest {
     std::cout.clear();
     std::clearerr(stdout);
     return error;
+  }
+
+  // What `check` returns when run by the user nobody, in a child process
+  // that gives up root's rights first; "(failed)" if the child could not.
+  static std::string AsNobody(const std::function<std::string()>& check) {
+    constexpr uid_t kNobody = 65534;
+    int pipe_ends[2];
+    if (pipe(pipe_ends) != 0) return "(failed)";
+    std::fflush(nullptr);
+    const pid_t child = fork();
+    if (child == 0) {
+      close(pipe_ends[0]);
+      if (setgroups(0, nullptr) != 0 || setgid(kNobody) != 0 ||
+          setuid(kNobody) != 0) {
+        _exit(1);
+      }
+      const std::string result = check();
+      const bool sent = write(pipe_ends[1], result.data(), result.size()) ==
+                        static_cast<ssize_t>(result.size());
+      _exit(sent ? 0 : 1);
+    }
+    close(pipe_ends[1]);
+    std::string result;
+    char buffer[4096];
+    for (ssize_t n; (n = read(pipe_ends[0], buffer, sizeof(buffer))) > 0;) {
+      result.append(buffer, static_cast<size_t>(n));
+    }
+    close(pipe_ends[0]);
+    int status = 0;
+    waitpid(child, &status, 0);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? result : "(failed)";
   }
 
   // The names of temporary files in `folder`.
@@ -434,22 +467,42 @@ TEST_F(OutputFilesTest, ReplacesOneNameOfAHardLinkedFile) {
   EXPECT_EQ(ReadFile(root_ / "second"), "old");
 }
 
-// What only a user who is not root is refused, before any work: a folder
-// without write permission, and a file made read-only.
+// What a user who is not root is refused, before any work: a file made
+// read-only, a folder without write permission, and another user's file in
+// a sticky folder (as /tmp), which only its owner may replace. Run as root,
+// the checks run in a child process that has given up root's rights.
 TEST_F(OutputFilesTest, RefusesWhatTheUserMayNotWrite) {
-  if (geteuid() == 0) GTEST_SKIP() << "root may write anything";
+  const bool as_root = geteuid() == 0;
   const fs::path read_only = WriteFile("read_only.json", "old");
   chmod(read_only.c_str(), 0444);
   fs::create_directories(root_ / "locked");
   chmod((root_ / "locked").c_str(), 0555);
   const std::string locked = (root_ / "locked" / "x.json").string();
-  OutputFiles outputs;
-  EXPECT_EQ(ErrorOf([&] { outputs.Add("--output", read_only.string()); }),
-            "cannot write " + read_only.string() + ": Permission denied");
-  EXPECT_EQ(ErrorOf([&] { outputs.Add("--output", locked); }),
-            "cannot write " + locked + ": Permission denied");
+  fs::create_directories(root_ / "sticky");
+  chmod((root_ / "sticky").c_str(), 01777);
+  const fs::path others = WriteFile("sticky/others.json", "old");
+  chmod(others.c_str(), 0666);
+  const auto refusals = [&] {
+    std::string refused;
+    for (const std::string& path : {read_only.string(), locked}) {
+      OutputFiles outputs;
+      refused += ErrorOf([&] { outputs.Add("--output", path); }) + "\n";
+    }
+    if (as_root) {
+      OutputFiles outputs;
+      refused += ErrorOf([&] { outputs.Add("--output", others.string()); });
+    }
+    return refused;
+  };
+  const std::string expected =
+      "cannot write " + read_only.string() + ": Permission denied\n" +
+      "cannot write " + locked + ": Permission denied\n" +
+      (as_root ? "cannot write " + others.string() + ": Operation not permitted"
+               : "");
+  EXPECT_EQ(as_root ? AsNobody(refusals) : refusals(), expected);
   chmod((root_ / "locked").c_str(), 0755);
   EXPECT_EQ(ReadFile(read_only), "old");
+  EXPECT_EQ(ReadFile(others), "old");
 }
 
 // SIGTERM while Write() waits for a FIFO's reader, with two files staged:
