@@ -515,6 +515,8 @@ void OutputFiles::Write() {
       staged[k] = outputs_[k].Stage();
     }
   }
+  // /dev/stdout comes after what the command printed on std::cout.
+  std::cout.flush();
   for (const Output& output : outputs_) {
     if (output.kind == Output::Kind::kDirect) output.WriteDirectly();
   }
