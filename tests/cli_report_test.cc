@@ -195,11 +195,8 @@ TEST_F(ReportTest, InterruptedLeavesThePreviousReport) {
                              " report --world frozenlake4x4 "
                              "--pg-iterations 1000000 --out " +
                              out.string();
-  const CommandResult interrupted = RunShell(
-      "cd " + dir_.string() + " && (" + report +
-      " & pid=$!; tries=0; until ls .report.partial-*/vi_values.png "
-      ">/dev/null 2>&1 || [ $tries -ge 600 ]; do sleep 0.05; "
-      "tries=$((tries + 1)); done; kill -TERM $pid; wait $pid; echo $?)");
+  const CommandResult interrupted =
+      TerminateOnceExists(report, ".report.partial-*/vi_values.png");
   EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
   EXPECT_EQ(ReadFile(out / "results.json"), before);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
@@ -221,6 +218,43 @@ TEST_F(ReportTest, RefusesOutputsItCannotOwn) {
                 "--gamma must be in [0, 1)");
   EXPECT_FALSE(fs::exists(dir_ / "r"));
   EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+// --out a link to a report: the link stays, the folder it leads to is
+// replaced, and the new report was made beside that folder, not beside the
+// link.
+TEST_F(ReportTest, ReplacesTheFolderALinkLeadsTo) {
+  const fs::path real = dir_ / "reports" / "real";
+  fs::create_directories(real);
+  Write("reports/real/results.json", "{}");
+  Write("reports/real/old.txt", "old");
+  const fs::path link = dir_ / "report";
+  fs::create_directory_symlink("reports/real", link);
+  const CommandResult result = RunQuickReport(link);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(fs::read_symlink(link), "reports/real");
+  EXPECT_TRUE(
+      nlohmann::json::parse(ReadFile(real / "results.json")).contains("model"));
+  EXPECT_FALSE(fs::exists(real / "old.txt"));
+  EXPECT_TRUE(NoPartialFolderIn(dir_));
+  EXPECT_TRUE(NoPartialFolderIn(dir_ / "reports"));
+}
+
+// A map kept in the report folder would go with the folder: refused, and
+// the map is still there.
+TEST_F(ReportTest, RefusesToReplaceItsOwnInput) {
+  fs::create_directories(dir_ / "report");
+  Write("report/results.json", "{}");
+  const fs::path map = Write("report/lake.txt", "SF\nFG\n");
+  ExpectFailure(
+      "report --map " + map.string() + " --out " + (dir_ / "report").string(),
+      1,
+      "error: --map " + map.string() + " is inside --out " +
+          (dir_ / "report").string() +
+          ", which the report replaces; move it or choose another "
+          "--out\n");
+  EXPECT_EQ(ReadFile(map), "SF\nFG\n");
 }
 
 }  // namespace

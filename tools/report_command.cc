@@ -6,12 +6,12 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "algorithms/greedy.h"
@@ -635,6 +635,29 @@ fs::path CheckedReportTarget(const std::string& out) {
   return target;
 }
 
+// An input file in the folder the report replaces would be gone after the
+// run: refused, before any work.
+void CheckInputsOutside(const ModelSourceOptions& source,
+                        const fs::path& target) {
+  std::error_code error;
+  const fs::path folder = fs::canonical(target, error);
+  if (error) return;  // no folder yet: nothing in it
+  for (const auto& [option, file] : {std::pair{"--map", &source.map_file},
+                                     {"--mdp", &source.mdp_file},
+                                     {"--gym", &source.gym_file}}) {
+    if (file->empty()) continue;
+    const fs::path input = fs::canonical(*file, error);
+    if (error) continue;  // reading it will say what is wrong
+    const fs::path inside = input.lexically_relative(folder);
+    if (!inside.empty() && *inside.begin() != "..") {
+      throw InvalidInput(std::string(option) + " " + *file +
+                         " is inside --out " + target.string() +
+                         ", which the report replaces; move it or choose "
+                         "another --out");
+    }
+  }
+}
+
 }  // namespace
 
 int RunReport(const std::vector<std::string>& args) {
@@ -690,7 +713,11 @@ int RunReport(const std::vector<std::string>& args) {
     throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
   }
   const fs::path target = CheckedReportTarget(out);
+  CheckInputsOutside(source, target);
   PendingFolder folder(target.string());
+  // The line that says where the report is, on standard output.
+  OutputFiles where;
+  where.Add("-", "-");
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
   const auto stage = [&](const std::string& name, const auto& run) {
@@ -721,8 +748,11 @@ int RunReport(const std::vector<std::string>& args) {
   folder.Write("report.html", MarkdownToHtml(report.markdown(),
                                              "Bellman report: " + model->name));
   folder.Write("results.json", report.results().dump(2) + "\n");
+  // As with every command's outputs: standard output before the renaming,
+  // so that a closed pipe leaves the previous report.
+  where.Set("-", "wrote " + (target / "report.html").string() + "\n");
+  where.Write();
   folder.Keep();
-  std::cout << "wrote " << (target / "report.html").string() << "\n";
   return kExitOk;
 }
 
