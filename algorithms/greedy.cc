@@ -96,10 +96,10 @@ PolicyAgreement ComparePolicies(const Mdp& mdp,
       agreement.disagreeing_states.push_back(s);
     }
   }
-  if (counted > 0) {
-    agreement.exact = static_cast<double>(exact) / counted;
-    agreement.within_ties = static_cast<double>(within_ties) / counted;
-  }
+  // With no non-terminal state, no state disagrees.
+  agreement.exact = counted > 0 ? static_cast<double>(exact) / counted : 1.0;
+  agreement.within_ties =
+      counted > 0 ? static_cast<double>(within_ties) / counted : 1.0;
   return agreement;
 }
 

@@ -48,6 +48,7 @@ std::vector<int> GreedyActions(const Mdp& mdp, std::span<const double> v,
 // Fractions of the non-terminal states on which `policy` agrees with
 // `reference`: exactly (same action), and within ties (policy[s] is among the
 // greedy actions of `reference_values`, the values `reference` was drawn from).
+// Both are 1 when every state is terminal: no state disagrees.
 struct PolicyAgreement {
   double exact = 0.0;
   double within_ties = 0.0;

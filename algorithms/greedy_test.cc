@@ -162,5 +162,20 @@ TEST(ComparePoliciesTest, CountsExactAndWithinTiesAgreement) {
   EXPECT_TRUE(self.disagreeing_states.empty());
 }
 
+// With every state terminal there is nothing to disagree on: the agreement is
+// complete (not 0 of 0).
+TEST(ComparePoliciesTest, AgreesEverywhereWhenEveryStateIsTerminal) {
+  MdpBuilder builder(2, 2);
+  builder.SetTerminal(0);
+  builder.SetTerminal(1);
+  const Mdp mdp = std::move(builder).Build();
+  const PolicyAgreement agreement =
+      ComparePolicies(mdp, {0, 1}, {1, 0}, std::vector<double>(2, 0.0), 0.9,
+                      kDefaultTieTolerance);
+  EXPECT_EQ(agreement.exact, 1.0);
+  EXPECT_EQ(agreement.within_ties, 1.0);
+  EXPECT_TRUE(agreement.disagreeing_states.empty());
+}
+
 }  // namespace
 }  // namespace bellman

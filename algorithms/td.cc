@@ -695,6 +695,18 @@ std::vector<double> StateFrequencies(const TransitionTable& table,
   return nu;
 }
 
+std::vector<int> SampledStates(const TransitionTable& table, int num_states) {
+  std::vector<uint8_t> sampled(num_states, 0);
+  for (const WeightedTransition& entry : table.entries) {
+    sampled[entry.state] = 1;
+  }
+  std::vector<int> states;
+  for (int s = 0; s < num_states; ++s) {
+    if (sampled[s]) states.push_back(s);
+  }
+  return states;
+}
+
 TdResult RunOnlineTd(const Mdp& mdp, const StochasticPolicy& policy,
                      const AnyValueFunction& f,
                      const OnlineTdOptions& options) {

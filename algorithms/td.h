@@ -145,6 +145,9 @@ std::vector<double> UniformOverNonTerminal(const Mdp& mdp);
 // The frequency of each state as the s of a transition.
 std::vector<double> StateFrequencies(const TransitionTable& table,
                                      int num_states);
+// The states that are the s of some transition, in increasing order: the rows
+// of the design a linear method fits (RankOfDesign).
+std::vector<int> SampledStates(const TransitionTable& table, int num_states);
 
 // What every TD method returns.
 struct TdResult {

@@ -1,5 +1,6 @@
 #include "algorithms/value_function.h"
 
+#include <Eigen/Dense>
 #include <charconv>
 #include <sstream>
 
@@ -52,38 +53,57 @@ double Unit(int index, int count) {
   return count > 1 ? static_cast<double>(index) / (count - 1) : 0.0;
 }
 
+// On a grid of one row (or one column) that coordinate is the same in every
+// cell: its powers would copy the constant, so only the coordinates that vary
+// take part.
+bool RowsVary(const GridLayout& grid) { return grid.rows > 1; }
+bool ColsVary(const GridLayout& grid) { return grid.cols > 1; }
+
 FeatureMatrix PolynomialFeatures(int degree, const GridLayout& grid) {
+  // (i, j) of x^i y^j, by total degree, then by falling i.
+  std::vector<std::pair<int, int>> exponents;
+  for (int total = 0; total <= degree; ++total) {
+    for (int i = total; i >= 0; --i) {
+      const int j = total - i;
+      if ((i > 0 && !RowsVary(grid)) || (j > 0 && !ColsVary(grid))) continue;
+      exponents.emplace_back(i, j);
+    }
+  }
   const int S = grid.rows * grid.cols;
-  const int d = (degree + 1) * (degree + 2) / 2;
+  const int d = static_cast<int>(exponents.size());
   std::vector<double> phi_s_j(static_cast<size_t>(S) * d);
   for (int s = 0; s < S; ++s) {
     const double x = 2.0 * Unit(s / grid.cols, grid.rows) - 1.0;
     const double y = 2.0 * Unit(s % grid.cols, grid.cols) - 1.0;
     double* row = &phi_s_j[static_cast<size_t>(s) * d];
-    int j = 0;
-    for (int total = 0; total <= degree; ++total) {
-      for (int i = total; i >= 0; --i) {
-        row[j++] = std::pow(x, i) * std::pow(y, total - i);
-      }
+    for (int j = 0; j < d; ++j) {
+      row[j] =
+          std::pow(x, exponents[j].first) * std::pow(y, exponents[j].second);
     }
   }
   return FeatureMatrix::FromDense(S, d, phi_s_j);
 }
 
 FeatureMatrix RadialBasisFeatures(int k, double width, const GridLayout& grid) {
+  const int row_centres = RowsVary(grid) ? k : 1;
+  const int col_centres = ColsVary(grid) ? k : 1;
   const int S = grid.rows * grid.cols;
-  const int d = k * k + 1;
+  const int d = row_centres * col_centres + 1;
+  // A centre's coordinate along an axis of one cell is that cell's, 0.
+  const auto centre = [k](int i, bool varies) {
+    return !varies ? 0.0 : (k > 1 ? Unit(i, k) : 0.5);
+  };
   std::vector<double> phi_s_j(static_cast<size_t>(S) * d);
   for (int s = 0; s < S; ++s) {
     const double u = Unit(s / grid.cols, grid.rows);
     const double v = Unit(s % grid.cols, grid.cols);
     double* row = &phi_s_j[static_cast<size_t>(s) * d];
     row[0] = 1.0;
-    for (int i = 0; i < k; ++i) {
-      for (int j = 0; j < k; ++j) {
-        const double du = u - (k > 1 ? Unit(i, k) : 0.5);
-        const double dv = v - (k > 1 ? Unit(j, k) : 0.5);
-        row[1 + i * k + j] =
+    for (int i = 0; i < row_centres; ++i) {
+      for (int j = 0; j < col_centres; ++j) {
+        const double du = u - centre(i, RowsVary(grid));
+        const double dv = v - centre(j, ColsVary(grid));
+        row[1 + i * col_centres + j] =
             std::exp(-(du * du + dv * dv) / (2.0 * width * width));
       }
     }
@@ -318,6 +338,41 @@ FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp) {
   }
   throw InvalidInput("features '" + spec.ToString() +
                      "' are a network, not a linear family");
+}
+
+DesignRank RankOfDesign(const FeatureMatrix& phi, std::span<const int> states) {
+  DesignRank result;
+  std::vector<int> column(phi.num_features(), -1);
+  for (const int s : states) {
+    for (int32_t k = phi.row_begin(s); k < phi.row_end(s); ++k) {
+      if (column[phi.column(k)] < 0) column[phi.column(k)] = result.features++;
+    }
+  }
+  Eigen::MatrixXd design = Eigen::MatrixXd::Zero(
+      static_cast<Eigen::Index>(states.size()), result.features);
+  for (size_t i = 0; i < states.size(); ++i) {
+    for (int32_t k = phi.row_begin(states[i]); k < phi.row_end(states[i]);
+         ++k) {
+      design(static_cast<Eigen::Index>(i), column[phi.column(k)]) =
+          phi.value(k);
+    }
+  }
+  result.rank = static_cast<int>(
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(design).rank());
+  return result;
+}
+
+std::vector<RankedFeatures> RankCompactFeatures(const Mdp& mdp,
+                                                std::span<const int> states) {
+  std::vector<RankedFeatures> ranked;
+  if (!mdp.grid()) return ranked;
+  for (const int degree : {3, 2, 1}) {
+    FeatureSpec spec;
+    spec.family = FeatureFamily::kPolynomial;
+    spec.degree = degree;
+    ranked.push_back({spec, RankOfDesign(BuildFeatures(spec, mdp), states)});
+  }
+  return ranked;
 }
 
 AnyValueFunction BuildValueFunction(const FeatureSpec& spec, const Mdp& mdp) {

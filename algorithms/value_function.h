@@ -74,6 +74,14 @@ class FeatureMatrix {
   int32_t row_end(int s) const { return row_offsets_[s + 1]; }
   int32_t column(int32_t k) const { return columns_[k]; }
   double value(int32_t k) const { return values_[k]; }
+  // |phi(s)|^2.
+  double SquaredNorm(int s) const {
+    double sum = 0.0;
+    for (int32_t k = row_offsets_[s]; k < row_offsets_[s + 1]; ++k) {
+      sum += values_[k] * values_[k];
+    }
+    return sum;
+  }
   // phi(s)' x.
   double Dot(int s, const double* x) const {
     double sum = 0.0;
@@ -195,7 +203,10 @@ using AnyValueFunction = std::variant<LinearValueFunction, NeuralValueFunction>;
 //   file:PATH      S rows of d numbers, row s the features of state s
 //   nn:H           a network with H tanh units over the cell's (row, col)
 //                  scaled to [-1, 1] on a grid, one-hot states otherwise
-// poly and rbf need a grid world.
+// poly and rbf need a grid world. On a grid of one row (a corridor) or one
+// column the coordinate that does not vary takes no part, as its powers and
+// bumps would only repeat the constant: poly:D has the D + 1 powers of the
+// other coordinate, rbf:K a constant and K bumps along it.
 enum class FeatureFamily {
   kTabular,
   kPolynomial,
@@ -226,6 +237,35 @@ FeatureSpec ParseFeatureSpec(const std::string& text);
 // a file whose row count is not S or whose rows differ in length, a number in
 // a file that is not finite (the message gives file:line).
 FeatureMatrix BuildFeatures(const FeatureSpec& spec, const Mdp& mdp);
+
+// The rank of the design a linear TD method solves with: the rows of phi at
+// `states` (each listed once), over the features those rows touch (a feature
+// none of them touches has no column in TD's systems; its parameter stays
+// 0). Short of full rank, two parameter vectors give the same values on these
+// states, and LSTD's matrix is singular. A full rank design says nothing of
+// the states left out (a terminal state's f is never read).
+struct DesignRank {
+  int features = 0;  // the features the rows touch
+  int rank = 0;      // numerical, by column-pivoted Householder QR
+  bool full() const { return rank == features; }
+};
+// Dense: O(|states| d^2) time and |states| d doubles for d touched features,
+// for the compact families (tabular features have full rank by construction).
+DesignRank RankOfDesign(const FeatureMatrix& phi, std::span<const int> states);
+
+// The compact families a TD study tries on `mdp`, richest first, each with the
+// rank of its design over `states`: poly:3, poly:2, poly:1 on a grid, none
+// without one. A polynomial of degree D needs D + 1 distinct values of a
+// coordinate among the states (3 rows give x^3 = x), so small lakes, lakes
+// whose terminal holes leave few states and corridors (which have the powers
+// of one coordinate only) take a lower degree; tabular features, one per
+// state, always fit.
+struct RankedFeatures {
+  FeatureSpec spec;
+  DesignRank rank;
+};
+std::vector<RankedFeatures> RankCompactFeatures(const Mdp& mdp,
+                                                std::span<const int> states);
 
 // The value function of any family; the network's input features are the
 // normalised grid coordinates on a grid, one-hot states otherwise.

@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/td.h"
 #include "mdp/error.h"
 #include "mdp/random.h"
+#include "mdp/strings.h"
 #include "tests/random_mdp.h"
 #include "worlds/frozen_lake.h"
 
@@ -179,6 +181,150 @@ TEST(GridFeatures, MatchTheirDefinitions) {
   const std::vector<double> theta = RandomVector(64, 3, 1.0);
   for (int s = 0; s < 64; ++s)
     EXPECT_EQ(tabular.Dot(s, theta.data()), theta[s]);
+}
+
+// Entry (s, j) of Phi.
+double Entry(const FeatureMatrix& phi, int s, int j) {
+  for (int32_t k = phi.row_begin(s); k < phi.row_end(s); ++k) {
+    if (phi.column(k) == j) return phi.value(k);
+  }
+  return 0.0;
+}
+
+// On a corridor the row is the same in every cell: poly:D is the D + 1 powers
+// of the column's coordinate, rbf:K a constant and K bumps along it; a column
+// of cells is the same with the row's.
+TEST(GridFeatures, OnACorridorUseTheCoordinateThatVaries) {
+  const Mdp corridor = BuildFrozenLake(LakeMap::FromRows({"SFFFFFG"}));
+  const FeatureMatrix poly =
+      BuildFeatures(ParseFeatureSpec("poly:3"), corridor);
+  ASSERT_EQ(poly.num_features(), 4);
+  for (int col = 0; col < 7; ++col) {
+    const double y = 2.0 * col / 6.0 - 1.0;
+    EXPECT_EQ(Entry(poly, col, 0), 1.0);
+    EXPECT_DOUBLE_EQ(Entry(poly, col, 1), y);
+    EXPECT_DOUBLE_EQ(Entry(poly, col, 2), y * y);
+    EXPECT_DOUBLE_EQ(Entry(poly, col, 3), y * y * y);
+  }
+  const Mdp column = BuildFrozenLake(LakeMap::FromRows({"S", "F", "F", "G"}));
+  const FeatureMatrix column_poly =
+      BuildFeatures(ParseFeatureSpec("poly:2"), column);
+  ASSERT_EQ(column_poly.num_features(), 3);
+  // Row 0 -> x = -1, row 3 -> x = 1.
+  EXPECT_DOUBLE_EQ(Entry(column_poly, 0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(Entry(column_poly, 1, 2), 1.0 / 9.0);
+  EXPECT_DOUBLE_EQ(Entry(column_poly, 3, 1), 1.0);
+  // rbf:3 on 1 x 7: centres at v = 0, 1/2, 1, width 1/2; cell 2 has v = 1/3.
+  const FeatureMatrix rbf = BuildFeatures(ParseFeatureSpec("rbf:3"), corridor);
+  ASSERT_EQ(rbf.num_features(), 4);
+  EXPECT_EQ(Entry(rbf, 2, 0), 1.0);
+  for (int j = 0; j < 3; ++j) {
+    const double dv = 1.0 / 3.0 - 0.5 * j;
+    EXPECT_NEAR(Entry(rbf, 2, 1 + j), std::exp(-dv * dv / 0.5), 1e-15) << j;
+  }
+}
+
+// The rank of poly:3 on the 3x3 lake, worked by hand: on three values x^3 = x
+// and y^3 = y, so the ten monomials span {1, x, y, x^2, xy, y^2, x^2 y, x y^2}:
+// rank 8 over the nine cells. Without the corner G still 8: a combination
+// vanishing on 8 cells is a multiple of the corner's indicator, x(1+x)y(1+y)/4,
+// which needs x^2 y^2. poly:2's six monomials stay independent.
+TEST(RankOfDesign, CountsTheIndependentFeaturesOverTheStatesGiven) {
+  const Mdp lake = BuildFrozenLake(LakeMap::FromRows({"SFF", "FHF", "FFG"}));
+  const FeatureMatrix poly3 = BuildFeatures(ParseFeatureSpec("poly:3"), lake);
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  const std::vector<int> non_terminal = {0, 1, 2, 3, 4, 5, 6, 7};
+  EXPECT_EQ(RankOfDesign(poly3, all).rank, 8);
+  EXPECT_EQ(RankOfDesign(poly3, all).features, 10);
+  EXPECT_FALSE(RankOfDesign(poly3, non_terminal).full());
+  EXPECT_EQ(RankOfDesign(poly3, non_terminal).rank, 8);
+  EXPECT_TRUE(RankOfDesign(BuildFeatures(ParseFeatureSpec("poly:2"), lake),
+                           non_terminal)
+                  .full());
+  // One state fixes one number.
+  const std::vector<int> start = {0};
+  EXPECT_EQ(RankOfDesign(poly3, start).rank, 1);
+  // Tabular: one feature per state given, the others untouched.
+  const DesignRank tabular = RankOfDesign(FeatureMatrix::Identity(9), {{2, 7}});
+  EXPECT_EQ(tabular.features, 2);
+  EXPECT_TRUE(tabular.full());
+  // Two equal columns; and a column only states left out touch, which does
+  // not count.
+  const FeatureMatrix twins = FeatureMatrix::FromDense(3, 3,
+                                                       {1, 1, 0,  //
+                                                        2, 2, 0,  //
+                                                        0, 0, 5});
+  const std::vector<int> first_two = {0, 1};
+  EXPECT_EQ(RankOfDesign(twins, first_two).features, 2);
+  EXPECT_EQ(RankOfDesign(twins, first_two).rank, 1);
+  const DesignRank every_row = RankOfDesign(twins, {{0, 1, 2}});
+  EXPECT_EQ(every_row.features, 3);
+  EXPECT_EQ(every_row.rank, 2);
+}
+
+// What RankCompactFeatures ranks: the three polynomials on a grid, richest
+// first; nothing without a grid.
+TEST(RankCompactFeatures, RanksThePolynomialsOfAGrid) {
+  const Mdp lake = BuildFrozenLake(FrozenLake4x4Map());
+  std::vector<int> states;
+  for (int s = 0; s < 15; ++s) states.push_back(s);
+  const std::vector<RankedFeatures> ranked = RankCompactFeatures(lake, states);
+  ASSERT_EQ(ranked.size(), 3u);
+  const int features[] = {10, 6, 3};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(ranked[k].spec.ToString(), StrFormat("poly:%d", 3 - k));
+    EXPECT_EQ(ranked[k].rank.features, features[k]);
+    EXPECT_TRUE(ranked[k].rank.full());
+  }
+  EXPECT_TRUE(
+      RankCompactFeatures(testing::RandomMdp(5, 2, 2, 1, 3), {{0, 1}}).empty());
+}
+
+// The rank says when LSTD can work: on every lake of a family of small ones
+// (1x2 up to 4x4, holes terminal or not, so that terminal holes remove rows)
+// and every degree, LSTD on the model's expected transitions under the
+// uniform policy fails exactly when the design over its states (the
+// non-terminal ones) is short of full rank. Two factorisations of different
+// matrices (QR of Phi, QR or LU of A) that share no code.
+TEST(RankOfDesign, FallsShortExactlyWhereLstdIsSingular) {
+  const std::vector<std::vector<std::string>> maps = {
+      {"SG"},
+      {"S", "G"},
+      {"SFG"},
+      {"SFFFFFG"},
+      {"S", "F", "F", "G"},
+      {"SH", "HG"},
+      {"SFF", "FHF", "FFG"},
+      {"SHH", "HHH", "HHG"},
+      {"SFFF", "FHFH", "FFFH", "HFFG"}};
+  int deficient = 0;
+  int full = 0;
+  for (const auto& rows : maps) {
+    for (const bool holes_terminal : {false, true}) {
+      FrozenLakeDynamics dynamics;
+      dynamics.holes_terminal = holes_terminal;
+      const Mdp lake = BuildFrozenLake(LakeMap::FromRows(rows), dynamics);
+      const StochasticPolicy uniform(lake.num_states(), lake.num_actions());
+      const TransitionTable table =
+          ExpectedTransitions(lake, uniform, UniformOverNonTerminal(lake));
+      const std::vector<int> states = SampledStates(table, lake.num_states());
+      for (int degree = 1; degree <= 3; ++degree) {
+        SCOPED_TRACE(StrFormat("%s%s, poly:%d", rows[0].c_str(),
+                               holes_terminal ? " (holes terminal)" : "",
+                               degree));
+        const FeatureMatrix phi =
+            BuildFeatures(ParseFeatureSpec(StrFormat("poly:%d", degree)), lake);
+        const bool rank_full = RankOfDesign(phi, states).full();
+        const TdResult lstd =
+            RunLstd(lake, table, LinearValueFunction(phi), LstdOptions{});
+        EXPECT_EQ(lstd.summary.termination != Termination::kFailed, rank_full);
+        ++(rank_full ? full : deficient);
+      }
+    }
+  }
+  // Both sides of the law are seen.
+  EXPECT_GT(deficient, 10);
+  EXPECT_GT(full, 10);
 }
 
 // grad f against central differences (f(theta + h e_j) - f(theta - h e_j)) /
