@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <regex>
 #include <string>
 
+#include "mdp/random.h"
 #include "mdp/strings.h"
 #include "tests/cli_fixture.h"
 
@@ -53,16 +56,12 @@ class ReportTest : public CliTest {
   }
 };
 
-TEST_F(ReportTest, HoldsEveryNumberOfItsResults) {
-  const fs::path out = dir_ / "report";
-  const CommandResult result = RunQuickReport(out);
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const std::string markdown = ReadFile(out / "report.md");
-  const nlohmann::json results =
-      nlohmann::json::parse(ReadFile(out / "results.json"));
+void ExpectEveryNumberInText(const nlohmann::json& results,
+                             const std::string& markdown,
+                             size_t at_least = 100) {
   std::vector<double> numbers;
   CollectNumbers(results, &numbers);
-  ASSERT_GT(numbers.size(), 100u);
+  ASSERT_GT(numbers.size(), at_least);
   for (const double number : numbers) {
     const std::string printed =
         number == std::round(number) && std::abs(number) < 1e15
@@ -71,6 +70,16 @@ TEST_F(ReportTest, HoldsEveryNumberOfItsResults) {
     EXPECT_NE(markdown.find(printed), std::string::npos)
         << number << " of results.json is not in report.md";
   }
+}
+
+TEST_F(ReportTest, HoldsEveryNumberOfItsResults) {
+  const fs::path out = dir_ / "report";
+  const CommandResult result = RunQuickReport(out);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string markdown = ReadFile(out / "report.md");
+  const nlohmann::json results =
+      nlohmann::json::parse(ReadFile(out / "results.json"));
+  ExpectEveryNumberInText(results, markdown);
   // Every picture the text links is in the folder and is a PNG.
   const std::regex link(R"(!\[[^\]]*\]\(([^)]+)\))");
   int pictures = 0;
@@ -203,6 +212,216 @@ TEST_F(ReportTest, InterruptedLeavesThePreviousReport) {
   EXPECT_EQ(interrupted.out, "143\n") << interrupted.err;
   EXPECT_EQ(ReadFile(out / "results.json"), before);
   EXPECT_TRUE(NoPartialFolderIn(dir_));
+}
+
+// A lake of the family below: its map and the options it is tried with.
+struct SmallLake {
+  int rows = 0;
+  int cols = 0;
+  std::string map;  // rows of S F H G, one per line
+  bool holes_terminal = false;
+  double success_probability = 0.5;
+  double gamma = 0.9;
+
+  std::string LakeOptions() const {
+    return StrFormat(" --success-probability %.17g --gamma %.17g%s",
+                     success_probability, gamma,
+                     holes_terminal ? " --holes-terminal" : "");
+  }
+  bool Terminal(int s) const {
+    const char kind = map[s / cols * (cols + 1) + s % cols];
+    return kind == 'G' || (holes_terminal && kind == 'H');
+  }
+};
+
+// Every size from 1x2 to 5x5, each with two hole patterns (a seeded random one
+// with p = 1/2, then alternately none and every cell but S and G), S and G on
+// seeded cells (so S sits next to G, and G is cut off by terminal holes, on
+// some); holes terminal or not, success probabilities 0.5, 1 and 1/3 and
+// gamma 0.9, 0 and 0.99 in turn.
+std::vector<SmallLake> SmallLakes() {
+  std::vector<SmallLake> lakes;
+  Rng rng(11);
+  const auto cell = [&rng](int cells) {
+    return std::min(cells - 1, static_cast<int>(UniformDouble(rng) * cells));
+  };
+  for (int rows = 1; rows <= 5; ++rows) {
+    for (int cols = 1; cols <= 5; ++cols) {
+      if (rows * cols < 2) continue;
+      for (int pattern = 0; pattern < 2; ++pattern) {
+        const int k = static_cast<int>(lakes.size());
+        std::string cells(rows * cols, 'F');
+        for (char& kind : cells) {
+          const bool hole =
+              pattern == 0 ? UniformDouble(rng) < 0.5 : k % 4 == 3;
+          kind = hole ? 'H' : 'F';
+        }
+        const int start = cell(rows * cols);
+        int goal = cell(rows * cols - 1);
+        if (goal >= start) ++goal;
+        cells[start] = 'S';
+        cells[goal] = 'G';
+        SmallLake lake;
+        lake.rows = rows;
+        lake.cols = cols;
+        for (int row = 0; row < rows; ++row) {
+          lake.map += cells.substr(row * cols, cols) + "\n";
+        }
+        lake.holes_terminal = (k + k / 2) % 2 == 1;
+        lake.success_probability = std::array{0.5, 1.0, 1.0 / 3.0}[k % 3];
+        lake.gamma = std::array{0.9, 0.0, 0.99}[k / 3 % 3];
+        lakes.push_back(std::move(lake));
+      }
+    }
+  }
+  return lakes;
+}
+
+// The rank over the integers modulo the prime 2^31 - 1 of a small integer
+// matrix, by Gaussian elimination: the exact rank unless the prime divides a
+// minor, which entries of at most 64 in a 25 x 10 matrix make vanishingly rare
+// (and the family is fixed, so a pass is a pass for good).
+int RankModPrime(std::vector<std::vector<int64_t>> m) {
+  constexpr int64_t kPrime = 2147483647;
+  const auto power = [](int64_t base, int64_t exponent) {
+    int64_t result = 1;
+    for (base %= kPrime; exponent > 0; exponent >>= 1) {
+      if (exponent & 1) result = result * base % kPrime;
+      base = base * base % kPrime;
+    }
+    return result;
+  };
+  for (auto& row : m) {
+    for (int64_t& value : row) value = (value % kPrime + kPrime) % kPrime;
+  }
+  int rank = 0;
+  const size_t columns = m.empty() ? 0 : m[0].size();
+  for (size_t col = 0; col < columns && rank < static_cast<int>(m.size());
+       ++col) {
+    size_t pivot = rank;
+    while (pivot < m.size() && m[pivot][col] == 0) ++pivot;
+    if (pivot == m.size()) continue;
+    std::swap(m[pivot], m[rank]);
+    const int64_t inverse = power(m[rank][col], kPrime - 2);
+    for (size_t i = 0; i < m.size(); ++i) {
+      if (i == static_cast<size_t>(rank) || m[i][col] == 0) continue;
+      const int64_t factor = m[i][col] * inverse % kPrime;
+      for (size_t j = col; j < columns; ++j) {
+        m[i][j] = ((m[i][j] - factor * m[rank][j]) % kPrime + kPrime) % kPrime;
+      }
+    }
+    ++rank;
+  }
+  return rank;
+}
+
+// Whether poly:degree has a design of full rank over the lake's non-terminal
+// cells, computed apart from the program: with X = 2 row - (rows - 1) and
+// Y = 2 col - (cols - 1), positive multiples of the scaled coordinates x and
+// y, the monomials X^i Y^j (i + j <= degree; only Y on a single row, only X
+// on a single column) have the features' zeros and rank. Columns that are 0
+// on every such cell do not count (LSTD leaves them out).
+bool PolynomialFits(const SmallLake& lake, int degree) {
+  std::vector<std::vector<int64_t>> design;
+  for (int s = 0; s < lake.rows * lake.cols; ++s) {
+    if (lake.Terminal(s)) continue;
+    const int64_t x = 2 * (s / lake.cols) - (lake.rows - 1);
+    const int64_t y = 2 * (s % lake.cols) - (lake.cols - 1);
+    std::vector<int64_t> row;
+    for (int i = 0; i <= (lake.rows > 1 ? degree : 0); ++i) {
+      for (int j = 0; j <= (lake.cols > 1 ? degree - i : 0); ++j) {
+        int64_t monomial = 1;
+        for (int k = 0; k < i; ++k) monomial *= x;
+        for (int k = 0; k < j; ++k) monomial *= y;
+        row.push_back(monomial);
+      }
+    }
+    design.push_back(std::move(row));
+  }
+  int touched = 0;
+  for (size_t j = 0; j < design[0].size(); ++j) {
+    touched += std::any_of(design.begin(), design.end(),
+                           [j](const auto& row) { return row[j] != 0; });
+  }
+  return RankModPrime(design) == touched;
+}
+
+// The report works on every small lake `solve` accepts, and what it says
+// holds up: its values are solve's, the polynomial it chose for TD is the
+// richest one whose design has full rank by an exact count of its own (and
+// the passed-over ones are not), TD's sup error is within the course's bound
+// c/(1 - gamma), no policy trained beats the finite-horizon optimum, every LP
+// backend either solved IRL with the expert optimal under R or is listed with
+// its failure, and every number of results.json is in the text.
+TEST_F(ReportTest, WorksOnEverySmallLake) {
+  const std::vector<SmallLake> lakes = SmallLakes();
+  const CommandResult backends = Run("backends");
+  const int num_backends = static_cast<int>(
+      std::count(backends.out.begin(), backends.out.end(), '\n'));
+  int no_polynomial = 0;
+  for (size_t k = 0; k < lakes.size(); ++k) {
+    const SmallLake& lake = lakes[k];
+    SCOPED_TRACE(lake.map + lake.LakeOptions());
+    const fs::path map = Write(StrFormat("lake%zu.txt", k), lake.map);
+    const fs::path out = dir_ / StrFormat("report%zu", k);
+    const CommandResult result =
+        Run("report --map " + map.string() + lake.LakeOptions() +
+            " --pg-iterations 10 --pictures svg --quiet --out " + out.string());
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json results =
+        nlohmann::json::parse(ReadFile(out / "results.json"));
+    const CommandResult solve =
+        Run("solve --format json --map " + map.string() + lake.LakeOptions());
+    ASSERT_EQ(solve.exit_code, 0) << solve.err;
+    EXPECT_EQ(results["planning"]["vi_values"],
+              nlohmann::json::parse(solve.out)["values"]);
+
+    int non_terminal = 0;
+    for (int s = 0; s < lake.rows * lake.cols; ++s) {
+      non_terminal += !lake.Terminal(s);
+    }
+    // 200000 uniform samples miss none of at most 24 states.
+    const nlohmann::json& features = results["td"]["features"];
+    EXPECT_EQ(features["states_sampled"], non_terminal);
+    int richest = 0;
+    for (int degree = 3; degree >= 1 && richest == 0; --degree) {
+      if (PolynomialFits(lake, degree)) richest = degree;
+    }
+    if (richest > 0) {
+      EXPECT_EQ(features["chosen"], StrFormat("poly:%d", richest));
+      EXPECT_EQ(features["passed_over"].size(), 3u - richest);
+    } else {
+      ++no_polynomial;
+      EXPECT_TRUE(features["chosen"].is_null());
+      EXPECT_THAT(features["reason"].get<std::string>(),
+                  HasSubstr("no polynomial fits"));
+      EXPECT_EQ(features["passed_over"].size(), 3u);
+    }
+    for (const nlohmann::json& run : results["td"]["runs"]) {
+      EXPECT_TRUE(run["bound_holds"].get<bool>()) << run.dump();
+      EXPECT_LE(run["sup_error"].get<double>(), run["bound"].get<double>());
+    }
+    EXPECT_EQ(results["td"]["runs"].size(), richest > 0 ? 6u : 3u);
+
+    const nlohmann::json& pg = results["policy_gradient"];
+    const double optimum = pg["optimum"].get<double>();
+    for (const nlohmann::json& run : pg["training"]) {
+      // J of any policy is at most J*, up to the rounding of two sums of
+      // at most 100 steps.
+      EXPECT_LE(run["learned_objective"].get<double>(),
+                optimum + 1e-12 * std::max(1.0, std::abs(optimum)));
+    }
+
+    const nlohmann::json& irl = results["irl"];
+    EXPECT_EQ(irl["runs"].size() + irl["failures"].size(),
+              static_cast<size_t>(num_backends));
+    for (const nlohmann::json& run : irl["runs"]) {
+      EXPECT_TRUE(run["expert_optimal"].get<bool>()) << run.dump();
+    }
+    ExpectEveryNumberInText(results, ReadFile(out / "report.md"), 20);
+  }
+  // The family reaches lakes where no polynomial fits.
+  EXPECT_GT(no_polynomial, 0);
 }
 
 TEST_F(ReportTest, RefusesOutputsItCannotOwn) {

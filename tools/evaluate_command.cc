@@ -71,6 +71,29 @@ TransitionTable BatchTransitions(const Mdp& mdp, const StochasticPolicy& pi,
   return TabulateTransitions(buffer.transitions());
 }
 
+// What to choose instead of `failed`, whose LSTD matrix on `table` is
+// singular: the richest polynomial whose design over the table's states has
+// full column rank (not `failed` itself: full rank makes the matrix regular
+// for almost every gamma, not all), else tabular, which always fits.
+std::string FeaturesThatFit(const Mdp& mdp, const TransitionTable& table,
+                            const FeatureSpec& failed) {
+  const std::vector<int> states = SampledStates(table, mdp.num_states());
+  const std::string where =
+      "over the " + Counted(static_cast<long long>(states.size()), "state") +
+      " of these transitions";
+  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
+    if (candidate.rank.full() &&
+        candidate.spec.ToString() != failed.ToString()) {
+      return "choose " + candidate.spec.ToString() +
+             ", the richest polynomial whose design has full rank " + where +
+             ", or tabular";
+    }
+  }
+  return std::string("choose tabular: no polynomial") +
+         (mdp.grid() ? " has a design of full rank " + where
+                     : " fits a model without a grid");
+}
+
 // Shows online TD's samples and fitted TD's outer steps on `progress`, which
 // must outlive the runs.
 void ShowProgress(ProgressLine& progress, OnlineTdOptions& online,
@@ -122,6 +145,11 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
           settings.method == "fitted-td"
               ? RunFittedTd(mdp, table, f, fitted)
               : RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd);
+      if (settings.method == "lstd" &&
+          result.summary.termination == Termination::kFailed) {
+        throw InvalidInput(result.summary.message + "; " +
+                           FeaturesThatFit(mdp, table, evaluation.features));
+      }
     }
     // The model's expectation is not a sample count.
     if (settings.expected && settings.method != "td") result.samples = 0;

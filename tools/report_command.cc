@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -43,6 +44,12 @@ namespace {
 // beyond it the pictures carry the values, and the text stays readable.
 constexpr int kMaxTabulatedStates = 1024;
 
+// The l1 path of IRL is 13 more LPs (its threshold and 12 points): on a 32x32
+// lake each takes about 1.5 s, on 64x64 about 45 s (the LP's cost grows as
+// S^2.5), so beyond this many states the report leaves the path to `bellman
+// irl --l1`.
+constexpr int kMaxPathStates = 1024;
+
 // Every number in report.md is printed by this rule, so that a script can find
 // each number of results.json in the text (tests/cli_report_test.cc does).
 // Integers in full, everything else to 4 significant digits.
@@ -54,7 +61,16 @@ std::string Number(double value) {
   return StrFormat("%.4g", value);
 }
 
-std::string Percent(double fraction) { return Number(100.0 * fraction) + "%"; }
+// a / b, and NaN (printed "n/a", null in results.json) when b is 0: a share
+// of nothing.
+double RelativeTo(double a, double b) {
+  return b == 0.0 ? std::numeric_limits<double>::quiet_NaN() : a / b;
+}
+
+std::string Percent(double fraction) {
+  return std::isnan(fraction) ? Number(fraction)
+                              : Number(100.0 * fraction) + "%";
+}
 
 // The report as it is assembled: its Markdown text, its numbers, and the
 // pictures that go beside it.
@@ -221,6 +237,62 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
                  DrawCurves(curves, report.format()));
 }
 
+// The lambda path on `backend`, up to just past the threshold where R = 0
+// becomes optimal; left out, with the reason, where an LP of it fails.
+void IrlPath(const Mdp& mdp, const DeterministicPolicy& expert,
+             const IrlOptions& options, const std::string& backend,
+             Report& report) {
+  const auto leave_out = [&](const std::string& why) {
+    report.Text("The l1 path is left out: " + why + ".\n\n");
+    report.results()["irl"]["l1_path_left_out"] = why;
+  };
+  if (mdp.num_states() > kMaxPathStates) {
+    return leave_out(
+        StrFormat("its 13 LPs take minutes beyond %d states; `bellman irl --l1 "
+                  "0:2:0.25` walks it",
+                  kMaxPathStates));
+  }
+  const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+  const IrlThreshold threshold = IrlL1Threshold(mdp, expert, options, *solver);
+  if (!threshold.found()) {
+    return leave_out("its threshold on " + backend + ": " + threshold.message);
+  }
+  constexpr int kPathPoints = 12;
+  std::vector<IrlPathPoint> points;
+  nlohmann::json path = nlohmann::json::array();
+  for (int k = 0; k < kPathPoints; ++k) {
+    IrlOptions point = options;
+    point.l1 = 1.1 * threshold.l1 * k / (kPathPoints - 1);
+    const IrlResult result = SolveIrl(mdp, expert, point, *solver);
+    if (!result.solved()) {
+      return leave_out(StrFormat("%s at l1 %s: %s", backend.c_str(),
+                                 Number(point.l1).c_str(),
+                                 result.message.c_str()));
+    }
+    points.push_back({point.l1, result.objective, result.reward_l1_norm});
+    path.push_back({{"l1", point.l1},
+                    {"objective", result.objective},
+                    {"reward_l1_norm", result.reward_l1_norm}});
+  }
+  report.results()["irl"]["l1_threshold"] = threshold.l1;
+  report.results()["irl"]["l1_path"] = path;
+  report.Text(StrFormat(
+      "The l1 weight trades the margin for sparsity: above lambda* = %s "
+      "(%s), R = 0 is the only optimum.\n\n"
+      "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
+      Number(threshold.l1).c_str(), backend.c_str()));
+  for (const IrlPathPoint& point : points) {
+    report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
+                          Number(point.objective).c_str(),
+                          Number(point.reward_l1_norm).c_str()));
+  }
+  report.Text("\n");
+  report.Picture(
+      "irl_path", "The l1 path",
+      DrawCurves(IrlPathPicture("The l1 path of IRL (" + backend + ")", points),
+                 report.format()));
+}
+
 void IrlSection(const Mdp& mdp, double gamma, Report& report) {
   const std::vector<std::string> backends = AvailableLpBackends();
   report.Text(
@@ -245,14 +317,17 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       "under R | agreement (exact) | agreement (within ties) |\n"
       "|---|---:|---:|---:|---|---:|---:|\n");
   nlohmann::json runs = nlohmann::json::array();
+  nlohmann::json failures = nlohmann::json::array();
   std::vector<std::pair<std::string, IrlResult>> solved;
   // Pictures follow the table: (name, caption, bytes).
   std::vector<std::array<std::string, 3>> pictures;
   for (const std::string& backend : backends) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
     IrlResult result = SolveIrl(mdp, expert, options, *solver);
+    // A backend's failure is its outcome, reported beside the others' rows.
     if (!result.solved()) {
-      throw InvalidInput("IRL on " + backend + ": " + result.message);
+      failures.push_back({{"backend", backend}, {"message", result.message}});
+      continue;
     }
     result.reward = WithoutRoundOff(result.reward, options);
     const IrlReplanning replanned =
@@ -300,77 +375,134 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
     }
   }
   report.Text("\n");
+  for (const nlohmann::json& failure : failures) {
+    report.Text(failure["backend"].get<std::string>() + " did not solve it: " +
+                failure["message"].get<std::string>() + "\n\n");
+  }
+  report.results()["irl"] = {{"runs", runs}, {"failures", failures}};
+  if (solved.empty()) return;
   for (const auto& [name, caption, bytes] : pictures) {
     report.Picture(name, caption, bytes);
   }
-  report.Text("The recovered reward (" + solved.front().first + "):\n\n");
-  report.StateTable(solved.front().second.reward);
-  report.results()["irl"] = {{"runs", runs}};
+  // IRL optima are often not unique: each backend's reward is its own.
+  for (const auto& [backend, result] : solved) {
+    report.Text("The recovered reward (" + backend + "):\n\n");
+    report.StateTable(result.reward);
+  }
+  IrlPath(mdp, expert, options, solved.front().first, report);
+}
 
-  // The lambda path on the first backend, up to just past the threshold where
-  // R = 0 becomes optimal.
-  const std::unique_ptr<LpSolver> solver = CreateLpSolver(backends.front());
-  const IrlThreshold threshold = IrlL1Threshold(mdp, expert, options, *solver);
-  if (!threshold.found()) {
-    throw InvalidInput("the IRL l1 threshold: " + threshold.message);
-  }
-  constexpr int kPathPoints = 12;
-  std::vector<IrlPathPoint> points;
-  nlohmann::json path = nlohmann::json::array();
-  for (int k = 0; k < kPathPoints; ++k) {
-    IrlOptions point = options;
-    point.l1 = 1.1 * threshold.l1 * k / (kPathPoints - 1);
-    const IrlResult result = SolveIrl(mdp, expert, point, *solver);
-    if (!result.solved()) {
-      throw InvalidInput(StrFormat("IRL at l1 %s: %s", Number(point.l1).c_str(),
-                                   result.message.c_str()));
+// The compact features of the TD study: the richest of RankCompactFeatures
+// whose design over the sampled states has full column rank and whose LSTD
+// system is regular (full rank makes it so for almost every gamma, not all:
+// the uniform nu is not pi's own). Each richer family goes into
+// `passed_over` with the reason; on success *lstd holds its LSTD run.
+std::optional<FeatureSpec> ChooseCompactFeatures(
+    const Mdp& mdp, const TransitionTable& table, std::span<const int> states,
+    const LstdOptions& options, TdResult* lstd, nlohmann::json& passed_over) {
+  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
+    std::string reason;
+    if (candidate.rank.full()) {
+      *lstd = RunLstd(mdp, table,
+                      LinearValueFunction(BuildFeatures(candidate.spec, mdp)),
+                      options);
+      if (lstd->summary.termination != Termination::kFailed) {
+        return candidate.spec;
+      }
+      reason = lstd->summary.message;
+    } else {
+      reason = StrFormat(
+          "its %s have rank %d over %s",
+          Counted(candidate.rank.features, "feature").c_str(),
+          candidate.rank.rank,
+          Counted(static_cast<long long>(states.size()), "state").c_str());
     }
-    points.push_back({point.l1, result.objective, result.reward_l1_norm});
-    path.push_back({{"l1", point.l1},
-                    {"objective", result.objective},
-                    {"reward_l1_norm", result.reward_l1_norm}});
+    passed_over.push_back(
+        {{"features", candidate.spec.ToString()}, {"reason", reason}});
   }
-  report.results()["irl"]["l1_threshold"] = threshold.l1;
-  report.results()["irl"]["l1_path"] = path;
-  report.Text(StrFormat(
-      "The l1 weight trades the margin for sparsity: above lambda* = %s "
-      "(%s), R = 0 is the only optimum.\n\n"
-      "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
-      Number(threshold.l1).c_str(), backends.front().c_str()));
-  for (const IrlPathPoint& point : points) {
-    report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
-                          Number(point.objective).c_str(),
-                          Number(point.reward_l1_norm).c_str()));
+  return std::nullopt;
+}
+
+// "poly:3: why; poly:2: why" of passed_over.
+std::string PassedOverText(const nlohmann::json& passed_over) {
+  std::string text;
+  for (const nlohmann::json& entry : passed_over) {
+    if (!text.empty()) text += "; ";
+    text += entry["features"].get<std::string>() + ": " +
+            entry["reason"].get<std::string>();
   }
-  report.Text("\n");
-  report.Picture(
-      "irl_path", "The l1 path",
-      DrawCurves(IrlPathPicture("The l1 path of IRL (" + backends.front() + ")",
-                                points),
-                 report.format()));
+  return text;
 }
 
 void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
+  report.Text("## 3. TD policy evaluation\n\n");
+  if (mdp.num_terminal_states() == mdp.num_states()) {
+    const std::string why =
+        "every state is terminal, so V^π = 0 and there is no state to sample";
+    report.Text("Skipped: " + why + ".\n\n");
+    report.results()["td"] = {{"skipped", why}};
+    return;
+  }
   PlanningOptions course;
   course.gamma = gamma;
   const StochasticPolicy pi = StochasticPolicy::FromDeterministic(
       Plan(mdp, course).policy, mdp.num_actions());
-  report.Text(
-      "## 3. TD policy evaluation\n\n"
-      "The optimal policy's V^π estimated from samples (s uniform over the "
-      "non-terminal states, a ~ π, s' ~ P) and judged against the exact V^π. "
-      "c is the largest Bellman error max_s |f(s) − (T_π f)(s)|; the course's "
-      "bound says the sup error is at most c / (1 − γ).\n\n"
-      "| method | features | samples | sup error | ν-weighted error | c | "
-      "bound c/(1−γ) | bound holds |\n"
-      "|---|---|---:|---:|---:|---:|---:|---|\n");
   constexpr int64_t kSamples = 200000;
   Rng rng(seed);
   const ReplayBuffer buffer = CollectSamples(
       mdp, pi, StateDistribution::kUniform, kSamples, /*horizon=*/1000, rng);
   const TransitionTable table = TabulateTransitions(buffer.transitions());
   const std::vector<double> nu = UniformOverNonTerminal(mdp);
+  const std::vector<int> states = SampledStates(table, mdp.num_states());
+
+  OnlineTdOptions online;
+  online.gamma = gamma;
+  online.samples = kSamples;
+  online.seed = seed;
+  LstdOptions lstd;
+  lstd.gamma = gamma;
+  FittedTdOptions fitted;
+  fitted.gamma = gamma;
+  nlohmann::json passed_over = nlohmann::json::array();
+  TdResult compact_lstd;
+  const std::optional<FeatureSpec> compact = ChooseCompactFeatures(
+      mdp, table, states, lstd, &compact_lstd, passed_over);
+  nlohmann::json choice = {{"states_sampled", states.size()},
+                           {"passed_over", passed_over}};
+  std::string features_text =
+      "Tabular features (one per state) fit any model; beside them the study "
+      "takes the richest polynomial of poly:3, poly:2, poly:1 whose design "
+      "(its features at the " +
+      Counted(static_cast<long long>(states.size()), "state") +
+      " sampled) has full column rank, so that its fit is unique. ";
+  if (compact) {
+    choice["chosen"] = compact->ToString();
+    features_text += "Here that is " + compact->ToString();
+    if (!passed_over.empty()) {
+      features_text += ", after " + PassedOverText(passed_over);
+    }
+    features_text += ".";
+  } else {
+    choice["chosen"] = nullptr;
+    const std::string why =
+        mdp.grid() ? "no polynomial fits: " + PassedOverText(passed_over)
+                   : "the polynomials need a grid, and this model has none";
+    choice["reason"] = why;
+    features_text += "Here " + why + "; TD runs with tabular features alone.";
+  }
+  report.Text(
+      "The optimal policy's V^π estimated from samples (s uniform over the "
+      "non-terminal states, a ~ π, s' ~ P) and judged against the exact V^π. "
+      "c is the largest Bellman error max_s |f(s) − (T_π f)(s)|; the course's "
+      "bound says the sup error is at most c / (1 − γ). " +
+      features_text +
+      "\n\n"
+      "| method | features | samples | sup error | ν-weighted error | c | "
+      "bound c/(1−γ) | bound holds |\n"
+      "|---|---|---:|---:|---:|---:|---:|---|\n");
   nlohmann::json runs = nlohmann::json::array();
+  // The features here have a full-rank design, where every method is
+  // well-posed: a failure is a fault, not a property of the lake.
   const auto add = [&](const std::string& method, const std::string& features,
                        const TdResult& result) {
     if (result.summary.termination == Termination::kFailed) {
@@ -396,33 +528,38 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
                     {"bound", assessment.bound},
                     {"bound_holds", assessment.bound_holds}});
   };
-  const std::vector<std::string> feature_specs =
-      report.has_grid() ? std::vector<std::string>{"tabular", "poly:3"}
-                        : std::vector<std::string>{"tabular"};
-  OnlineTdOptions online;
-  online.gamma = gamma;
-  online.samples = kSamples;
-  online.seed = seed;
-  LstdOptions lstd;
-  lstd.gamma = gamma;
-  FittedTdOptions fitted;
-  fitted.gamma = gamma;
-  for (const std::string& spec : feature_specs) {
-    const AnyValueFunction f = BuildValueFunction(ParseFeatureSpec(spec), mdp);
-    add("online TD", spec, RunOnlineTdOnBuffer(mdp, buffer, f, online));
-    add("fitted TD (Ceres)", spec, RunFittedTd(mdp, table, f, fitted));
-    add("LSTD", spec,
-        RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd));
-  }
+  const auto run_methods = [&](const FeatureSpec& spec,
+                               const TdResult& lstd_result) {
+    const AnyValueFunction f = BuildValueFunction(spec, mdp);
+    // A step moves f(s) by mu_n |phi(s)|^2 times its TD error; at most half
+    // of it, so that no update overshoots its target (with poly:3, whose
+    // |phi|^2 reaches 10 in a corner, a step of 0.5 diverges on the 4x4 lake
+    // at gamma = 0). Tabular steps stay 0.5.
+    const FeatureMatrix& phi = std::get<LinearValueFunction>(f).features();
+    double largest = 0.0;
+    for (const int s : states) largest = std::max(largest, phi.SquaredNorm(s));
+    OnlineTdOptions normalised = online;
+    normalised.step_size = 0.5 / largest;
+    add("online TD", spec.ToString(),
+        RunOnlineTdOnBuffer(mdp, buffer, f, normalised));
+    add("fitted TD (Ceres)", spec.ToString(),
+        RunFittedTd(mdp, table, f, fitted));
+    add("LSTD", spec.ToString(), lstd_result);
+  };
+  const FeatureSpec tabular_spec = ParseFeatureSpec("tabular");
+  run_methods(
+      tabular_spec,
+      RunLstd(mdp, table, LinearValueFunction(BuildFeatures(tabular_spec, mdp)),
+              lstd));
+  if (compact) run_methods(*compact, compact_lstd);
   report.Text("\n");
-  report.results()["td"] = {{"runs", runs}};
+  report.results()["td"] = {{"features", choice}, {"runs", runs}};
 
   // Online TD's error against the samples it has seen, tabular, from fresh
   // uniform samples: each count is its own seeded run.
   Curve error{"online TD, tabular: sup error", {}, {}};
   Curve weighted{"online TD, tabular: ν-weighted error", {}, {}};
-  const AnyValueFunction tabular =
-      BuildValueFunction(ParseFeatureSpec("tabular"), mdp);
+  const AnyValueFunction tabular = BuildValueFunction(tabular_spec, mdp);
   nlohmann::json curve = nlohmann::json::array();
   for (const int64_t samples : {1000, 3000, 10000, 30000, 100000, 300000}) {
     OnlineTdOptions run = online;
@@ -506,16 +643,20 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
     }
     distance = std::sqrt(distance);
     const std::string name = GradientEstimatorName(estimator);
+    const double relative = RelativeTo(distance, exact_norm);
     report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
-                          Number(distance).c_str(),
-                          Number(distance / exact_norm).c_str(),
+                          Number(distance).c_str(), Number(relative).c_str(),
                           Number(estimate.total_variance).c_str()));
     estimators.push_back({{"estimator", name},
                           {"distance_to_exact", distance},
-                          {"relative_distance", distance / exact_norm},
+                          {"relative_distance", NumberOrNull(relative)},
                           {"total_variance", estimate.total_variance}});
   }
-  report.Text("\n");
+  report.Text(exact_norm == 0.0
+                  ? "\nThe exact gradient is 0 here (J does not depend on the "
+                    "policy near the uniform one), so relative distances are "
+                    "not defined.\n\n"
+                  : "\n");
   report.results()["policy_gradient"] = {{"horizon", options.horizon},
                                          {"exact_gradient_norm", exact_norm},
                                          {"estimators", estimators}};
@@ -525,8 +666,9 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
   report.Text(StrFormat(
       "Then training by gradient ascent with each estimator, from the same "
       "seed (%s ascent, %d episodes a step, %d steps), against the "
-      "finite-horizon optimum J* = %s:\n\n"
-      "| estimator | learned J | gap to J* |\n|---|---:|---:|\n",
+      "finite-horizon optimum J* = %s (the gap J* − J, and as a share of "
+      "|J*| where J* is not 0):\n\n"
+      "| estimator | learned J | J* − J | gap to J* |\n|---|---:|---:|---:|\n",
       AscentName(options.ascent), options.episodes_per_step, options.iterations,
       Number(optimum).c_str()));
   // Kept in place: the curves' runs point into it.
@@ -550,12 +692,14 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
     trained.push_back(TrainPolicyGradient(mdp, run));
     runs.push_back({name, &trained.back()});
     const double learned = trained.back().exact_objective;
-    const double gap = (optimum - learned) / std::abs(optimum);
-    report.Text(StrFormat("| %s | %s | %s |\n", name.c_str(),
-                          Number(learned).c_str(), Percent(gap).c_str()));
+    const double gap = RelativeTo(optimum - learned, std::abs(optimum));
+    report.Text(StrFormat(
+        "| %s | %s | %s | %s |\n", name.c_str(), Number(learned).c_str(),
+        Number(optimum - learned).c_str(), Percent(gap).c_str()));
     training.push_back({{"estimator", name},
                         {"learned_objective", learned},
-                        {"gap_percent", 100.0 * gap}});
+                        {"gap", optimum - learned},
+                        {"gap_percent", NumberOrNull(100.0 * gap)}});
   }
   report.Text(
       "\nThe estimators differ in their noise alone, so the ones with less "
