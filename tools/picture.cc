@@ -427,6 +427,7 @@ struct Layout {
   double cell = 0.0;
   double grid_x = 0.0;
   double grid_y = 0.0;
+  double key_width = 0.0;  // the key's rows wrap at this width
   int width = 0;
   int height = 0;
 };
@@ -443,16 +444,20 @@ Layout LayOut(const GridLayout& grid, const std::string& title, bool has_legend,
   const double grid_width = grid.cols * layout.cell;
   const double grid_height = grid.rows * layout.cell;
   const double legend = has_legend ? kLegendWidth : 0.0;
-  const double key_height =
-      layout.cell >= kMinVectorCellPixels
-          ? kKeyRowHeight * KeyRows(key, grid_width + legend)
-          : 0.0;
-  const double body =
-      std::max(grid_height + key_height, has_legend ? kMinLegendHeight : 0.0);
   // As wide as the title too (15 px bold), which small grids would cut off.
   layout.width = static_cast<int>(
       std::ceil(2 * kMargin +
                 std::max(grid_width + legend, TextWidth(title, 15.0, true))));
+  // The legend reaches below a grid shorter than it (a corridor): the key
+  // under the grid then keeps to the grid's width, clear of the legend.
+  layout.key_width = has_legend && grid_height < kMinLegendHeight
+                         ? grid_width
+                         : layout.width - 2 * kMargin;
+  const double key_height = layout.cell >= kMinVectorCellPixels
+                                ? kKeyRowHeight * KeyRows(key, layout.key_width)
+                                : 0.0;
+  const double body =
+      std::max(grid_height + key_height, has_legend ? kMinLegendHeight : 0.0);
   layout.height = static_cast<int>(std::ceil(layout.grid_y + body + kMargin));
   return layout;
 }
@@ -595,7 +600,7 @@ void DrawGrid(const Mdp& mdp, const Layout& layout, const std::string& title,
     }
   }
   DrawKey(key, layout.grid_x, layout.grid_y + grid.rows * cell,
-          layout.width - 2 * kMargin, canvas);
+          layout.key_width, canvas);
 }
 
 void CheckGrid(const Mdp& mdp) {
