@@ -361,6 +361,13 @@ bool IrlOptions::IsValid(std::string* error) const {
     *error = "rmax must be a positive number, got " + FormatNumber(rmax);
     return false;
   }
+  if (!std::isfinite(2.0 * rmax / (1.0 - gamma))) {
+    *error = StrFormat(
+        "rmax %s with gamma %s: values under R, up to 2 rmax / (1 - gamma), "
+        "would overflow a double",
+        FormatNumber(rmax).c_str(), FormatNumber(gamma).c_str());
+    return false;
+  }
   if (!(l1 >= 0.0) || !std::isfinite(l1)) {
     *error = "the l1 weight must be a number >= 0, got " + FormatNumber(l1);
     return false;
@@ -443,6 +450,13 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
   return irl;
 }
 
+double IrlCollapseBound(const Mdp& mdp, double gamma) {
+  int non_terminal = 0;
+  for (int s = 0; s < mdp.num_states(); ++s)
+    non_terminal += !mdp.is_terminal(s);
+  return 2.0 * non_terminal / (1.0 - gamma);
+}
+
 IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
                    const IrlOptions& options, const LpSolver& solver,
                    const LpOptions& lp_options) {
@@ -453,25 +467,42 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
   IrlResult result;
   result.formulation = Resolve(options.formulation, mdp);
   result.lp_backend = solver.name();
-  const IrlLp irl = BuildIrlLp(mdp, expert, options, result.formulation);
+  // The LP solved: rmax 1 (R and the objective scale with rmax), and l1 no
+  // larger than twice the collapse bound, or 1 where the bound is 0 (above it
+  // R = 0 is the only optimum, whatever l1), so that its costs stay within a
+  // few orders of each other.
+  IrlOptions unit = options;
+  unit.rmax = 1.0;
+  unit.l1 = std::min(options.l1,
+                     std::max(1.0, 2.0 * IrlCollapseBound(mdp, options.gamma)));
+  const IrlLp irl = BuildIrlLp(mdp, expert, unit, result.formulation);
   const LpProblem& lp = irl.problem;
   result.build_seconds = stopwatch.Seconds();
   result.lp = solver.Solve(lp, lp_options);
   const std::string backend = "LP " + result.lp_backend;
   result.message = CheckOptimum(backend, lp, result.lp, lp_options);
   if (result.message.empty()) {
-    result.reward = irl.Reward(result.lp.primal);
-    result.objective = result.lp.objective;
+    const std::vector<double> unit_reward = irl.Reward(result.lp.primal);
+    // Least advantage and round-off are judged on the unit problem, relative
+    // to rmax.
+    const double unit_advantage =
+        MinAdvantage(mdp, expert, unit_reward, options.gamma);
+    result.expert_optimal = unit_advantage >= -options.tolerance;
+    result.min_advantage = options.rmax * unit_advantage;
+    result.objective = options.rmax * result.lp.objective;
+    result.reward.reserve(unit_reward.size());
     result.reward_l1_norm = 0.0;
     result.nonzeros = 0;
-    for (const double r : result.reward) {
-      result.reward_l1_norm += std::abs(r);
-      result.nonzeros += !IsRoundOff(r, options);
+    for (const double r : unit_reward) {
+      result.reward.push_back(options.rmax * r);
+      result.reward_l1_norm += options.rmax * std::abs(r);
+      result.nonzeros += !IsRoundOff(r, unit);
     }
-    result.min_advantage =
-        MinAdvantage(mdp, expert, result.reward, options.gamma);
-    result.expert_optimal = result.min_advantage >= -options.tolerance;
     result.message = backend + ": " + result.lp.BriefReport();
+    if (options.rmax != 1.0) {
+      result.message +=
+          " (solved for rmax 1, scaled by " + FormatNumber(options.rmax) + ")";
+    }
   }
   result.lp.primal.clear();
   result.lp.dual.clear();
@@ -538,9 +569,12 @@ IrlReplanning ReplanOnReward(const Mdp& mdp, const DeterministicPolicy& expert,
                              std::span<const double> reward,
                              const IrlOptions& options) {
   CheckInput(mdp, expert, options);
-  return {Replan(RewardOnArrivalModel(mdp, reward), expert, options.gamma,
+  CheckReward(mdp, reward);
+  std::vector<double> unit_reward(reward.begin(), reward.end());
+  for (double& r : unit_reward) r /= options.rmax;
+  return {Replan(RewardOnArrivalModel(mdp, unit_reward), expert, options.gamma,
                  options.tolerance),
-          Replan(LpRewardModel(mdp, reward, options.gamma), expert,
+          Replan(LpRewardModel(mdp, unit_reward, options.gamma), expert,
                  options.gamma, options.tolerance)};
 }
 

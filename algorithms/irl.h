@@ -76,8 +76,9 @@ std::vector<std::string> IrlFormulationNames();
 // its small examples.
 inline constexpr int kIrlDenseStateLimit = 16;
 
-// Advantages (Q(s, pi(s)) - Q(s, a)) above -this count as the expert being
-// optimal, and Q-values within this of the best as tied when re-planning. The
+// Advantages (Q(s, pi(s)) - Q(s, a)) above -this x rmax count as the expert
+// being optimal, and Q-values within this x rmax of the best as tied when
+// re-planning. The
 // LP answers are feasible within the backends' 1e-7 (relative), yet the least
 // advantage measured over the test suite's lakes is -4e-12; real advantages
 // under a recovered R are 3e-3 and larger, or exactly 0 where the LP made
@@ -88,7 +89,8 @@ struct IrlOptions {
   // In [0, 1): with terminal states absorbing, gamma = 1 makes I - gamma P_pi
   // singular.
   double gamma = 0.9;
-  // |R(s)| <= rmax; > 0.
+  // |R(s)| <= rmax; > 0, and 2 rmax / (1 - gamma), the largest value
+  // difference under R, must be a finite double.
   double rmax = 1.0;
   // The weight lambda of ||R||_1; >= 0.
   double l1 = 0.5;
@@ -117,7 +119,8 @@ struct IrlResult {
   // Checked independently of the LP: pi is evaluated exactly under R in the
   // LP's own model (LpRewardModel below), and min_advantage is the least
   // Q(s, pi(s)) - Q(s, a) over non-terminal s and a != pi(s) (+infinity when
-  // there is no such pair). expert_optimal: min_advantage >= -tolerance.
+  // there is no such pair). expert_optimal: min_advantage >=
+  // -tolerance x rmax.
   double min_advantage = std::numeric_limits<double>::quiet_NaN();
   bool expert_optimal = false;
   // Building the LP (the dense rows' solves included) and solving it.
@@ -154,10 +157,25 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
                  const IrlOptions& options, IrlFormulation formulation,
                  bool normalised = false);
 
+// 2 N / (1 - gamma), N the number of non-terminal states: a bound on the
+// l1 threshold below (each of the N terms D_a(s) R is at most
+// 2 ||V||_inf <= 2 ||R||_1 / (1 - gamma)). For every l1 above it, R = 0 is the
+// only optimum.
+double IrlCollapseBound(const Mdp& mdp, double gamma);
+
 // Solves the LP with `solver` and checks the answer. An LP that is not
 // optimal is not an exception: IrlResult::message and lp say what the backend
-// said, and reward is empty. Throws InvalidInput for invalid options,
-// lp_options or policy (wrong length, action out of range).
+// said, and reward is empty.
+//
+// Scaling: the LP is homogeneous in rmax (R at rmax c is c times R at rmax 1,
+// the objective too; l1 is a ratio of two terms that both scale with R, so it
+// does not scale), and above IrlCollapseBound every l1 gives R = 0. SolveIrl
+// therefore solves the LP for rmax 1, with l1 capped at twice that bound, and
+// scales the answer back: any finite rmax and l1 are solved as accurately as
+// rmax 1 and l1 of order 1. The round-off threshold and expert_optimal are
+// relative to rmax: min_advantage >= -tolerance x rmax. Throws InvalidInput
+// for invalid options, lp_options or policy (wrong length, action out of
+// range).
 IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
                    const IrlOptions& options, const LpSolver& solver,
                    const LpOptions& lp_options = {});
@@ -213,7 +231,11 @@ struct Replanning {
 Replanning Replan(const Mdp& model, const DeterministicPolicy& expert,
                   double gamma, double tolerance);
 
-// Both re-runs the course text asks about, on `mdp`'s transitions.
+// Both re-runs the course text asks about, on `mdp`'s transitions. They plan
+// on reward / options.rmax, which changes no policy and no agreement (both are
+// invariant to a positive scale of the reward) and keeps kReplanTolerance and
+// the tie tolerance meaningful for any rmax: the plans' values are in units of
+// rmax.
 struct IrlReplanning {
   Replanning course_rerun;  // RewardOnArrivalModel
   Replanning lp_model;      // LpRewardModel

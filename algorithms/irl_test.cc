@@ -313,6 +313,81 @@ TEST_P(IrlBackendTest, RewardCollapsesToZeroAboveTheThreshold) {
   EXPECT_GT(below.objective, 1e-6);
 }
 
+// The LP is homogeneous in rmax: R and the objective at rmax c are c times
+// those at rmax 1, and l1 does not scale (it weighs two terms that both scale
+// with R). SolveIrl solves for rmax 1 and scales back, so the law is checked
+// here against the LP built and solved at rmax c itself, for c where that LP
+// is well within both backends' reach; then for rmax from 1e-300 to 1e300,
+// where only the scaled solve works (CLP asserted), the answer must obey the
+// law and make the expert optimal by the oracle.
+TEST_P(IrlBackendTest, RmaxOfAnyMagnitudeScalesTheAnswer) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  const DeterministicPolicy expert = CourseExpert(mdp);
+  const DenseOracle oracle(mdp, expert, 0.9);
+  for (const IrlFormulation formulation : kFormulations) {
+    IrlOptions options;
+    options.formulation = formulation;
+    const IrlResult unit = SolveIrl(mdp, expert, options, *solver_);
+    ASSERT_TRUE(unit.solved()) << unit.message;
+    ASSERT_GT(unit.objective, 0.1);
+    for (const double c : {0.1, 10.0, 1000.0}) {
+      IrlOptions scaled = options;
+      scaled.rmax = c;
+      const LpResult direct = solver_->Solve(
+          BuildIrlLp(mdp, expert, scaled, formulation).problem, {});
+      ASSERT_TRUE(direct.optimal()) << direct.message;
+      EXPECT_LT(RelativeDifference(direct.objective / c, unit.objective),
+                kObjectiveTolerance)
+          << "rmax " << c;
+    }
+    for (const double c :
+         {1e-300, 1e-200, 1e-25, 1e-8, 1e8, 1e25, 1e200, 1e300}) {
+      SCOPED_TRACE(
+          StrFormat("%s, rmax %g", IrlFormulationName(formulation), c));
+      IrlOptions scaled = options;
+      scaled.rmax = c;
+      const IrlResult result = SolveIrl(mdp, expert, scaled, *solver_);
+      ASSERT_TRUE(result.solved()) << result.message;
+      EXPECT_LT(RelativeDifference(result.objective / c, unit.objective),
+                kObjectiveTolerance);
+      std::vector<double> shrunk = result.reward;
+      for (double& r : shrunk) r /= c;
+      EXPECT_LE(oracle.LargestGain(shrunk), kAdvantageTolerance);
+      EXPECT_LT(RelativeDifference(oracle.Objective(shrunk, options.l1),
+                                   unit.objective),
+                kObjectiveTolerance);
+      EXPECT_TRUE(result.expert_optimal);
+      EXPECT_EQ(result.nonzeros, unit.nonzeros);
+    }
+  }
+}
+
+// Above IrlCollapseBound, which bounds the threshold, R = 0 is the only
+// optimum for every l1: 1e25 (which CLP asserted on) and 1e300 give R = 0,
+// objective 0, as 2x the bound does.
+TEST_P(IrlBackendTest, HugeL1GivesZeroReward) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  const DeterministicPolicy expert = CourseExpert(mdp);
+  IrlOptions options;
+  const double bound = IrlCollapseBound(mdp, options.gamma);
+  EXPECT_DOUBLE_EQ(bound, 2.0 * 15 / (1.0 - 0.9));
+  const IrlThreshold threshold = IrlL1Threshold(mdp, expert, options, *solver_);
+  ASSERT_TRUE(threshold.found()) << threshold.message;
+  EXPECT_LE(threshold.l1, bound);
+  for (const IrlFormulation formulation : kFormulations) {
+    for (const double l1 : {2.0 * bound, 1e25, 1e300}) {
+      SCOPED_TRACE(StrFormat("%s, l1 %g", IrlFormulationName(formulation), l1));
+      options.formulation = formulation;
+      options.l1 = l1;
+      const IrlResult result = SolveIrl(mdp, expert, options, *solver_);
+      ASSERT_TRUE(result.solved()) << result.message;
+      EXPECT_EQ(result.nonzeros, 0);
+      EXPECT_NEAR(result.objective, 0.0, kObjectiveTolerance);
+      EXPECT_TRUE(result.expert_optimal);
+    }
+  }
+}
+
 // Much public IRL code (MatthewJA/Inverse-Reinforcement-Learning's
 // irl/linear_irl.py and its many copies) builds the rows as
 // (P_pi(s)(s) - P_a(s)) (I - gamma P_{pi(s)})^-1: the inverse of the matrix of

@@ -75,13 +75,19 @@ PlanningResult PlanByLinearProgram(const Mdp& mdp,
     summary.message =
         backend + ": " + LpStatusName(lp.status) + ": " + lp.message;
   } else {
-    GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
-        mdp, lp.primal, options.gamma, options.tie_tolerance);
+    // The residual and the ties are judged relative to the problem's own
+    // magnitude, as the LP was solved, so that rewards of 1e-300 are held to
+    // the same standard as rewards of 1.
     double largest = 0.0;
     for (const double v : lp.primal) largest = std::max(largest, std::abs(v));
+    for (const double r : mdp.rewards()) {
+      largest = std::max(largest, std::abs(r));
+    }
+    GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
+        mdp, lp.primal, options.gamma,
+        std::ldexp(options.tie_tolerance, -LpScalingExponent(largest)));
     const double acceptable = kLpPlanningResidualFactor *
-                              lp_options.primal_feasibility_tolerance *
-                              (1.0 + largest);
+                              lp_options.primal_feasibility_tolerance * largest;
     summary.bellman_residual = greedy.residual;
     if (!(greedy.residual <= acceptable)) {
       summary.message = StrFormat(

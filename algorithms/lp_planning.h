@@ -39,10 +39,12 @@ LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma);
 
 // Solves that LP with `solver` and reads V* from its primal solution; the
 // policy is greedy in V* (ties to the lowest action within
-// options.tie_tolerance) and the summary's residual and bounds come from the
-// same one-pass helper the other planners use. Of `options` only gamma and
-// tie_tolerance apply (the algorithm, tolerance and iteration fields belong to
-// the iterative planners); the LP's limits are in `lp_options`.
+// options.tie_tolerance, relative for rewards far from order 1: divided by
+// 2^LpScalingExponent(max(|V|_inf, |r|_inf))) and the summary's residual and
+// bounds come from the same one-pass helper the other planners use. Of
+// `options` only gamma and tie_tolerance apply (the algorithm, tolerance and
+// iteration fields belong to the iterative planners); the LP's limits are in
+// `lp_options`.
 //
 // Accuracy: the backends stop within their feasibility tolerances (1e-7 by
 // default, relative, CLP's on its scaled problem), so V is within about 1e-6
@@ -55,10 +57,15 @@ LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma);
 // Any other outcome is not an exception: termination is kFailed, message names
 // the backend, its status and its own words, and values and policy are empty.
 // That includes an answer the backend calls optimal whose Bellman residual
-// exceeds kLpPlanningResidualFactor x primal tolerance x (1 + |V|_inf): that is
-// no rounding but a wrong vertex. `lp_result`, when given, receives the
-// backend's result as it came (status, message, iterations, seconds, primal =
-// V).
+// exceeds kLpPlanningResidualFactor x primal tolerance x max(|V|_inf, |r|_inf)
+// (relative, so that the check means the same for rewards of 1e-300 and of
+// 1e300): that is no rounding but a wrong vertex.
+//
+// Scaling: V* scales with the rewards (c r gives c V*), and LpSolver::Solve
+// solves the LP scaled to order 1, so rewards of any finite magnitude are
+// solved as accurately as rewards of order 1. `lp_result`, when given, receives
+// the backend's result as it came (status, message, iterations, seconds, primal
+// = V).
 //
 // Throws InvalidInput for invalid options or lp_options, or a gamma the model
 // does not allow.

@@ -181,9 +181,11 @@ class WrongOptimumSolver final : public LpSolver {
  public:
   WrongOptimumSolver(const Mdp& mdp, double value) : mdp_(mdp), value_(value) {}
   std::string name() const override { return "wrong"; }
+  LpLimits limits() const override { return {}; }
 
  protected:
-  LpOutcome Run(const LpProblem& problem, const LpOptions&, const Stopwatch&,
+  LpOutcome Run(const LpProblem& problem, const LpColumnMatrix&,
+                const LpOptions&, const Stopwatch&,
                 LpResult& result) const override {
     result.primal.assign(problem.num_cols(), 0.0);
     for (int s = 0; s < mdp_.num_states(); ++s) {
@@ -227,6 +229,76 @@ TEST(LpPlanningVerificationTest, AFeasibleWrongOptimumIsReportedNotReturned) {
   EXPECT_THAT(result.summary.message,
               HasSubstr("miss the Bellman equation by"));
   EXPECT_THAT(result.values, IsEmpty());
+}
+
+// The oracle: policy iteration, whose evaluations are exact linear solves,
+// so that gamma near 1 costs no more than gamma = 0.9.
+PlanningResult Oracle(const Mdp& mdp, double gamma) {
+  PlanningOptions options;
+  options.algorithm = PlanningAlgorithm::kPolicyIteration;
+  options.gamma = gamma;
+  const PlanningResult result = Plan(mdp, options);
+  EXPECT_TRUE(result.summary.converged()) << result.summary.message;
+  return result;
+}
+
+// Multiplying every reward by c multiplies V* by c. Rewards of 1e-300 (CLP's
+// and GLPK's absolute tolerances would take V = 0) to 1e300 (CLP asserted from
+// about 1e25 on): V_lp / c must match V* of the unscaled rewards as closely as
+// at c = 1, within the summary's own bound, itself scaled by c.
+TEST_P(LpPlanningBackendTest, RewardsOfAnyMagnitudeScaleTheValues) {
+  FrozenLakeDynamics dynamics;
+  dynamics.reward_frozen = -0.04;
+  const Mdp unscaled = BuildFrozenLake(FrozenLake4x4Map(), dynamics);
+  const PlanningResult reference = Oracle(unscaled, 0.9);
+  for (const double c : {1e-300, 1e-200, 1e-100, 1e-25, 1e-20, 1e-8, 1e8, 1e20,
+                         1e25, 1e100, 1e200, 1e300}) {
+    SCOPED_TRACE(StrFormat("rewards x %g", c));
+    FrozenLakeDynamics scaled = dynamics;
+    scaled.reward_frozen *= c;
+    scaled.reward_hole *= c;
+    scaled.reward_goal *= c;
+    const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map(), scaled);
+    const PlanningResult result = PlanByLinearProgram(mdp, {}, *solver_);
+    ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+    const double bound = result.summary.value_error_bound / c;
+    EXPECT_LT(bound, kLargestBound);
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      EXPECT_NEAR(result.values[s] / c, reference.values[s],
+                  bound + kOracleError)
+          << "state " << s;
+    }
+    EXPECT_EQ(
+        ComparePolicies(unscaled, result.policy, reference.policy,
+                        reference.values, 0.9, 2.0 * (bound + kOracleError))
+            .within_ties,
+        1.0);
+  }
+}
+
+// gamma = 1e-300 makes gamma P entries of 1e-301, which neither backend takes
+// (LpSolver::Solve leaves them out): V* = max_a r(s, a) up to 1e-300. gamma = 1
+// - 1e-6 makes 1 - gamma P(s|s,a) as small as 1e-6 and V* as large as 1e6. The
+// LP's values are within 1e-6 of the largest |V*|: its 1e-7 tolerance,
+// relative, and a little room.
+TEST_P(LpPlanningBackendTest, GammaNearZeroAndNearOne) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  for (const double gamma : {1e-300, 1e-10, 0.999, 1.0 - 1e-6}) {
+    SCOPED_TRACE(StrFormat("gamma %.17g", gamma));
+    const PlanningResult reference = Oracle(mdp, gamma);
+    PlanningOptions options;
+    options.gamma = gamma;
+    const PlanningResult result = PlanByLinearProgram(mdp, options, *solver_);
+    ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+    double largest = 0.0;
+    for (const double v : reference.values) {
+      largest = std::max(largest, std::abs(v));
+    }
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      EXPECT_NEAR(result.values[s], reference.values[s], 1e-6 * largest)
+          << "state " << s;
+    }
+  }
 }
 
 TEST_P(LpPlanningBackendTest, RejectsGammaTheModelDoesNotAllow) {

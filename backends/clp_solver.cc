@@ -18,12 +18,13 @@
 namespace bellman {
 namespace {
 
-std::unique_ptr<ClpSimplex> Load(const LpProblem& problem, bool verbose) {
+std::unique_ptr<ClpSimplex> Load(const LpProblem& problem,
+                                 const LpColumnMatrix& matrix, bool verbose) {
   auto model = std::make_unique<ClpSimplex>();
   model->setLogLevel(verbose ? 1 : 0);
   // CLP loads the matrix by columns. Infinite bounds may be passed as they are:
-  // CLP turns every bound beyond 1e27 into its own infinity, COIN_DBL_MAX.
-  const LpColumnMatrix matrix = problem.ColumnMatrix();
+  // CLP turns every bound beyond 1e27 into its own infinity, COIN_DBL_MAX
+  // (LpSolver::Solve scales finite ones far below that).
   const std::vector<CoinBigIndex> col_start(matrix.col_start.begin(),
                                             matrix.col_start.end());
   model->loadProblem(problem.num_cols(), problem.num_rows(), col_start.data(),
@@ -150,13 +151,19 @@ class ClpSolver final : public LpSolver {
  public:
   std::string name() const override { return "clp"; }
 
-  LpOutcome Run(const LpProblem& problem, const LpOptions& options,
-                const Stopwatch& stopwatch, LpResult& result) const override {
+  // ClpSimplex drops entries below its smallElementValue, 1e-20 (and refuses
+  // a matrix with entries above 1e20, "bad element check", status 4; Solve
+  // hands it a largest entry in [1, 2)).
+  LpLimits limits() const override { return {1e-20}; }
+
+  LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,
+                const LpOptions& options, const Stopwatch& stopwatch,
+                LpResult& result) const override {
     std::unique_ptr<ClpSimplex> model;
     int iterations = 0;
     // One initialSolve on a fresh model, within what is left of the limits.
     const auto run = [&](ClpSolve::SolveType type, bool presolve) {
-      model = Load(problem, options.verbose);
+      model = Load(problem, matrix, options.verbose);
       model->setPrimalTolerance(options.primal_feasibility_tolerance);
       model->setDualTolerance(options.dual_feasibility_tolerance);
       model->setMaximumIterations(

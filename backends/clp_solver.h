@@ -27,7 +27,10 @@ namespace bellman {
 // kWarning and the secondary status in the message, since the solution is
 // usually usable but may violate the tolerances by a little.
 //
-// Bounds beyond 1e27 in magnitude are infinite to CLP.
+// limits(): entries below 1e-20 of the largest are left out, as CLP would drop
+// them. CLP also refuses entries beyond 1e20, reads a bound beyond 1e27 as
+// infinite and asserts on a cost of 1e25, which LpSolver::Solve's scaling
+// keeps away.
 std::unique_ptr<LpSolver> NewClpSolver();
 
 }  // namespace bellman

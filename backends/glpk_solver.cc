@@ -49,7 +49,7 @@ int BoundType(double lower, double upper) {
 // GLPK counts rows, columns and matrix entries from 1. Every call below gets
 // valid arguments: GLPK reports a bad one through glp_error, which aborts the
 // process.
-GlpProb Load(const LpProblem& problem) {
+GlpProb Load(const LpProblem& problem, const LpColumnMatrix& matrix) {
   GlpProb lp(glp_create_prob());
   glp_set_obj_dir(lp.get(),
                   problem.sense() == LpSense::kMaximize ? GLP_MAX : GLP_MIN);
@@ -73,7 +73,6 @@ GlpProb Load(const LpProblem& problem) {
   }
   // glp_load_matrix rejects duplicate (row, col) pairs; ColumnMatrix has summed
   // them.
-  const LpColumnMatrix matrix = problem.ColumnMatrix();
   const int nnz = static_cast<int>(matrix.value.size());
   std::vector<int> ia(nnz + 1), ja(nnz + 1);
   std::vector<double> ar(nnz + 1);
@@ -270,11 +269,21 @@ class GlpkSolver final : public LpSolver {
  public:
   std::string name() const override { return "glpk"; }
 
-  LpOutcome Run(const LpProblem& problem, const LpOptions& options,
-                const Stopwatch& stopwatch, LpResult& result) const override {
+  // GLPK's scaling squares entries: beside entries of order 1, one below about
+  // 1e-162 (or beyond 1e154) makes a scale factor underflow (overflow), and
+  // glp_set_rii or glp_set_sjj aborts the process ("invalid scale factor").
+  // Well above that, an entry of 1e-24 beside ones of order 1 made its simplex
+  // return an "optimum" that broke a row by 1; entries below 1e-20 of the
+  // largest (Solve hands it a largest entry in [1, 2)) are as many orders
+  // below the 1e-7 tolerances as CLP's drop.
+  LpLimits limits() const override { return {1e-20}; }
+
+  LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,
+                const LpOptions& options, const Stopwatch& stopwatch,
+                LpResult& result) const override {
     const bool barrier = options.method == LpMethod::kBarrier;
     const TerminalOutput terminal(options.verbose);
-    const GlpProb lp = Load(problem);
+    const GlpProb lp = Load(problem, matrix);
     const Budget budget(options, stopwatch);
     const int method =
         options.method == LpMethod::kPrimalSimplex ? GLP_PRIMAL : GLP_DUALP;

@@ -26,6 +26,11 @@ namespace bellman {
 // infeasible problems), the primal simplex settles the status. Iterations of
 // glp_interior are not counted (iterations is -1 for a barrier optimum).
 //
+// limits(): entries below 1e-20 of the largest are left out: beside entries
+// of order 1, GLPK's scaling aborts the process on entries below about 1e-162
+// (and beyond 1e154, which LpSolver::Solve's scaling keeps away), and its
+// simplex has returned infeasible "optima" with entries of 1e-24.
+//
 // GLPK writes to the terminal through a per-environment switch; Solve turns it
 // off unless verbose and restores it afterwards. Not safe to call from several
 // threads.

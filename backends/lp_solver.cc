@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <span>
 #include <utility>
 
 #include "mdp/error.h"
@@ -112,10 +114,122 @@ LpOutcome LpOutcome::Error(std::string message) {
   return {LpStatus::kError, LpCallStatus::kError, std::move(message)};
 }
 
+int LpScalingExponent(double largest) {
+  if (largest == 0.0) return 0;
+  const int exponent = std::ilogb(largest);
+  if (exponent >= kLpUnscaledLowest && exponent < kLpUnscaledHighest) return 0;
+  return -exponent;
+}
+
+namespace {
+
+double LargestFinite(std::span<const double> values, double largest) {
+  for (const double v : values) {
+    if (std::isfinite(v)) largest = std::max(largest, std::abs(v));
+  }
+  return largest;
+}
+
+// The problem a backend is given: costs times 2^cost_exponent, the matrix
+// times 2^row_exponent, column bounds times 2^bound_exponent (x = x' /
+// 2^bound_exponent) and row bounds times 2^(row_exponent + bound_exponent);
+// the offset is left out.
+struct Scaling {
+  int cost_exponent = 0;
+  int row_exponent = 0;
+  int bound_exponent = 0;
+
+  explicit Scaling(const LpProblem& problem) {
+    cost_exponent = LpScalingExponent(LargestFinite(problem.cost(), 0.0));
+    // The matrix always, so that LpLimits apply relative to its largest entry.
+    const double largest_entry = LargestFinite(problem.entry_value(), 0.0);
+    row_exponent = largest_entry == 0.0 ? 0 : -std::ilogb(largest_entry);
+    double bound = LargestFinite(problem.col_lower(),
+                                 LargestFinite(problem.col_upper(), 0.0));
+    for (const auto* values : {&problem.row_lower(), &problem.row_upper()}) {
+      for (const double v : *values) {
+        if (std::isfinite(v)) {
+          bound = std::max(bound, std::abs(std::ldexp(v, row_exponent)));
+        }
+      }
+    }
+    bound_exponent = LpScalingExponent(bound);
+  }
+
+  bool identity() const {
+    return cost_exponent == 0 && row_exponent == 0 && bound_exponent == 0;
+  }
+
+  LpProblem Apply(const LpProblem& problem) const {
+    LpProblem scaled(problem.sense());
+    for (int j = 0; j < problem.num_cols(); ++j) {
+      scaled.AddColumn(std::ldexp(problem.col_lower()[j], bound_exponent),
+                       std::ldexp(problem.col_upper()[j], bound_exponent),
+                       std::ldexp(problem.cost()[j], cost_exponent),
+                       problem.col_name(j));
+    }
+    const int row_bound_exponent = row_exponent + bound_exponent;
+    for (int i = 0; i < problem.num_rows(); ++i) {
+      scaled.AddRow(std::ldexp(problem.row_lower()[i], row_bound_exponent),
+                    std::ldexp(problem.row_upper()[i], row_bound_exponent), {},
+                    problem.row_name(i));
+    }
+    for (int k = 0; k < problem.num_entries(); ++k) {
+      scaled.AddEntry(problem.entry_row()[k], problem.entry_col()[k],
+                      std::ldexp(problem.entry_value()[k], row_exponent));
+    }
+    return scaled;
+  }
+
+  // From the scaled problem's solution to the problem's own: with
+  // k c = (m A)' y' + d', y = m y' / k and d = d' / k.
+  void Undo(const LpProblem& problem, LpResult& result) const {
+    for (double& x : result.primal) x = std::ldexp(x, -bound_exponent);
+    for (double& y : result.dual) {
+      y = std::ldexp(y, row_exponent - cost_exponent);
+    }
+    for (double& d : result.reduced_costs) d = std::ldexp(d, -cost_exponent);
+    result.objective =
+        problem.objective_offset() +
+        std::ldexp(result.objective, -bound_exponent - cost_exponent);
+  }
+};
+
+// Removes the entries of `matrix` below `smallest` in magnitude; returns how
+// many there were.
+int LeaveOutNegligible(double smallest, LpColumnMatrix& matrix) {
+  int kept = 0;
+  const int num_cols = static_cast<int>(matrix.col_start.size()) - 1;
+  for (int j = 0; j < num_cols; ++j) {
+    const int begin = matrix.col_start[j];
+    matrix.col_start[j] = kept;
+    for (int k = begin; k < matrix.col_start[j + 1]; ++k) {
+      if (std::abs(matrix.value[k]) < smallest) continue;
+      matrix.row_index[kept] = matrix.row_index[k];
+      matrix.value[kept] = matrix.value[k];
+      ++kept;
+    }
+  }
+  const int left_out = static_cast<int>(matrix.value.size()) - kept;
+  matrix.col_start[num_cols] = kept;
+  matrix.row_index.resize(kept);
+  matrix.value.resize(kept);
+  return left_out;
+}
+
+}  // namespace
+
 LpResult LpSolver::Solve(const LpProblem& problem,
                          const LpOptions& options) const {
   const Stopwatch stopwatch;
   ValidateLpInput(problem, options);
+  const Scaling scaling(problem);
+  std::optional<LpProblem> scaled_copy;
+  if (!scaling.identity()) scaled_copy = scaling.Apply(problem);
+  const LpProblem& scaled = scaled_copy ? *scaled_copy : problem;
+  LpColumnMatrix matrix = scaled.ColumnMatrix();
+  const int left_out =
+      LeaveOutNegligible(limits().smallest_coefficient, matrix);
   LpResult result;
   LpOutcome outcome;
   if (options.method == LpMethod::kBarrier &&
@@ -128,14 +242,21 @@ LpResult LpSolver::Solve(const LpProblem& problem,
                          ": the barrier method supports neither a time limit "
                          "nor an iteration limit");
   } else {
-    outcome = Run(problem, options, stopwatch, result);
+    outcome = Run(scaled, matrix, options, stopwatch, result);
+  }
+  if (left_out > 0) {
+    outcome.message +=
+        StrFormat(" (%d matrix %s below %s of the largest left out)", left_out,
+                  left_out == 1 ? "entry" : "entries",
+                  FormatNumber(limits().smallest_coefficient).c_str());
   }
   if (outcome.status == LpStatus::kOptimal) {
     // A backend's "optimal" is checked, not trusted: a point that breaks a
-    // bound by far more than the tolerance allows is a failure of the backend.
+    // bound by far more than the tolerance allows (of the whole problem, the
+    // entries left out included) is a failure of the backend.
     double scale = 1.0;
     for (const double x : result.primal) scale = std::max(scale, std::abs(x));
-    const double violation = problem.MaxBoundViolation(result.primal);
+    const double violation = scaled.MaxBoundViolation(result.primal);
     const double allowed =
         kOptimumViolationFactor * options.primal_feasibility_tolerance * scale;
     if (!(violation <= allowed)) {
@@ -147,6 +268,8 @@ LpResult LpSolver::Solve(const LpProblem& problem,
       result.dual.clear();
       result.reduced_costs.clear();
       result.objective = std::numeric_limits<double>::quiet_NaN();
+    } else if (scaled_copy) {
+      scaling.Undo(problem, result);
     }
   }
   result.status = outcome.status;

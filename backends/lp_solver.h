@@ -128,6 +128,43 @@ struct LpOutcome {
   static LpOutcome Error(std::string message);
 };
 
+// What a backend can take. LpSolver::Solve hands a backend the matrix
+// multiplied by the power of two that brings its largest entry into [1, 2),
+// and leaves out the entries below smallest_coefficient of it: CLP drops them
+// itself, GLPK's scaling aborts the process on them. Beside the largest entry
+// they move a row's activity by less than smallest_coefficient |A| |x|_inf,
+// far below the feasibility tolerances; Solve's check of the answer is on the
+// whole problem. Costs and bounds need no limits, since Solve scales them too
+// (below).
+struct LpLimits {
+  double smallest_coefficient = 0.0;
+};
+
+// LpSolver::Solve also multiplies the costs by one power of two and the
+// bounds (column bounds, and row bounds after the matrix's factor) by
+// another, each chosen so that the largest magnitude lands in [1, 2), whenever
+// that largest magnitude is outside [2^kLpUnscaledLowest,
+// 2^kLpUnscaledHighest); problems within are handed over with their costs and
+// bounds as given. An LP is homogeneous under all three: with c' = k c,
+// A' = m A, column bounds times s and row bounds times m s, x = x' / s, the
+// duals are m y' / k, the reduced costs d' / k and the objective c'x' / (k s).
+// Powers of two scale without rounding. Without it, CLP asserts on a cost of
+// 1e25 (aborting the process), reads a bound beyond 1e27 as infinite (calling
+// a feasible LP infeasible), refuses matrix entries beyond 1e20 and asserts on
+// a bound of 1e100; GLPK's own scaling aborts the process on entries beyond
+// about 1e154; and the backends' feasibility tolerances, absolute near zero,
+// would accept V = 0 for rewards of 1e-300. Below 2^-4 an absolute 1e-7 is
+// more than 1.6e-6 relative; 2^20 leaves every limit far away.
+inline constexpr int kLpUnscaledLowest = -4;
+inline constexpr int kLpUnscaledHighest = 20;
+
+// The power of two Solve multiplies a group of values (costs, bounds) by when
+// the largest magnitude among them is `largest`: 0 within the window above,
+// else the one that brings `largest` into [1, 2). A caller that judges the
+// answer with an absolute tolerance (ties between Q-values) can judge it in
+// the same units.
+int LpScalingExponent(double largest);
+
 // Solve() rejects an "optimal" point that violates a row or column bound by
 // more than this many primal tolerances (scaled by the largest |x|): backends
 // stop within a few tolerances, so such a point is a failure, not rounding.
@@ -143,19 +180,36 @@ class LpSolver {
   // The registry name: "glpk", "clp".
   virtual std::string name() const = 0;
 
+  // The matrix entries the backend represents (see LpLimits).
+  virtual LpLimits limits() const = 0;
+
   // Solves problem with options. Throws InvalidInput if problem.Validate()
   // throws or options.IsValid() fails; every other outcome, failures of the
   // backend included, is reported in the result. The barrier method with a time
-  // or iteration limit is an error: no backend's barrier honours them. An
-  // optimum that breaks a bound (see kOptimumViolationFactor) is an error too.
+  // or iteration limit is an error: no backend's barrier honours them. So is
+  // an optimum that breaks a bound of the problem the backend was given by more
+  // than kOptimumViolationFactor allows (after scaling, so relative to the
+  // problem's own magnitudes). Costs, bounds and matrices of any finite
+  // magnitude are solved, scaled as LpLimits and kLpUnscaledLowest say; the
+  // result is in the problem's own units, and its message says how many
+  // entries were left out.
+  //
+  // No finite input reaches a backend's assertion. A problem whose entries
+  // span many orders may still be solved less accurately than the tolerances
+  // promise, and only a check of the answer can tell: the bound check above,
+  // and the callers' own (the Bellman residual of LP planning, the dual bound
+  // of IRL).
   LpResult Solve(const LpProblem& problem, const LpOptions& options) const;
 
  protected:
-  // The backend itself, on valid input. `stopwatch` started before the problem
-  // was loaded, so time limits count loading. Fills result's iterations and,
-  // when optimal, its objective, primal, dual and reduced costs.
-  virtual LpOutcome Run(const LpProblem& problem, const LpOptions& options,
-                        const Stopwatch& stopwatch, LpResult& result) const = 0;
+  // The backend itself, on valid input; `matrix` is problem.ColumnMatrix()
+  // without the entries below limits().smallest_coefficient. `stopwatch`
+  // started before the problem was loaded, so time limits count loading. Fills
+  // result's iterations and, when optimal, its objective, primal, dual and
+  // reduced costs.
+  virtual LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,
+                        const LpOptions& options, const Stopwatch& stopwatch,
+                        LpResult& result) const = 0;
 };
 
 // Throws InvalidInput unless problem and options are valid. Every backend

@@ -455,6 +455,95 @@ TEST_P(LpSolverTest, RepeatedEntriesAddUp) {
   ExpectNear(result.primal, {3, 2});
 }
 
+// Wyndor with its costs times `cost` and its bounds times `bound`: LPs are
+// homogeneous in both, so the optimum is (2, 6) x bound, the duals
+// (0, 1.5, 1) x cost and the objective 36 x cost x bound.
+LpProblem ScaledWyndor(double cost, double bound) {
+  LpProblem lp(LpSense::kMaximize);
+  const int x = lp.AddColumn(0, kInf, 3 * cost, "x");
+  const int y = lp.AddColumn(0, kInf, 5 * cost, "y");
+  lp.AddRow(-kInf, 4 * bound, {{x, 1}});
+  lp.AddRow(-kInf, 12 * bound, {{y, 2}});
+  lp.AddRow(-kInf, 18 * bound, {{x, 3}, {y, 2}});
+  return lp;
+}
+
+// Costs and bounds from 1e-300 to 1e300 (CLP asserted on a cost of 1e25 and on
+// a bound of 1e100, and called bounds of 1e30 infeasible): every pair whose
+// objective is a finite double is solved, to 1e-9 relative of the law above.
+TEST_P(LpSolverTest, CostsAndBoundsOfAnyMagnitude) {
+  const double magnitudes[] = {1e-300, 1e-200, 1e-100, 1e-30, 1e-25,
+                               1e-20,  1e-8,   1,      1e8,   1e20,
+                               1e25,   1e30,   1e100,  1e200, 1e300};
+  for (const double cost : magnitudes) {
+    for (const double bound : magnitudes) {
+      if (std::abs(std::log10(cost) + std::log10(bound)) > 300) continue;
+      SCOPED_TRACE(StrFormat("cost x %g, bound x %g", cost, bound));
+      const LpResult result = Solve(ScaledWyndor(cost, bound));
+      ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
+      const double relative = GetParam().returns_vertex ? 1e-9 : 1e-6;
+      EXPECT_NEAR(result.objective / (cost * bound), 36, 36 * relative);
+      ASSERT_EQ(result.primal.size(), 2u);
+      EXPECT_NEAR(result.primal[0] / bound, 2, 2 * relative);
+      EXPECT_NEAR(result.primal[1] / bound, 6, 6 * relative);
+      ASSERT_EQ(result.dual.size(), 3u);
+      EXPECT_NEAR(result.dual[1] / cost, 1.5, 1.5 * relative);
+      EXPECT_NEAR(result.dual[2] / cost, 1, relative);
+    }
+  }
+}
+
+// The offset is added as it is, not scaled with the costs and bounds:
+// min 1e-100 x + 1e90 with x >= 1e190 is 1e90 + 1e90 at x = 1e190.
+TEST_P(LpSolverTest, OffsetBesideScaledCosts) {
+  LpProblem lp;
+  const int x = lp.AddColumn(1e190, kInf, 1e-100);
+  lp.AddRow(-kInf, kInf, {{x, 1}});
+  lp.set_objective_offset(1e90);
+  const LpResult result = Solve(lp);
+  ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
+  EXPECT_NEAR(result.objective / 1e90, 2, 1e-9);
+  EXPECT_NEAR(result.primal[0] / 1e190, 1, 1e-9);
+}
+
+// An entry too small beside the largest for the backend is left out, and the
+// message says so (CLP drops such entries, GLPK aborts the process on them),
+// whatever the matrix's own scale: min x + y, tiny x + m y >= m, x, y in
+// [0, 1], is 1 at (0, 1) with the entry or without it.
+TEST_P(LpSolverTest, LeavesOutNegligibleCoefficients) {
+  const double smallest = solver_->limits().smallest_coefficient;
+  ASSERT_GT(smallest, 0.0);
+  for (const double m : {1.0, 1e-100, 1e100}) {
+    LpProblem lp;
+    const int x = lp.AddColumn(0, 1, 1);
+    const int y = lp.AddColumn(0, 1, 1);
+    lp.AddRow(m, kInf, {{x, m * smallest / 10}, {y, m}});
+    const LpResult result = SolveOptimal(lp, 1);
+    EXPECT_THAT(result.message,
+                HasSubstr(" (1 matrix entry below " + FormatNumber(smallest) +
+                          " of the largest left out)"))
+        << m;
+    ExpectNear(result.primal, {0, 1});
+  }
+}
+
+// The matrix is scaled too: min x + y, m x + 1e-10 m y >= m, with x, y in
+// [0, 2], is 1 at x = 1, y = 0 (y would cost 1e10 per unit of x), with the
+// row's dual 1 / m.
+TEST_P(LpSolverTest, MatrixOfAnyMagnitude) {
+  for (const double m : {1e-300, 1e-25, 1e25, 1e300}) {
+    LpProblem lp;
+    const int x = lp.AddColumn(0, 2, 1);
+    const int y = lp.AddColumn(0, 2, 1);
+    lp.AddRow(m, kInf, {{x, m}, {y, m * 1e-10}});
+    const LpResult result = Solve(lp);
+    ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
+    EXPECT_NEAR(result.objective, 1, tolerance()) << m;
+    EXPECT_NEAR(result.primal[0], 1, tolerance()) << m;
+    EXPECT_NEAR(result.dual[0] * m, 1, tolerance()) << m;
+  }
+}
+
 // A random dense LP (see RandomBoxedLp below) needs dozens of iterations, more
 // than presolve can remove, so one iteration or no time at all cannot finish
 // it.
@@ -585,6 +674,54 @@ TEST(LpBackendsAgreeTest, RandomFeasibleBoundedLps) {
       if (std::isnan(reference)) reference = result.objective;
       EXPECT_NEAR(result.objective, reference,
                   1e-6 * (1 + std::abs(reference)));
+    }
+  }
+}
+
+// Random LPs with costs, bounds and matrix multiplied by magnitudes drawn from
+// 1e-150 to 1e150, 1e-100 to 1e100 and (every third trial) 1e-200 to 1e200,
+// so that the row bounds span 1e-300 to 1e300: each is solved, with the
+// objective of the unscaled LP times cost x bound (the matrix scale m cancels:
+// A m x = b m), to 1e-6 relative. No input may reach a backend's abort: this
+// test would not finish.
+TEST(LpBackendsAgreeTest, RandomLpsOfEveryMagnitude) {
+  const std::vector<LpCase> cases = AllCases();
+  if (cases.empty()) GTEST_SKIP() << "no LP backend compiled in";
+  Rng rng(20261217);
+  const auto magnitude = [&rng](double largest_exponent) {
+    return std::pow(10.0, largest_exponent * (2 * UniformDouble(rng) - 1));
+  };
+  for (int trial = 0; trial < 30; ++trial) {
+    const LpProblem base = RandomBoxedLp(rng, 12, 8, 0.5);
+    const double cost = magnitude(150);
+    const double bound = magnitude(100);
+    const double matrix = magnitude(trial % 3 == 0 ? 200 : 10);
+    LpProblem lp(base.sense());
+    for (int j = 0; j < base.num_cols(); ++j) {
+      lp.AddColumn(base.col_lower()[j] * bound, base.col_upper()[j] * bound,
+                   base.cost()[j] * cost);
+    }
+    for (int i = 0; i < base.num_rows(); ++i) {
+      lp.AddRow(base.row_lower()[i] * bound * matrix,
+                base.row_upper()[i] * bound * matrix, {});
+    }
+    for (int k = 0; k < base.num_entries(); ++k) {
+      lp.AddEntry(base.entry_row()[k], base.entry_col()[k],
+                  base.entry_value()[k] * matrix);
+    }
+    for (const LpCase& c : cases) {
+      LpOptions options;
+      options.method = c.method;
+      const std::unique_ptr<LpSolver> solver = CreateLpSolver(c.backend);
+      SCOPED_TRACE(StrFormat(
+          "trial %d, %s %s, cost x %g, bound x %g, matrix x %g", trial,
+          c.backend.c_str(), LpMethodName(c.method), cost, bound, matrix));
+      const LpResult reference = solver->Solve(base, options);
+      ASSERT_EQ(reference.status, LpStatus::kOptimal) << reference.message;
+      const LpResult result = solver->Solve(lp, options);
+      ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
+      EXPECT_NEAR(result.objective / (cost * bound), reference.objective,
+                  1e-6 * (1 + std::abs(reference.objective)));
     }
   }
 }
