@@ -10,9 +10,11 @@
 //   that folder;
 // - standard output and error go to a null stream while the command runs
 //   (libFuzzer's own reports still reach the terminal);
-// - every number written with two or more significant digits is skipped,
-//   except numbers of 20 or more that overflow every integer option (their
-//   refusal is worth fuzzing): worlds stay at most 9 x 9, sweeps at most 9;
+// - every number written with two or more significant digits (an exponent's
+//   digits not counted) is skipped, except numbers of 20 or more that overflow
+//   every integer option (their refusal is worth fuzzing): worlds stay at most
+//   9 x 9 unless written with an exponent, which integer options refuse from
+//   1e10 on, and sweeps at most 9;
 // - each subcommand gets the options of kBounds appended, which keep its work
 //   small whatever else the input asks: --lp-iteration-limit 0 stops an LP at
 //   once however long an --l1 path is, and the learning commands sample a
@@ -38,19 +40,35 @@
 namespace {
 
 // Significant digits of the longest run of digits in `word`, the leading
-// zeros of each run not counted.
+// zeros of each run not counted, nor the digits of an exponent (after an e or
+// E that follows a digit): 1e25 and 1e-300 count 1, as their magnitudes are
+// what the LP checks are fuzzed with, while 25 counts 2.
 size_t LongestNumber(std::string_view word) {
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
   size_t longest = 0;
   size_t run = 0;
+  bool exponent = false;
+  char previous = '\0';
   for (const char c : word) {
-    if (c >= '1' && c <= '9') {
-      ++run;
-    } else if (c == '0') {
-      if (run > 0) ++run;
-    } else {
+    if ((c == 'e' || c == 'E') && is_digit(previous)) {
+      exponent = true;
       run = 0;
+    } else if (exponent &&
+               (is_digit(c) || ((c == '+' || c == '-') &&
+                                (previous == 'e' || previous == 'E')))) {
+      // A digit of the exponent.
+    } else {
+      exponent = false;
+      if (c >= '1' && c <= '9') {
+        ++run;
+      } else if (c == '0') {
+        if (run > 0) ++run;
+      } else {
+        run = 0;
+      }
+      longest = std::max(longest, run);
     }
-    longest = std::max(longest, run);
+    previous = c;
   }
   return longest;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of fuzz/ with clang, ASan and UBSan in
 # ${BELLMAN_FUZZ_BUILD_DIR:-build-fuzz} and runs each for SECONDS (default 30),
-# or only the TARGETs named (lake_map mdp_json gym_json policy cli).
+# or only the TARGETs named (lake_map mdp_json gym_json policy cli lp).
 #   scripts/fuzz.sh                 # 30 s each
 #   scripts/fuzz.sh 3600 mdp_json   # an hour on the JSON MDP reader
 # Each target starts from its seeds in fuzz/corpus/TARGET and keeps what it
@@ -15,7 +15,7 @@ build_dir=${BELLMAN_FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${1:-30}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli lp); fi
 
 fuzzers=()
 for target in "${targets[@]}"; do fuzzers+=("${target}_fuzzer"); done
@@ -29,7 +29,7 @@ else
 fi
 
 declare -A dictionary=([lake_map]=lake_map [mdp_json]=json [gym_json]=json
-                       [policy]=json [cli]=cli)
+                       [policy]=json [cli]=cli [lp]=lp)
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp"

@@ -1,0 +1,123 @@
+// LpSolver::Solve on small LPs built from the bytes, on every backend compiled
+// in: costs, bounds and coefficients are drawn from magnitudes that have
+// aborted a backend (CLP asserts on a cost of 1e25 and a bound of 1e100, GLPK
+// on coefficients beyond 1e154 or below 1e-162), with infinities, NaN and
+// denormals among them. Every input must end in InvalidInput or a result; an
+// optimum must come with a solution of the problem's size.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backends/lp_problem.h"
+#include "backends/lp_registry.h"
+#include "backends/lp_solver.h"
+#include "mdp/error.h"
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+constexpr double kValues[] = {0,
+                              1,
+                              -1,
+                              0.5,
+                              3,
+                              -7,
+                              1e-300,
+                              -1e-300,
+                              1e-20,
+                              1e-21,
+                              1e20,
+                              1e21,
+                              1e25,
+                              -1e25,
+                              1e27,
+                              1e30,
+                              1e100,
+                              -1e100,
+                              1e150,
+                              1e155,
+                              1e-150,
+                              1e-170,
+                              1e300,
+                              -1e300,
+                              4.9e-324,
+                              std::numeric_limits<double>::max(),
+                              kInf,
+                              -kInf,
+                              std::numeric_limits<double>::quiet_NaN()};
+
+// Reads the input a byte at a time; after its end, every byte is 0.
+class Bytes {
+ public:
+  Bytes(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  uint8_t Next() { return position_ < size_ ? data_[position_++] : 0; }
+  // A value of the table, or (for 255) the next 8 bytes as a double.
+  double Value() {
+    const uint8_t index = Next();
+    if (index == 255) {
+      uint64_t bits = 0;
+      for (int i = 0; i < 8; ++i) bits = bits << 8 | Next();
+      double value;
+      std::memcpy(&value, &bits, sizeof value);
+      return value;
+    }
+    return kValues[index % (sizeof kValues / sizeof kValues[0])];
+  }
+
+ private:
+  const uint8_t* data_;
+  size_t size_;
+  size_t position_ = 0;
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace bellman;
+  Bytes bytes(data, size);
+  const int num_cols = 1 + bytes.Next() % 6;
+  const int num_rows = bytes.Next() % 7;
+  const uint8_t flags = bytes.Next();
+  LpProblem lp(flags & 1 ? LpSense::kMaximize : LpSense::kMinimize);
+  if (flags & 2) lp.set_objective_offset(bytes.Value());
+  for (int j = 0; j < num_cols; ++j) {
+    // Ordered, so that most inputs get past Validate to the backends.
+    const auto [lower, upper] = std::minmax(bytes.Value(), bytes.Value());
+    lp.AddColumn(lower, upper, bytes.Value());
+  }
+  std::vector<LpTerm> terms;
+  for (int i = 0; i < num_rows; ++i) {
+    const auto [lower, upper] = std::minmax(bytes.Value(), bytes.Value());
+    terms.clear();
+    for (int j = 0; j < num_cols; ++j) {
+      const double value = bytes.Value();
+      if (value != 0) terms.push_back({j, value});
+    }
+    lp.AddRow(lower, upper, terms);
+  }
+  LpOptions options;
+  constexpr LpMethod kMethods[] = {LpMethod::kAutomatic,
+                                   LpMethod::kPrimalSimplex,
+                                   LpMethod::kDualSimplex, LpMethod::kBarrier};
+  options.method = kMethods[(flags >> 2) % 4];
+  if (options.method != LpMethod::kBarrier) options.iteration_limit = 10000;
+  for (const std::string& backend : AvailableLpBackends()) {
+    try {
+      const LpResult result = CreateLpSolver(backend)->Solve(lp, options);
+      if (result.optimal() &&
+          (result.primal.size() != static_cast<size_t>(num_cols) ||
+           result.dual.size() != static_cast<size_t>(num_rows))) {
+        std::abort();
+      }
+    } catch (const InvalidInput&) {
+    }
+  }
+  return 0;
+}
