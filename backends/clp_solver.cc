@@ -153,7 +153,7 @@ class ClpSolver final : public LpSolver {
 
   // ClpSimplex drops entries below its smallElementValue, 1e-20 (and refuses
   // a matrix with entries above 1e20, "bad element check", status 4; Solve
-  // hands it a largest entry in [1, 2)).
+  // hands it a largest entry in [2^-4, 2^30)).
   LpLimits limits() const override { return {1e-20}; }
 
   LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,

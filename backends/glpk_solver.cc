@@ -274,8 +274,7 @@ class GlpkSolver final : public LpSolver {
   // glp_set_rii or glp_set_sjj aborts the process ("invalid scale factor").
   // Well above that, an entry of 1e-24 beside ones of order 1 made its simplex
   // return an "optimum" that broke a row by 1; entries below 1e-20 of the
-  // largest (Solve hands it a largest entry in [1, 2)) are as many orders
-  // below the 1e-7 tolerances as CLP's drop.
+  // largest are as many orders below the 1e-7 tolerances as CLP's drop.
   LpLimits limits() const override { return {1e-20}; }
 
   LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,

@@ -117,8 +117,9 @@ LpOutcome LpOutcome::Error(std::string message) {
 int LpScalingExponent(double largest) {
   if (largest == 0.0) return 0;
   const int exponent = std::ilogb(largest);
-  if (exponent >= kLpUnscaledLowest && exponent < kLpUnscaledHighest) return 0;
-  return -exponent;
+  if (exponent < kLpUnscaledLowest) return -exponent;
+  if (exponent >= kLpUnscaledHighest) return kLpUnscaledHighest - 1 - exponent;
+  return 0;
 }
 
 namespace {
@@ -128,6 +129,11 @@ double LargestFinite(std::span<const double> values, double largest) {
     if (std::isfinite(v)) largest = std::max(largest, std::abs(v));
   }
   return largest;
+}
+
+// Like LpScalingExponent, but into [1, 2) from above too.
+int UnitExponent(double largest) {
+  return LpScalingExponent(largest) == 0 ? 0 : -std::ilogb(largest);
 }
 
 // The problem a backend is given: costs times 2^cost_exponent, the matrix
@@ -140,10 +146,11 @@ struct Scaling {
   int bound_exponent = 0;
 
   explicit Scaling(const LpProblem& problem) {
-    cost_exponent = LpScalingExponent(LargestFinite(problem.cost(), 0.0));
-    // The matrix always, so that LpLimits apply relative to its largest entry.
-    const double largest_entry = LargestFinite(problem.entry_value(), 0.0);
-    row_exponent = largest_entry == 0.0 ? 0 : -std::ilogb(largest_entry);
+    // The matrix into [1, 2) when it is scaled, from either side, so that the
+    // rows' activities are of the columns' size; the costs too, since GLPK's
+    // presolver called a feasible LP infeasible with costs near 2^30.
+    cost_exponent = UnitExponent(LargestFinite(problem.cost(), 0.0));
+    row_exponent = UnitExponent(LargestFinite(problem.entry_value(), 0.0));
     double bound = LargestFinite(problem.col_lower(),
                                  LargestFinite(problem.col_upper(), 0.0));
     for (const auto* values : {&problem.row_lower(), &problem.row_upper()}) {
@@ -195,16 +202,19 @@ struct Scaling {
   }
 };
 
-// Removes the entries of `matrix` below `smallest` in magnitude; returns how
-// many there were.
+// Removes the entries of `matrix` below `smallest` times its largest in
+// magnitude; returns how many there were.
 int LeaveOutNegligible(double smallest, LpColumnMatrix& matrix) {
+  double largest = 0.0;
+  for (const double a : matrix.value) largest = std::max(largest, std::abs(a));
+  const double threshold = smallest * largest;
   int kept = 0;
   const int num_cols = static_cast<int>(matrix.col_start.size()) - 1;
   for (int j = 0; j < num_cols; ++j) {
     const int begin = matrix.col_start[j];
     matrix.col_start[j] = kept;
     for (int k = begin; k < matrix.col_start[j + 1]; ++k) {
-      if (std::abs(matrix.value[k]) < smallest) continue;
+      if (std::abs(matrix.value[k]) < threshold) continue;
       matrix.row_index[kept] = matrix.row_index[k];
       matrix.value[kept] = matrix.value[k];
       ++kept;

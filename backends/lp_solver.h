@@ -128,41 +128,48 @@ struct LpOutcome {
   static LpOutcome Error(std::string message);
 };
 
-// What a backend can take. LpSolver::Solve hands a backend the matrix
-// multiplied by the power of two that brings its largest entry into [1, 2),
-// and leaves out the entries below smallest_coefficient of it: CLP drops them
-// itself, GLPK's scaling aborts the process on them. Beside the largest entry
-// they move a row's activity by less than smallest_coefficient |A| |x|_inf,
-// far below the feasibility tolerances; Solve's check of the answer is on the
-// whole problem. Costs and bounds need no limits, since Solve scales them too
-// (below).
+// What a backend can take. LpSolver::Solve leaves out the matrix entries below
+// smallest_coefficient times the largest entry, which a backend cannot take
+// (each backend's header says what it does with them). Beside the largest
+// entry they move a row's activity by less than smallest_coefficient |A|
+// |x|_inf, far below the feasibility tolerances; Solve's check of the answer is
+// on the whole problem. The magnitudes themselves need no limits, since Solve
+// scales the matrix, the costs and the bounds (below).
 struct LpLimits {
   double smallest_coefficient = 0.0;
 };
 
-// LpSolver::Solve also multiplies the costs by one power of two and the
-// bounds (column bounds, and row bounds after the matrix's factor) by
-// another, each chosen so that the largest magnitude lands in [1, 2), whenever
-// that largest magnitude is outside [2^kLpUnscaledLowest,
-// 2^kLpUnscaledHighest); problems within are handed over with their costs and
-// bounds as given. An LP is homogeneous under all three: with c' = k c,
-// A' = m A, column bounds times s and row bounds times m s, x = x' / s, the
-// duals are m y' / k, the reduced costs d' / k and the objective c'x' / (k s).
-// Powers of two scale without rounding. Without it, CLP asserts on a cost of
-// 1e25 (aborting the process), reads a bound beyond 1e27 as infinite (calling
-// a feasible LP infeasible), refuses matrix entries beyond 1e20 and asserts on
-// a bound of 1e100; GLPK's own scaling aborts the process on entries beyond
-// about 1e154; and the backends' feasibility tolerances, absolute near zero,
-// would accept V = 0 for rewards of 1e-300. Below 2^-4 an absolute 1e-7 is
-// more than 1.6e-6 relative; 2^20 leaves every limit far away.
+// LpSolver::Solve multiplies the matrix by one power of two, the costs by
+// another and the bounds (column bounds, and row bounds after the matrix's
+// factor) by a third, chosen from the largest magnitude of each group: one
+// below 2^kLpUnscaledLowest is brought into [1, 2), one of 2^kLpUnscaledHighest
+// or more into [1, 2) too for the matrix (so that row activities are of the
+// columns' size) and the costs, into [2^(kLpUnscaledHighest - 1),
+// 2^kLpUnscaledHighest) for the bounds; a group in between is handed over as
+// given. An LP is homogeneous under all three: with
+// c' = k c, A' = m A, column bounds times s and row bounds times m s,
+// x = x' / s, the duals are m y' / k, the reduced costs d' / k and the
+// objective c'x' / (k s). Powers of two scale without rounding.
+//
+// Why: CLP asserts on a cost of 1e25 (aborting the process), reads a bound
+// beyond 1e27 as infinite (calling a feasible LP infeasible), refuses matrix
+// entries beyond 1e20 and asserts on a bound of 1e100; GLPK's own scaling
+// aborts the process on entries beyond about 1e154; and the backends'
+// feasibility tolerances, absolute near zero, would accept V = 0 for rewards
+// of 1e-300. Why not always to [1, 2): an LP's bounds often span orders (IRL's
+// |R| <= 1 beside m <= 2 / (1 - gamma), and its dense rows' entries up to
+// 1 / (1 - gamma)), and bringing the largest to 1 pushes the rest under those
+// absolute tolerances (at gamma = 1 - 1e-6 both backends then missed the
+// optimum). Below 2^-4 an absolute 1e-7 is more than
+// 1.6e-6 relative; 2^30 (1e9) stays below CLP's artificial bound of 1e10 in
+// its dual simplex and far from every limit above.
 inline constexpr int kLpUnscaledLowest = -4;
-inline constexpr int kLpUnscaledHighest = 20;
+inline constexpr int kLpUnscaledHighest = 30;
 
-// The power of two Solve multiplies a group of values (costs, bounds) by when
-// the largest magnitude among them is `largest`: 0 within the window above,
-// else the one that brings `largest` into [1, 2). A caller that judges the
-// answer with an absolute tolerance (ties between Q-values) can judge it in
-// the same units.
+// The power of two Solve multiplies the bounds by when the largest magnitude
+// among them is `largest`, as above. A caller that
+// judges the answer with an absolute tolerance (ties between Q-values) can
+// judge it in the same units.
 int LpScalingExponent(double largest);
 
 // Solve() rejects an "optimal" point that violates a row or column bound by
