@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "algorithms/backup.h"
@@ -39,6 +40,16 @@ constexpr IrlFormulation kAllFormulations[] = {IrlFormulation::kAutomatic,
 // objective is 1e-10 relative (16x16 lake), far below the 1e-7 we promise.
 constexpr double kDenseDropTolerance = 1e-10;
 
+// A probability carries the round-off of its row's normalisation, a few ulps
+// of 1: Gymnasium's slip of 1/3 is 0.3333333333333333 for the intended move
+// and (1 - 1/3) / 2 = 0.33333333333333337 for each side. Two actions that
+// reach a state with the same chance then differ by 5.6e-17 instead of 0, and
+// through (I - gamma P_pi)^-1 that noise becomes constraints of their own
+// (GLPK returned an "optimum" 20 away from its own dual bound). A difference
+// this small is no information about the model: it is 0.
+constexpr double kProbabilityRoundOff =
+    8 * std::numeric_limits<double>::epsilon();
+
 // Right-hand sides solved per call in the dense formulation: enough to amortise
 // the LU's triangular sweeps, few enough that S x kBatch doubles stay small.
 constexpr int kBatch = 256;
@@ -54,6 +65,31 @@ void ForEachOutcome(const Mdp& mdp, const CsrView& model, int s, int a, F f) {
   for (int32_t k = model.offsets[row]; k < model.offsets[row + 1]; ++k) {
     f(model.next_states[k], model.probabilities[k]);
   }
+}
+
+// P_pi(s) - P_a(s) as (next state, difference) pairs, each next state once,
+// round-off differences (kProbabilityRoundOff) left out.
+void OutcomeDifference(const Mdp& mdp, const CsrView& model, int s,
+                       int expert_action, int a,
+                       std::vector<std::pair<int, double>>& difference) {
+  difference.clear();
+  ForEachOutcome(mdp, model, s, expert_action,
+                 [&](int next, double p) { difference.emplace_back(next, p); });
+  ForEachOutcome(mdp, model, s, a, [&](int next, double p) {
+    difference.emplace_back(next, -p);
+  });
+  std::sort(difference.begin(), difference.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  size_t kept = 0;
+  for (size_t i = 0; i < difference.size();) {
+    const int next = difference[i].first;
+    double sum = 0.0;
+    for (; i < difference.size() && difference[i].first == next; ++i) {
+      sum += difference[i].second;
+    }
+    if (std::abs(sum) > kProbabilityRoundOff) difference[kept++] = {next, sum};
+  }
+  difference.resize(kept);
 }
 
 // m(s) for every non-terminal s, the column of the inner min; -1 elsewhere.
@@ -104,6 +140,7 @@ void AddDenseRows(const Mdp& mdp, const DeterministicPolicy& expert,
   std::vector<Pending> pending;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(S, kBatch);
   std::vector<LpTerm> terms;
+  std::vector<std::pair<int, double>> difference;
   const auto flush = [&] {
     if (pending.empty()) return;
     const Eigen::MatrixXd solved =
@@ -128,10 +165,8 @@ void AddDenseRows(const Mdp& mdp, const DeterministicPolicy& expert,
     for (int a = 0; a < model.num_actions; ++a) {
       if (a == expert[s]) continue;
       const Eigen::Index j = static_cast<Eigen::Index>(pending.size());
-      ForEachOutcome(mdp, model, s, expert[s],
-                     [&](int next, double p) { rhs(next, j) += p; });
-      ForEachOutcome(mdp, model, s, a,
-                     [&](int next, double p) { rhs(next, j) -= p; });
+      OutcomeDifference(mdp, model, s, expert[s], a, difference);
+      for (const auto& [next, p] : difference) rhs(next, j) = p;
       pending.push_back({s, a});
       if (static_cast<int>(pending.size()) == kBatch) flush();
     }
@@ -147,6 +182,7 @@ void AddSparseRows(const Mdp& mdp, const DeterministicPolicy& expert,
   const CsrView model(mdp);
   const int S = model.num_states;
   std::vector<LpTerm> terms;
+  std::vector<std::pair<int, double>> difference;
   for (int s = 0; s < S; ++s) {
     terms.assign(
         {{value + s, 1.0}, {reward_plus + s, -1.0}, {reward_minus + s, 1.0}});
@@ -161,13 +197,10 @@ void AddSparseRows(const Mdp& mdp, const DeterministicPolicy& expert,
     for (int a = 0; a < model.num_actions; ++a) {
       if (a == expert[s]) continue;
       terms.assign(1, LpTerm{min_term[s], -1.0});
-      // Outcomes the two actions share are named twice and summed.
-      ForEachOutcome(mdp, model, s, expert[s], [&](int next, double p) {
+      OutcomeDifference(mdp, model, s, expert[s], a, difference);
+      for (const auto& [next, p] : difference) {
         terms.push_back({value + next, p});
-      });
-      ForEachOutcome(mdp, model, s, a, [&](int next, double p) {
-        terms.push_back({value + next, -p});
-      });
+      }
       lp.AddRow(0.0, LpProblem::kInfinity, terms);
     }
   }

@@ -273,6 +273,35 @@ TEST_P(IrlBackendTest, DenseAndSparseFormulationsReachTheSameOptimum) {
   }
 }
 
+// Gymnasium's slip: the intended move 1/3 = 0.3333333333333333, each side
+// (1 - 1/3) / 2 = 0.33333333333333337, one ulp apart, so two actions that
+// reach a cell with the same chance differ by round-off alone. The two
+// formulations build their rows differently (dense through the inverse,
+// sparse on value columns) and must still reach one optimum with the expert
+// optimal, on every backend.
+TEST_P(IrlBackendTest, SlipsOfOneThirdOneUlpApartSolve) {
+  FrozenLakeDynamics dynamics;
+  dynamics.success_probability = 1.0 / 3.0;
+  ASSERT_NE(dynamics.success_probability,
+            (1.0 - dynamics.success_probability) / 2.0);
+  for (const LakeMap& map : {FrozenLake4x4Map(), FrozenLake8x8Map()}) {
+    const Mdp mdp = BuildFrozenLake(map, dynamics);
+    const DeterministicPolicy expert = CourseExpert(mdp);
+    IrlOptions options;
+    options.formulation = IrlFormulation::kDense;
+    const IrlResult dense = SolveIrl(mdp, expert, options, *solver_);
+    options.formulation = IrlFormulation::kSparse;
+    const IrlResult sparse = SolveIrl(mdp, expert, options, *solver_);
+    ASSERT_TRUE(dense.solved() && sparse.solved())
+        << dense.message << " / " << sparse.message;
+    EXPECT_TRUE(dense.expert_optimal && sparse.expert_optimal);
+    EXPECT_LT(RelativeDifference(dense.objective, sparse.objective),
+              kObjectiveTolerance)
+        << mdp.num_states() << " states: " << dense.objective << " vs "
+        << sparse.objective;
+  }
+}
+
 TEST_P(IrlBackendTest, ObjectiveDoesNotIncreaseWithL1) {
   const Mdp mdp = BuildFrozenLake(FrozenLake8x8Map());
   const DeterministicPolicy expert = CourseExpert(mdp);
