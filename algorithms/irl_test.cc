@@ -248,6 +248,27 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, IrlTest, ::testing::ValuesIn(IrlParams()),
 
 class IrlBackendTest : public ::testing::TestWithParam<std::string> {
  protected:
+  // Both formulations solve, keep the expert optimal, and reach one optimum.
+  void ExpectFormulationsAgree(const std::string& world, const Mdp& mdp,
+                               double l1) {
+    const DeterministicPolicy expert = CourseExpert(mdp);
+    IrlOptions options;
+    options.l1 = l1;
+    options.formulation = IrlFormulation::kDense;
+    const IrlResult dense = SolveIrl(mdp, expert, options, *solver_);
+    options.formulation = IrlFormulation::kSparse;
+    const IrlResult sparse = SolveIrl(mdp, expert, options, *solver_);
+    ASSERT_TRUE(dense.solved() && sparse.solved())
+        << world << " l1 " << l1 << ": " << dense.message << " / "
+        << sparse.message;
+    EXPECT_TRUE(dense.expert_optimal && sparse.expert_optimal)
+        << world << " l1 " << l1;
+    EXPECT_LT(RelativeDifference(dense.objective, sparse.objective),
+              kObjectiveTolerance)
+        << world << " l1 " << l1 << ": " << dense.objective << " vs "
+        << sparse.objective;
+  }
+
   std::unique_ptr<LpSolver> solver_ = CreateLpSolver(GetParam());
 };
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(IrlBackendTest);
@@ -255,20 +276,8 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(IrlBackendTest);
 TEST_P(IrlBackendTest, DenseAndSparseFormulationsReachTheSameOptimum) {
   for (const NamedWorld& world : Worlds()) {
     const Mdp mdp = world.build();
-    const DeterministicPolicy expert = CourseExpert(mdp);
     for (const double l1 : {0.0, 0.25, 0.5, 1.0}) {
-      IrlOptions options;
-      options.l1 = l1;
-      options.formulation = IrlFormulation::kDense;
-      const IrlResult dense = SolveIrl(mdp, expert, options, *solver_);
-      options.formulation = IrlFormulation::kSparse;
-      const IrlResult sparse = SolveIrl(mdp, expert, options, *solver_);
-      ASSERT_TRUE(dense.solved() && sparse.solved())
-          << dense.message << " / " << sparse.message;
-      EXPECT_LT(RelativeDifference(dense.objective, sparse.objective),
-                kObjectiveTolerance)
-          << world.name << " l1 " << l1 << ": " << dense.objective << " vs "
-          << sparse.objective;
+      ExpectFormulationsAgree(world.name, mdp, l1);
     }
   }
 }
@@ -284,22 +293,10 @@ TEST_P(IrlBackendTest, SlipsOfOneThirdOneUlpApartSolve) {
   dynamics.success_probability = 1.0 / 3.0;
   ASSERT_NE(dynamics.success_probability,
             (1.0 - dynamics.success_probability) / 2.0);
-  for (const LakeMap& map : {FrozenLake4x4Map(), FrozenLake8x8Map()}) {
-    const Mdp mdp = BuildFrozenLake(map, dynamics);
-    const DeterministicPolicy expert = CourseExpert(mdp);
-    IrlOptions options;
-    options.formulation = IrlFormulation::kDense;
-    const IrlResult dense = SolveIrl(mdp, expert, options, *solver_);
-    options.formulation = IrlFormulation::kSparse;
-    const IrlResult sparse = SolveIrl(mdp, expert, options, *solver_);
-    ASSERT_TRUE(dense.solved() && sparse.solved())
-        << dense.message << " / " << sparse.message;
-    EXPECT_TRUE(dense.expert_optimal && sparse.expert_optimal);
-    EXPECT_LT(RelativeDifference(dense.objective, sparse.objective),
-              kObjectiveTolerance)
-        << mdp.num_states() << " states: " << dense.objective << " vs "
-        << sparse.objective;
-  }
+  ExpectFormulationsAgree("4x4 at 1/3",
+                          BuildFrozenLake(FrozenLake4x4Map(), dynamics), 0.5);
+  ExpectFormulationsAgree("8x8 at 1/3",
+                          BuildFrozenLake(FrozenLake8x8Map(), dynamics), 0.5);
 }
 
 TEST_P(IrlBackendTest, ObjectiveDoesNotIncreaseWithL1) {
