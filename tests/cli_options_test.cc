@@ -284,6 +284,13 @@ TEST_F(OptionsTest, HelpCommandIsTheCommandsHelp) {
   EXPECT_THAT(usage.out, StartsWith("Usage: bellman COMMAND"));
   EXPECT_EQ(Run("--help").out, usage.out);
   EXPECT_EQ(Run("-h").out, usage.out);
+  // Help about help is the usage too.
+  for (const std::string about_help :
+       {"help --help", "--help help", "help -h"}) {
+    const CommandResult help = Run(about_help);
+    EXPECT_EQ(help.exit_code, 0) << about_help;
+    EXPECT_EQ(help.out, usage.out) << about_help;
+  }
   for (const std::string command : kCommands) {
     const CommandResult help = Run("help " + command);
     EXPECT_EQ(help.exit_code, 0) << command;

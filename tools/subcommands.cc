@@ -82,8 +82,12 @@ int RunBellman(const std::vector<std::string>& args) {
     std::cout << "bellman " << BELLMAN_VERSION << "\n";
     return kExitOk;
   }
-  if (name == "--help" || name == "-h" || name == "help") {
-    if (args.size() == 1) {
+  const auto asks_for_help = [](const std::string& word) {
+    return word == "--help" || word == "-h" || word == "help";
+  };
+  if (asks_for_help(name)) {
+    // `bellman help --help` asks about help itself: the usage says it.
+    if (args.size() == 1 || (args.size() == 2 && asks_for_help(args[1]))) {
       PrintUsage(std::cout);
       return kExitOk;
     }
