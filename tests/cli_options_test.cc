@@ -60,7 +60,7 @@ TEST_F(OptionsTest, EveryValueOptionRefusesAnEmptyValue) {
                         " --help`)");
     }
   }
-  // The ones the trial met, so the help reader cannot quietly find none.
+  // Options known to take names, so the help reader cannot quietly find none.
   for (const char* option : {"mdp", "map", "gym", "output", "policy", "plot",
                              "out", "world", "features", "l1", "seed"}) {
     EXPECT_TRUE(seen.count(option)) << option;
