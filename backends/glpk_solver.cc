@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <csetjmp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +36,41 @@ class TerminalOutput {
  private:
   int previous_;
 };
+
+// GLPK ends the process when it fails inside (a failed assertion in
+// glp_interior, "x[j] > 0.0" in glpipm.c, on a fuzzed LP of two columns). Its
+// documented way out is an error hook that jumps back, after which the
+// environment, every problem object in it included, must be freed by
+// glp_free_env. `call` must do nothing but call GLPK, since a jump over C++
+// objects would skip their destructors. nullopt after such a failure: the
+// problem object is gone.
+struct ErrorJump {
+  std::jmp_buf buffer;
+};
+
+[[noreturn]] void JumpBack(void* info) {
+  std::longjmp(static_cast<ErrorJump*>(info)->buffer, 1);
+}
+
+template <typename Call>
+std::optional<int> CallGuarded(const Call& call) {
+  ErrorJump jump;
+  if (setjmp(jump.buffer) != 0) {
+    glp_free_env();
+    return std::nullopt;
+  }
+  glp_error_hook(JumpBack, &jump);
+  const int code = call();
+  glp_error_hook(nullptr, nullptr);
+  return code;
+}
+
+// After CallGuarded failed: the freed object is not deleted again.
+LpOutcome InternalFailure(const char* function, GlpProb& lp) {
+  static_cast<void>(lp.release());
+  return LpOutcome::Error(StrFormat(
+      "%s failed inside GLPK (an internal check did not hold)", function));
+}
 
 // GLPK wants a bound type beside the values; GLP_DB with equal bounds is an
 // error (GLP_EBOUND), so equal bounds must be GLP_FX.
@@ -199,8 +236,9 @@ LpOutcome SimplexOutcome(int code, glp_prob* lp) {
   }
 }
 
-LpOutcome RunSimplex(glp_prob* lp, const LpOptions& options,
+LpOutcome RunSimplex(GlpProb& problem, const LpOptions& options,
                      const Budget& budget, int method, bool presolve) {
+  glp_prob* lp = problem.get();
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
@@ -216,14 +254,21 @@ LpOutcome RunSimplex(glp_prob* lp, const LpOptions& options,
     // rather than from whatever the first run left.
     glp_std_basis(lp);
   }
-  return SimplexOutcome(glp_simplex(lp, &parm), lp);
+  const std::optional<int> code =
+      CallGuarded([&] { return glp_simplex(lp, &parm); });
+  if (!code) return InternalFailure("glp_simplex", problem);
+  return SimplexOutcome(*code, lp);
 }
 
-LpOutcome RunInterior(glp_prob* lp, const LpOptions& options) {
+LpOutcome RunInterior(GlpProb& problem, const LpOptions& options) {
+  glp_prob* lp = problem.get();
   glp_iptcp parm;
   glp_init_iptcp(&parm);
   parm.msg_lev = options.verbose ? GLP_MSG_ON : GLP_MSG_OFF;
-  switch (const int code = glp_interior(lp, &parm)) {
+  const std::optional<int> code =
+      CallGuarded([&] { return glp_interior(lp, &parm); });
+  if (!code) return InternalFailure("glp_interior", problem);
+  switch (*code) {
     case 0:
       break;
     case GLP_EFAIL:
@@ -250,7 +295,7 @@ LpOutcome RunInterior(glp_prob* lp, const LpOptions& options) {
           "solving the Newtonian system)");
     default:
       return LpOutcome::Error(
-          StrFormat("glp_interior: unexpected return code %d", code));
+          StrFormat("glp_interior: unexpected return code %d", *code));
   }
   const int status = glp_ipt_status(lp);
   const std::string message =
@@ -282,13 +327,12 @@ class GlpkSolver final : public LpSolver {
                 LpResult& result) const override {
     const bool barrier = options.method == LpMethod::kBarrier;
     const TerminalOutput terminal(options.verbose);
-    const GlpProb lp = Load(problem, matrix);
+    GlpProb lp = Load(problem, matrix);
     const Budget budget(options, stopwatch);
     const int method =
         options.method == LpMethod::kPrimalSimplex ? GLP_PRIMAL : GLP_DUALP;
-    LpOutcome outcome =
-        barrier ? RunInterior(lp.get(), options)
-                : RunSimplex(lp.get(), options, budget, method, true);
+    LpOutcome outcome = barrier ? RunInterior(lp, options)
+                                : RunSimplex(lp, options, budget, method, true);
     const bool interior_optimum =
         barrier && outcome.status == LpStatus::kOptimal;
     // The dual simplex with presolve fails outright (GLP_EFAIL) on some large
@@ -297,13 +341,17 @@ class GlpkSolver final : public LpSolver {
     if (barrier ? !interior_optimum
                 : outcome.status == LpStatus::kInfeasibleOrUnbounded ||
                       outcome.status == LpStatus::kError) {
-      LpOutcome settled =
-          RunSimplex(lp.get(), options, budget, GLP_PRIMAL, false);
+      if (!lp) {
+        // glp_free_env took the problem and the terminal setting with it.
+        glp_term_out(options.verbose ? GLP_ON : GLP_OFF);
+        lp = Load(problem, matrix);
+      }
+      LpOutcome settled = RunSimplex(lp, options, budget, GLP_PRIMAL, false);
       settled.message = outcome.message + "; then " + settled.message;
       outcome = std::move(settled);
     }
 
-    result.iterations = interior_optimum ? -1 : glp_get_it_cnt(lp.get());
+    result.iterations = interior_optimum || !lp ? -1 : glp_get_it_cnt(lp.get());
     if (outcome.status == LpStatus::kOptimal) {
       const int m = problem.num_rows();
       const int n = problem.num_cols();

@@ -114,12 +114,20 @@ LpOutcome LpOutcome::Error(std::string message) {
   return {LpStatus::kError, LpCallStatus::kError, std::move(message)};
 }
 
-int LpScalingExponent(double largest) {
-  if (largest == 0.0) return 0;
-  const int exponent = std::ilogb(largest);
+namespace {
+
+// LpScalingExponent of a magnitude in [2^exponent, 2^(exponent + 1)).
+int ScalingExponentOfBinaryExponent(int exponent) {
   if (exponent < kLpUnscaledLowest) return -exponent;
   if (exponent >= kLpUnscaledHighest) return kLpUnscaledHighest - 1 - exponent;
   return 0;
+}
+
+}  // namespace
+
+int LpScalingExponent(double largest) {
+  if (largest == 0.0) return 0;
+  return ScalingExponentOfBinaryExponent(std::ilogb(largest));
 }
 
 namespace {
@@ -151,16 +159,25 @@ struct Scaling {
     // presolver called a feasible LP infeasible with costs near 2^30.
     cost_exponent = UnitExponent(LargestFinite(problem.cost(), 0.0));
     row_exponent = UnitExponent(LargestFinite(problem.entry_value(), 0.0));
-    double bound = LargestFinite(problem.col_lower(),
-                                 LargestFinite(problem.col_upper(), 0.0));
+    // Bounds are compared by binary exponent: a row bound at its scaled size
+    // (1e300 beside a matrix of 1e-100) would overflow before bound_exponent
+    // brings it down, and Apply scales it by both exponents in one step.
+    const double column_bound = LargestFinite(
+        problem.col_lower(), LargestFinite(problem.col_upper(), 0.0));
+    std::optional<int> largest_exponent;
+    if (column_bound > 0.0) largest_exponent = std::ilogb(column_bound);
     for (const auto* values : {&problem.row_lower(), &problem.row_upper()}) {
       for (const double v : *values) {
-        if (std::isfinite(v)) {
-          bound = std::max(bound, std::abs(std::ldexp(v, row_exponent)));
+        if (std::isfinite(v) && v != 0.0) {
+          const int exponent = std::ilogb(v) + row_exponent;
+          largest_exponent =
+              std::max(largest_exponent.value_or(exponent), exponent);
         }
       }
     }
-    bound_exponent = LpScalingExponent(bound);
+    bound_exponent = largest_exponent
+                         ? ScalingExponentOfBinaryExponent(*largest_exponent)
+                         : 0;
   }
 
   bool identity() const {

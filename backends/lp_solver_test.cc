@@ -544,6 +544,25 @@ TEST_P(LpSolverTest, MatrixOfAnyMagnitude) {
   }
 }
 
+// A tiny matrix beside huge bounds: scaling the matrix up scales the row
+// bounds up by as much, beyond a double (1e200 x 2^332) unless both factors
+// are applied at once.
+//   min x  s.t.  m x >= m b,  0 <= x <= 2b   ->  x = b, objective b.
+TEST_P(LpSolverTest, TinyMatrixBesideHugeBounds) {
+  for (const double m : {1e-100, 1e-300}) {
+    for (const double b : {1e200, 1e300}) {
+      LpProblem lp;
+      const int x = lp.AddColumn(0, 2 * b, 1);
+      lp.AddRow(m * b, kInf, {{x, m}});
+      const LpResult result = Solve(lp);
+      ASSERT_EQ(result.status, LpStatus::kOptimal)
+          << "m " << m << " b " << b << ": " << result.message;
+      EXPECT_NEAR(result.objective / b, 1, tolerance()) << m << " " << b;
+      EXPECT_NEAR(result.primal[0] / b, 1, tolerance()) << m << " " << b;
+    }
+  }
+}
+
 // A random dense LP (see RandomBoxedLp below) needs dozens of iterations, more
 // than presolve can remove, so one iteration or no time at all cannot finish
 // it.

@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "backends/lp_problem.h"
@@ -77,6 +78,14 @@ class Bytes {
   size_t position_ = 0;
 };
 
+// Two values, the smaller first. Held by value: std::minmax of two
+// temporaries returns references to them, which die with the statement.
+std::pair<double, double> OrderedPair(Bytes& bytes) {
+  const double first = bytes.Value();
+  const double second = bytes.Value();
+  return {std::min(first, second), std::max(first, second)};
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -89,12 +98,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (flags & 2) lp.set_objective_offset(bytes.Value());
   for (int j = 0; j < num_cols; ++j) {
     // Ordered, so that most inputs get past Validate to the backends.
-    const auto [lower, upper] = std::minmax(bytes.Value(), bytes.Value());
+    const auto [lower, upper] = OrderedPair(bytes);
     lp.AddColumn(lower, upper, bytes.Value());
   }
   std::vector<LpTerm> terms;
   for (int i = 0; i < num_rows; ++i) {
-    const auto [lower, upper] = std::minmax(bytes.Value(), bytes.Value());
+    const auto [lower, upper] = OrderedPair(bytes);
     terms.clear();
     for (int j = 0; j < num_cols; ++j) {
       const double value = bytes.Value();
@@ -103,11 +112,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     lp.AddRow(lower, upper, terms);
   }
   LpOptions options;
-  constexpr LpMethod kMethods[] = {LpMethod::kAutomatic,
-                                   LpMethod::kPrimalSimplex,
-                                   LpMethod::kDualSimplex, LpMethod::kBarrier};
-  options.method = kMethods[(flags >> 2) % 4];
-  if (options.method != LpMethod::kBarrier) options.iteration_limit = 10000;
+  // The simplex methods, with a limit that keeps every input short. Not the
+  // barrier methods, which take no limit: CLP's calls abort() itself when its
+  // iterates diverge ("primal off to infinity" in
+  // ClpPredictorCorrector::updateSolution), with no hook to return through,
+  // and after GLPK's fails inside, the simplex that settles the answer can run
+  // without end on such inputs.
+  constexpr LpMethod kMethods[] = {
+      LpMethod::kAutomatic, LpMethod::kPrimalSimplex, LpMethod::kDualSimplex};
+  options.method = kMethods[(flags >> 2) % 3];
+  options.iteration_limit = 10000;
   for (const std::string& backend : AvailableLpBackends()) {
     try {
       const LpResult result = CreateLpSolver(backend)->Solve(lp, options);

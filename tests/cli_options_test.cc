@@ -23,7 +23,7 @@ const char* const kCommands[] = {"solve",  "irl",      "pg",     "evaluate",
 // The options of `command` that take a value, read from its --help: Boost
 // prints "--name arg" (or "-o [ --output ] FILE") for those, and a switch's
 // name followed by the column of spaces before its help.
-std::vector<std::string> ValueOptions(CliTest& test, const std::string& command,
+std::vector<std::string> ValueOptions(const std::string& command,
                                       CommandResult help) {
   EXPECT_EQ(help.exit_code, 0) << command;
   std::vector<std::string> options;
@@ -48,7 +48,7 @@ TEST_F(OptionsTest, EveryValueOptionRefusesAnEmptyValue) {
   std::set<std::string> seen;
   for (const std::string command : kCommands) {
     const std::vector<std::string> options =
-        ValueOptions(*this, command, Run(command + " --help"));
+        ValueOptions(command, Run(command + " --help"));
     EXPECT_FALSE(options.empty()) << command;
     for (const std::string& option : options) {
       seen.insert(option);
