@@ -76,8 +76,7 @@ std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
                                "state", "value", "action");
   for (int s = 0; s < mdp.num_shown_states(); ++s) {
     text += StrFormat(
-        format, static_cast<int>(width),
-        mdp.state_name(s).c_str(), values[s],
+        format, static_cast<int>(width), mdp.state_name(s).c_str(), values[s],
         mdp.is_terminal(s) ? "(terminal)" : mdp.action_name(policy[s]).c_str());
   }
   return text;
