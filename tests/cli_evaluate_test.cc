@@ -27,6 +27,28 @@ TEST_F(CliTest, EvaluatePlotsTheLearnedValues) {
                 "a picture file must end in .png or .svg");
 }
 
+// A value of 1e300 in fixed decimals would be 300 digits: the tables of
+// models without a grid (evaluate's f and V^pi, irl's R) switch to exponents.
+// "go" ends the episode paying r = 1e300, so V(s0) = 1e300 exactly; "stay"
+// pays nothing, and with l1 0 the LP puts +-rmax on the two states.
+TEST_F(CliTest, TablesWriteHugeValuesWithExponents) {
+  const std::string model =
+      Write("huge.json",
+            R"({"states": 2, "actions": 2, "transitions": [[0, 0, 1, 1.0, )"
+            R"(1e300], [0, 1, 0, 1.0, 0]], "terminal": [1]})")
+          .string();
+  const CommandResult evaluated =
+      Run("evaluate --method exact --gamma 0.5 --mdp " + model);
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.err;
+  EXPECT_THAT(evaluated.out, HasSubstr("1.000e+300 1.000e+300"));
+  const CommandResult inverted = Run("irl --rmax 1e200 --l1 0 --mdp " + model);
+  ASSERT_EQ(inverted.exit_code, 0) << inverted.err;
+  EXPECT_THAT(inverted.out, HasSubstr("-1.000e+200"));
+  for (const std::string& out : {evaluated.out, inverted.out}) {
+    EXPECT_THAT(out, Not(HasSubstr("0000000000"))) << out;
+  }
+}
+
 TEST_F(CliTest, EvaluateLstdOnTheModelIsTheClosedForm) {
   const CommandResult result =
       Run("evaluate --method lstd --expected --format json --mdp " +

@@ -295,9 +295,13 @@ std::string EvaluateText(const LoadedModel& model,
         mdp.grid()->rows, mdp.grid()->cols);
   } else {
     text += "state            f(s)       V^pi(s)\n";
+    const char* format =
+        NeedsExponents(result.values) || NeedsExponents(assessment.exact_values)
+            ? "%-12s %10.3e %10.3e\n"
+            : "%-12s %10.4f %10.4f\n";
     for (int s = 0; s < mdp.num_shown_states(); ++s) {
-      text += StrFormat("%-12s %10.4f %10.4f\n", mdp.state_name(s).c_str(),
-                        result.values[s], assessment.exact_values[s]);
+      text += StrFormat(format, mdp.state_name(s).c_str(), result.values[s],
+                        assessment.exact_values[s]);
     }
     text += "\n";
   }

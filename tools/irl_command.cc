@@ -167,10 +167,13 @@ std::string PolicyTable(const Mdp& mdp, const IrlRun& run,
     return mdp.is_terminal(s) ? std::string("(terminal)")
                               : mdp.action_name(policy[s]);
   };
+  const char* format = NeedsExponents(run.result.reward)
+                           ? "%-12s %10.3e  %-10s %-12s %s\n"
+                           : "%-12s %10.4f  %-10s %-12s %s\n";
   for (int s = 0; s < mdp.num_shown_states(); ++s) {
     text +=
-        StrFormat("%-12s %10.4f  %-10s %-12s %s\n", mdp.state_name(s).c_str(),
-                  run.result.reward[s], action(expert, s).c_str(),
+        StrFormat(format, mdp.state_name(s).c_str(), run.result.reward[s],
+                  action(expert, s).c_str(),
                   action(run.replanning.course_rerun.plan.policy, s).c_str(),
                   action(run.replanning.lp_model.plan.policy, s).c_str());
   }

@@ -7,19 +7,14 @@
 
 namespace bellman {
 namespace {
-
-// Fixed decimals read best, but a value of 1e300 in them is 300 digits: past
-// this magnitude every value of the drawing is written with an exponent, so
-// that its columns stay aligned.
 constexpr double kLargestFixedValue = 1e6;
+}  // namespace
 
 bool NeedsExponents(std::span<const double> values) {
   return std::any_of(values.begin(), values.end(), [](double v) {
     return std::abs(v) >= kLargestFixedValue;
   });
 }
-
-}  // namespace
 
 const char* ActionArrow(int action, bool ascii) {
   static const char* const kArrows[] = {"←", "↓", "→", "↑"};

@@ -13,6 +13,11 @@ namespace bellman {
 // value).
 inline constexpr int kMaxDrawnColumns = 40;
 
+// Fixed decimals read best, but a value of 1e300 in them is 300 digits: a
+// table or grid with any |value| of 1e6 or more writes every value with an
+// exponent, so that its columns stay aligned.
+bool NeedsExponents(std::span<const double> values);
+
 // Values as a grid with 3 decimals, one row of the map per line; with an
 // exponent (2 decimals) when some |value| is 1e6 or more.
 std::string RenderValueGrid(const GridLayout& grid,
