@@ -49,6 +49,13 @@ endif()
 
 include(BellmanHelpers)
 
+# Every source includes a header by the path it has once installed,
+# "bellman/<folder>/<file>.h"; in the build tree that prefix is a link to the
+# source folder, so the two spellings cannot drift apart.
+set(BELLMAN_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${BELLMAN_INCLUDE_DIR})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${BELLMAN_INCLUDE_DIR}/bellman SYMBOLIC)
+
 add_subdirectory(mdp)
 add_subdirectory(backends)
 add_subdirectory(worlds)

@@ -28,6 +28,6 @@ set(disabled_sources)
 bellman_lp_backend(GLPK BELLMAN_WITH_GLPK GLPK::GLPK libglpk-dev)
 bellman_lp_backend(CLP BELLMAN_WITH_CLP CLP::CLP coinor-libclp-dev)
 
-bellman_module(backends DEPS bellman::mdp PRIVATE_DEPS ${backend_targets}
+bellman_module(backends DEPS bellman::base PRIVATE_DEPS ${backend_targets}
                EXCLUDE ${disabled_sources})
 target_compile_definitions(bellman_backends PUBLIC ${backend_definitions})

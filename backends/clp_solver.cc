@@ -1,4 +1,4 @@
-#include "backends/clp_solver.h"
+#include "bellman/backends/clp_solver.h"
 
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/stopwatch.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {

@@ -1,4 +1,4 @@
-#include "backends/glpk_solver.h"
+#include "bellman/backends/glpk_solver.h"
 
 #include <glpk.h>
 
@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/stopwatch.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {

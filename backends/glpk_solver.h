@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "backends/lp_solver.h"
+#include "bellman/backends/lp_solver.h"
 
 namespace bellman {
 

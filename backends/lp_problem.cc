@@ -1,11 +1,11 @@
-#include "backends/lp_problem.h"
+#include "bellman/backends/lp_problem.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {

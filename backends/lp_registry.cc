@@ -1,12 +1,12 @@
-#include "backends/lp_registry.h"
+#include "bellman/backends/lp_registry.h"
 
-#include "mdp/error.h"
+#include "bellman/mdp/base/error.h"
 
 #ifdef BELLMAN_HAVE_GLPK
-#include "backends/glpk_solver.h"
+#include "bellman/backends/glpk_solver.h"
 #endif
 #ifdef BELLMAN_HAVE_CLP
-#include "backends/clp_solver.h"
+#include "bellman/backends/clp_solver.h"
 #endif
 
 namespace bellman {

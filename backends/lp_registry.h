@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/lp_solver.h"
+#include "bellman/backends/lp_solver.h"
 
 namespace bellman {
 

@@ -1,4 +1,4 @@
-#include "backends/lp_solver.h"
+#include "bellman/backends/lp_solver.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <span>
 #include <utility>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "backends/lp_problem.h"
-#include "mdp/stopwatch.h"
+#include "bellman/backends/lp_problem.h"
+#include "bellman/mdp/base/stopwatch.h"
 
 namespace bellman {
 

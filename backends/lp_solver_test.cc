@@ -12,7 +12,7 @@
 // feasibility tolerances of the same optimal face, so their objectives agree to
 // 1e-6 relative.
 
-#include "backends/lp_solver.h"
+#include "bellman/backends/lp_solver.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,11 +24,11 @@
 #include <string>
 #include <vector>
 
-#include "backends/lp_problem.h"
-#include "backends/lp_registry.h"
-#include "mdp/error.h"
-#include "mdp/random.h"
-#include "mdp/strings.h"
+#include "bellman/backends/lp_problem.h"
+#include "bellman/backends/lp_registry.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {

@@ -27,5 +27,5 @@ target_link_libraries(bellman_td_bench PRIVATE bellman::algorithms bellman::worl
 
 # Pictures: grid pictures from 8x8 to a 1024x1024 heat map, PNG and SVG, and long curves.
 add_executable(bellman_picture_bench picture_benchmark.cc)
-target_link_libraries(bellman_picture_bench PRIVATE bellman::tools bellman::algorithms
+target_link_libraries(bellman_picture_bench PRIVATE bellman::drawing bellman::algorithms
                                                     bellman::worlds benchmark::benchmark)

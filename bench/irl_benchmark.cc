@@ -7,11 +7,11 @@
 #include <map>
 #include <string>
 
-#include "algorithms/irl.h"
-#include "algorithms/lp_planning.h"
-#include "algorithms/planning.h"
-#include "backends/lp_registry.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/lp/irl.h"
+#include "bellman/algorithms/lp/lp_planning.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/backends/lp_registry.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

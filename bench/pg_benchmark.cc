@@ -6,11 +6,11 @@
 
 #include <vector>
 
-#include "algorithms/policy_gradient.h"
-#include "algorithms/sampling.h"
-#include "mdp/policy.h"
-#include "mdp/random.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/algorithms/planning/sampling.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/policy.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

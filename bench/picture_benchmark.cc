@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/planning.h"
-#include "tools/picture.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/tools/drawing/picture.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

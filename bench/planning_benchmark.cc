@@ -19,12 +19,12 @@
 #include <utility>
 #include <vector>
 
-#include "algorithms/backup.h"
-#include "algorithms/planning.h"
-#include "algorithms/policy_evaluation.h"
-#include "mdp/mdp.h"
-#include "mdp/policy.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/planning/backup.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/algorithms/planning/policy_evaluation.h"
+#include "bellman/mdp/mdp.h"
+#include "bellman/mdp/policy.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {
@@ -170,10 +170,10 @@ void SetSweepCounters(benchmark::State& state, const Mdp& mdp, double sweeps) {
 }
 
 // One synchronous value-iteration sweep of the library's own kernel: the loop
-// body of ValueIteration in algorithms/planning.cc, copied, with its sup-norm
-// change. Plan with max_iterations = 1 is not used because it adds a second
-// full pass (the greedy policy and residual in Finish) and the allocation of
-// three S-vectors; BM_PlanOneSweep below shows that overhead.
+// body of ValueIteration in algorithms/planning/planning.cc, copied, with its
+// sup-norm change. Plan with max_iterations = 1 is not used because it adds a
+// second full pass (the greedy policy and residual in Finish) and the
+// allocation of three S-vectors; BM_PlanOneSweep below shows that overhead.
 void BM_ValueIterationSweep(benchmark::State& state) {
   const Mdp& mdp = CachedLake(static_cast<int>(state.range(0)));
   const CsrView model(mdp);

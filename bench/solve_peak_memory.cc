@@ -11,11 +11,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "algorithms/planning.h"
-#include "mdp/error.h"
-#include "mdp/mdp.h"
-#include "mdp/stopwatch.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/mdp.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/td.h"
-#include "algorithms/value_function.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/learning/td.h"
+#include "bellman/algorithms/learning/value_function.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

@@ -34,7 +34,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tools/subcommands.h"
+#include "bellman/tools/subcommands.h"
 
 namespace {
 

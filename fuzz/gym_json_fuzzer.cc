@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mdp/error.h"
-#include "worlds/mdp_json.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/worlds/mdp_json.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "mdp/error.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/worlds/frozen_lake.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "backends/lp_problem.h"
-#include "backends/lp_registry.h"
-#include "backends/lp_solver.h"
-#include "mdp/error.h"
+#include "bellman/backends/lp_problem.h"
+#include "bellman/backends/lp_registry.h"
+#include "bellman/backends/lp_solver.h"
+#include "bellman/mdp/base/error.h"
 
 namespace {
 

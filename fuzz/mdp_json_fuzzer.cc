@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mdp/error.h"
-#include "worlds/mdp_json.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/worlds/mdp_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "mdp/error.h"
-#include "tools/policy_source.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/tools/cli/policy_source.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   constexpr int kStates = 64;

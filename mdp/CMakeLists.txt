@@ -1,1 +1,2 @@
-bellman_module(mdp TEST_DEPS bellman::testing)
+add_subdirectory(base)
+bellman_module(mdp DEPS bellman::base TEST_DEPS bellman::testing)

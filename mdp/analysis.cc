@@ -1,12 +1,12 @@
-#include "mdp/analysis.h"
+#include "bellman/mdp/analysis.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {

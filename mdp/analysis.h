@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 

@@ -1,4 +1,4 @@
-#include "mdp/analysis.h"
+#include "bellman/mdp/analysis.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/mdp_builder.h"
-#include "mdp/strings.h"
-#include "tests/random_mdp.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/mdp/mdp_builder.h"
+#include "bellman/tests/random_mdp.h"
 
 namespace bellman {
 namespace {
@@ -20,8 +20,8 @@ using ::testing::HasSubstr;
 
 // FrozenLake cases (course lake, holes terminal) are in
 // worlds/frozen_lake_test.cc, and gamma = 1 planning on the corridor in
-// algorithms/planning_test.cc: this executable links neither the worlds nor the
-// algorithms.
+// algorithms/planning/planning_test.cc: this executable links neither the
+// worlds nor the algorithms.
 
 // The oracle, from the definition. A stationary deterministic policy pi
 // terminates with probability 1 from every state iff every state can reach a

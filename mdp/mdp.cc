@@ -1,9 +1,9 @@
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 #include <algorithm>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "mdp/random.h"
+#include "bellman/mdp/base/random.h"
 
 namespace bellman {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 

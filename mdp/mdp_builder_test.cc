@@ -1,4 +1,4 @@
-#include "mdp/mdp_builder.h"
+#include "bellman/mdp/mdp_builder.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/mdp.h"
-#include "mdp/random.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 namespace {

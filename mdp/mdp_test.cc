@@ -1,4 +1,4 @@
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/mdp_builder.h"
-#include "mdp/random.h"
-#include "tests/random_mdp.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/mdp_builder.h"
+#include "bellman/tests/random_mdp.h"
 
 namespace bellman {
 namespace {

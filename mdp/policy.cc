@@ -1,9 +1,9 @@
-#include "mdp/policy.h"
+#include "bellman/mdp/policy.h"
 
 #include <cmath>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 

@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 

@@ -1,10 +1,10 @@
-#include "mdp/policy.h"
+#include "bellman/mdp/policy.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "mdp/error.h"
-#include "tests/random_mdp.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/tests/random_mdp.h"
 
 namespace bellman {
 namespace {

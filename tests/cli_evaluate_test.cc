@@ -1,7 +1,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "tests/cli_fixture.h"
+#include "bellman/tests/cli_fixture.h"
 
 namespace bellman {
 namespace {

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "tests/read_file.h"
+#include "bellman/tests/read_file.h"
 
 // The fixture of the end-to-end tests: runs the `bellman` binary
 // (BELLMAN_BINARY, set by CMake) in a fresh folder per test.

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "tests/cli_fixture.h"
+#include "bellman/tests/cli_fixture.h"
 
 namespace bellman {
 namespace {

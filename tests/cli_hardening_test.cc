@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli_fixture.h"
+#include "bellman/tests/cli_fixture.h"
 
 extern char** environ;
 
@@ -138,7 +138,7 @@ TEST_F(InterruptTest, SigtermLeavesThePreviousFileAndNoTemporary) {
 }
 
 // SIGKILL cannot be caught: the temporary file may stay behind (documented in
-// tools/atomic_file.h), but the previous output is untouched.
+// tools/process/atomic_file.h), but the previous output is untouched.
 TEST_F(InterruptTest, SigkillLeavesThePreviousFile) {
   const int status = InterruptUntilCaughtWriting(SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status));

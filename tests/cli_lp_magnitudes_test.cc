@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/planning.h"
-#include "mdp/strings.h"
-#include "tests/cli_fixture.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/tests/cli_fixture.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli_fixture.h"
+#include "bellman/tests/cli_fixture.h"
 
 namespace bellman {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/policy_gradient.h"
-#include "tests/cli_fixture.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/tests/cli_fixture.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

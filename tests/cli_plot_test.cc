@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli_fixture.h"
-#include "tests/svg_points.h"
+#include "bellman/tests/cli_fixture.h"
+#include "bellman/tests/svg_points.h"
 
 // --plot on solve and irl, and the progress lines of solve, evaluate and irl.
 namespace bellman {

@@ -12,9 +12,9 @@
 #include <regex>
 #include <string>
 
-#include "mdp/random.h"
-#include "mdp/strings.h"
-#include "tests/cli_fixture.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/tests/cli_fixture.h"
 
 namespace bellman {
 namespace {
@@ -189,8 +189,8 @@ TEST_F(ReportTest, RerunReproducesItsNumbersAndReplacesTheFolder) {
 // with a training long enough to be cut short) ends it as the signal does,
 // with the previous report left as it was and no partial folder. SIGTERM:
 // the shell starts its background jobs with SIGINT ignored, and an ignored
-// signal stays ignored (tools/atomic_file.h); the handler is the same. A
-// staging folder that a report killed outright left, over a minute old and
+// signal stays ignored (tools/process/atomic_file.h); the handler is the same.
+// A staging folder that a report killed outright left, over a minute old and
 // locked by no process, is removed by the next report.
 TEST_F(ReportTest, InterruptedLeavesThePreviousReport) {
   const fs::path out = dir_ / "report";

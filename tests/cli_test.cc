@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "algorithms/planning.h"
-#include "tests/cli_fixture.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/tests/cli_fixture.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

@@ -1,11 +1,11 @@
-#include "tests/random_mdp.h"
+#include "bellman/tests/random_mdp.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "mdp/mdp_builder.h"
-#include "mdp/random.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/mdp_builder.h"
 
 namespace bellman::testing {
 

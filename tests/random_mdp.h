@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman::testing {
 

@@ -1,12 +1,12 @@
-#include "tests/test_models.h"
+#include "bellman/tests/test_models.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "worlds/frozen_lake.h"
-#include "worlds/world_registry.h"
+#include "bellman/worlds/frozen_lake.h"
+#include "bellman/worlds/world_registry.h"
 
 namespace bellman::testing {
 

@@ -7,12 +7,15 @@ if(BELLMAN_BUILD_TESTS)
   find_package(pugixml REQUIRED)
 endif()
 
-bellman_module(tools
-  DEPS bellman::mdp bellman::worlds bellman::algorithms Boost::program_options
-       nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PkgConfig::Cairo PkgConfig::CmarkGfm
-  EXCLUDE bellman_main.cc
-  TEST_DEPS bellman::testing PkgConfig::Cairo pugixml::pugixml)
+# The rooms, each its own target, in the order they depend on each other.
+add_subdirectory(process)
+add_subdirectory(drawing)
+add_subdirectory(cli)
+add_subdirectory(commands)
+
+# bellman::tools: the shell that finds a subcommand and turns what it throws into a
+# one-line message and an exit code.
+bellman_module(tools DEPS bellman::commands EXCLUDE bellman_main.cc)
 add_executable(bellman bellman_main.cc)
 target_link_libraries(bellman PRIVATE bellman::tools)
 # `bellman --version` prints the project's version, set once in project().

@@ -1,4 +1,4 @@
-#include "tools/subcommands.h"
+#include "bellman/tools/subcommands.h"
 
 #include <boost/program_options/errors.hpp>
 #include <exception>
@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
-#include "tools/command_line.h"
-#include "tools/commands.h"
-#include "tools/lp_commands.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/tools/cli/command_line.h"
+#include "bellman/tools/commands/commands.h"
+#include "bellman/tools/commands/lp_commands.h"
 
 namespace bellman {
 namespace {

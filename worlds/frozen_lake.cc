@@ -1,13 +1,13 @@
-#include "worlds/frozen_lake.h"
+#include "bellman/worlds/frozen_lake.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "mdp/error.h"
-#include "mdp/mdp_builder.h"
-#include "mdp/random.h"
-#include "mdp/read_file.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/base/read_file.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/mdp/mdp_builder.h"
 
 namespace bellman {
 namespace {

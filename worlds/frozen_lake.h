@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 

@@ -1,4 +1,4 @@
-#include "worlds/frozen_lake.h"
+#include "bellman/worlds/frozen_lake.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/analysis.h"
-#include "mdp/error.h"
-#include "mdp/mdp.h"
-#include "mdp/random.h"
+#include "bellman/mdp/analysis.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 namespace {

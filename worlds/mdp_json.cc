@@ -1,4 +1,4 @@
-#include "worlds/mdp_json.h"
+#include "bellman/worlds/mdp_json.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/error.h"
-#include "mdp/mdp_builder.h"
-#include "mdp/read_file.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/read_file.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/mdp/mdp_builder.h"
 
 namespace bellman {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "mdp/mdp.h"
+#include "bellman/mdp/mdp.h"
 
 namespace bellman {
 

@@ -1,4 +1,4 @@
-#include "worlds/mdp_json.h"
+#include "bellman/worlds/mdp_json.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "mdp/error.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

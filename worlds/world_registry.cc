@@ -1,7 +1,7 @@
-#include "worlds/world_registry.h"
+#include "bellman/worlds/world_registry.h"
 
-#include "mdp/error.h"
-#include "mdp/strings.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 

@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mdp/mdp.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/mdp/mdp.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 

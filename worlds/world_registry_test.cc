@@ -1,4 +1,4 @@
-#include "worlds/world_registry.h"
+#include "bellman/worlds/world_registry.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "mdp/error.h"
-#include "worlds/frozen_lake.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {

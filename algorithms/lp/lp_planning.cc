@@ -1,0 +1,120 @@
+#include "bellman/algorithms/lp/lp_planning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "bellman/algorithms/planning/backup.h"
+#include "bellman/algorithms/planning/greedy.h"
+#include "bellman/mdp/analysis.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/base/strings.h"
+
+namespace bellman {
+
+LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma) {
+  if (!(gamma >= 0.0 && gamma <= 1.0)) {
+    throw InvalidInput("gamma must be in [0, 1), got " + FormatNumber(gamma));
+  }
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  double lowest_reward = 0.0;
+  for (const double r : mdp.rewards())
+    lowest_reward = std::min(lowest_reward, r);
+  const double lower =
+      gamma < 1.0 ? lowest_reward / (1.0 - gamma) : -LpProblem::kInfinity;
+  LpProblem lp(LpSense::kMinimize);
+  for (int s = 0; s < S; ++s) {
+    if (mdp.is_terminal(s)) {
+      lp.AddColumn(0.0, 0.0, 0.0);
+    } else {
+      lp.AddColumn(lower, LpProblem::kInfinity, 1.0);
+    }
+  }
+  std::vector<LpTerm> terms;
+  for (int a = 0; a < model.num_actions; ++a) {
+    for (int s = 0; s < S; ++s) {
+      if (mdp.is_terminal(s)) continue;
+      const int64_t row = model.row(s, a);
+      terms.assign(1, LpTerm{s, 1.0});
+      for (int32_t k = model.offsets[row]; k < model.offsets[row + 1]; ++k) {
+        const int next = model.next_states[k];
+        if (mdp.is_terminal(next)) continue;
+        // A self-loop repeats column s; LpProblem sums it into 1 - gamma p.
+        terms.push_back({next, -gamma * model.probabilities[k]});
+      }
+      lp.AddRow(model.expected_rewards[row], LpProblem::kInfinity, terms);
+    }
+  }
+  return lp;
+}
+
+PlanningResult PlanByLinearProgram(const Mdp& mdp,
+                                   const PlanningOptions& options,
+                                   const LpSolver& solver,
+                                   const LpOptions& lp_options,
+                                   LpResult* lp_result) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  if (!lp_options.IsValid(&error)) throw InvalidInput(error);
+  CheckDiscount(mdp, options.gamma);
+  const Stopwatch stopwatch;
+  LpResult lp =
+      solver.Solve(BuildOptimalValueLp(mdp, options.gamma), lp_options);
+
+  PlanningResult result;
+  Summary& summary = result.summary;
+  summary.algorithm = PlanningAlgorithmName(PlanningAlgorithm::kLinearProgram);
+  summary.iterations = lp.iterations;
+  const std::string backend = "LP " + solver.name();
+  // Set to kConverged below once the answer has passed every check.
+  summary.termination = Termination::kFailed;
+  if (!lp.optimal()) {
+    summary.message =
+        backend + ": " + LpStatusName(lp.status) + ": " + lp.message;
+  } else {
+    // The residual and the ties are judged relative to the problem's own
+    // magnitude, as the LP was solved, so that rewards of 1e-300 are held to
+    // the same standard as rewards of 1.
+    double largest = 0.0;
+    for (const double v : lp.primal) largest = std::max(largest, std::abs(v));
+    for (const double r : mdp.rewards()) {
+      largest = std::max(largest, std::abs(r));
+    }
+    GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
+        mdp, lp.primal, options.gamma,
+        std::ldexp(options.tie_tolerance, -LpScalingExponent(largest)));
+    const double acceptable = kLpPlanningResidualFactor *
+                              lp_options.primal_feasibility_tolerance * largest;
+    summary.bellman_residual = greedy.residual;
+    if (!(greedy.residual <= acceptable)) {
+      summary.message = StrFormat(
+          "%s reported an optimum whose values miss the Bellman equation by "
+          "%s (more than its tolerance allows, %s): %s",
+          backend.c_str(), FormatNumber(greedy.residual).c_str(),
+          FormatNumber(acceptable).c_str(), lp.message.c_str());
+    } else {
+      result.values = lp.primal;
+      result.policy = std::move(greedy.policy);
+      summary.termination = Termination::kConverged;
+      if (options.gamma < 1.0) {
+        summary.value_error_bound = greedy.residual / (1.0 - options.gamma);
+        summary.policy_loss_bound =
+            2.0 * greedy.residual / (1.0 - options.gamma);
+      }
+      summary.message = StrFormat("%s: optimal in %d simplex iterations",
+                                  backend.c_str(), lp.iterations);
+      // CLP's "optimal for the scaled problem only" is worth passing on.
+      if (lp.call_status != LpCallStatus::kOk) {
+        summary.message += " (" + lp.message + ")";
+      }
+    }
+  }
+  summary.seconds = stopwatch.Seconds();
+  if (lp_result != nullptr) *lp_result = std::move(lp);
+  return result;
+}
+
+}  // namespace bellman

@@ -1,0 +1,80 @@
+#ifndef BELLMAN_ALGORITHMS_LP_LP_PLANNING_H_
+#define BELLMAN_ALGORITHMS_LP_LP_PLANNING_H_
+
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/backends/lp_problem.h"
+#include "bellman/backends/lp_solver.h"
+#include "bellman/mdp/mdp.h"
+
+namespace bellman {
+
+// Planning by linear programming: V* is the least V that satisfies every
+// Bellman inequality, so it solves the primal LP
+//
+//   minimise    sum_s V(s)
+//   subject to  V(s) - gamma sum_s' P(s'|s,a) V(s') >= r(s,a)
+//                                     for every non-terminal s and every a
+//               V(s) = 0              for every terminal s
+//               V(s) >= min(0, min r) / (1 - gamma)        (gamma < 1)
+//
+// (any positive weights in the objective give the same V*; 1 keeps the
+// coefficients of order 1). Each row is one row of the model's CSR matrix: the
+// entry of V(s) itself is 1 - gamma P(s|s,a), a wall bump's self-loop summed
+// into the diagonal; terminal next states are left out, their V being 0. The
+// lower bound holds for the value of every policy, so it cuts nothing off; it
+// gives the dual simplex a dual feasible start (every V at its bound, cost 1).
+// Without it GLPK's dual simplex failed on random lakes from 32x32 on (with it,
+// from about 56x56) and once returned a wrong "optimum", and CLP was 4 to 6
+// times slower on 64x64 lakes (docs/irl.md, "LP planning").
+
+// Backends stop within 10x their primal tolerance on the worlds we tried; a
+// residual 100 times that is a wrong answer, not rounding.
+inline constexpr double kLpPlanningResidualFactor = 1000.0;
+
+// The LP above; column s is V(s), row k is the k-th non-terminal (s, a) in row
+// order (action-major, as the model stores them). Throws InvalidInput for
+// gamma outside [0, 1]; whether the model allows gamma = 1 is CheckDiscount's
+// question, which PlanByLinearProgram asks.
+LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma);
+
+// Solves that LP with `solver` and reads V* from its primal solution; the
+// policy is greedy in V* (ties to the lowest action within
+// options.tie_tolerance, relative for rewards far from order 1: divided by
+// 2^LpScalingExponent(max(|V|_inf, |r|_inf))) and the summary's residual and
+// bounds come from the same one-pass helper the other planners use. Of
+// `options` only gamma and tie_tolerance apply (the algorithm, tolerance and
+// iteration fields belong to the iterative planners); the LP's limits are in
+// `lp_options`.
+//
+// Accuracy: the backends stop within their feasibility tolerances (1e-7 by
+// default, relative, CLP's on its scaled problem), so V is within about 1e-6
+// of V* (Bellman residuals of 1e-15 to 1e-6 measured) rather than at machine
+// precision; the summary's residual and bounds say how far, as for the
+// iterative planners.
+//
+// Summary: algorithm "lp" (PlanningAlgorithm::kLinearProgram), iterations = the
+// backend's simplex iterations, termination kConverged when the LP is optimal.
+// Any other outcome is not an exception: termination is kFailed, message names
+// the backend, its status and its own words, and values and policy are empty.
+// That includes an answer the backend calls optimal whose Bellman residual
+// exceeds kLpPlanningResidualFactor x primal tolerance x max(|V|_inf, |r|_inf)
+// (relative, so that the check means the same for rewards of 1e-300 and of
+// 1e300): that is no rounding but a wrong vertex.
+//
+// Scaling: V* scales with the rewards (c r gives c V*), and LpSolver::Solve
+// solves the LP scaled to order 1, so rewards of any finite magnitude are
+// solved as accurately as rewards of order 1. `lp_result`, when given, receives
+// the backend's result as it came (status, message, iterations, seconds, primal
+// = V).
+//
+// Throws InvalidInput for invalid options or lp_options, or a gamma the model
+// does not allow.
+PlanningResult PlanByLinearProgram(const Mdp& mdp,
+                                   const PlanningOptions& options,
+                                   const LpSolver& solver,
+                                   const LpOptions& lp_options = {},
+                                   LpResult* lp_result = nullptr);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_ALGORITHMS_LP_LP_PLANNING_H_

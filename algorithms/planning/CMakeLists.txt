@@ -1,0 +1,4 @@
+# bellman::planning: V* and optimal policies of a known model (value iteration and
+# its variants, policy iteration), policy evaluation, greedy policies, sampling.
+bellman_module(planning DEPS bellman::mdp PRIVATE_DEPS Eigen3::Eigen
+               TEST_DEPS bellman::testing bellman::worlds Eigen3::Eigen)

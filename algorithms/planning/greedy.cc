@@ -1,0 +1,106 @@
+#include "bellman/algorithms/planning/greedy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bellman/algorithms/planning/backup.h"
+
+namespace bellman {
+
+GreedyPolicyAndResidual GreedyPolicyWithResidual(const Mdp& mdp,
+                                                 std::span<const double> v,
+                                                 double gamma,
+                                                 double tie_tolerance) {
+  const CsrView model(mdp);
+  GreedyPolicyAndResidual result;
+  result.policy.assign(mdp.num_states(), 0);
+  for (int s = 0; s < model.num_states; ++s) {
+    double best = model.ActionValue(s, v.data(), gamma);
+    double max_q = best;
+    int best_action = 0;
+    for (int a = 1; a < model.num_actions; ++a) {
+      const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
+      max_q = MaxKeepingNaN(max_q, q);
+      if (q > best + tie_tolerance) {
+        best = q;
+        best_action = a;
+      }
+    }
+    result.policy[s] = best_action;
+    result.residual = MaxKeepingNaN(result.residual, std::abs(max_q - v[s]));
+  }
+  return result;
+}
+
+DeterministicPolicy PolicyFromValueFunction(const Mdp& mdp,
+                                            std::span<const double> v,
+                                            double gamma,
+                                            double tie_tolerance) {
+  return GreedyPolicyWithResidual(mdp, v, gamma, tie_tolerance).policy;
+}
+
+double BellmanOptimalityResidual(const Mdp& mdp, std::span<const double> v,
+                                 double gamma) {
+  const CsrView model(mdp);
+  double residual = 0.0;
+  for (int s = 0; s < model.num_states; ++s) {
+    residual = MaxKeepingNaN(
+        residual, std::abs(model.OptimalBackup(s, v.data(), gamma) - v[s]));
+  }
+  return residual;
+}
+
+std::vector<double> ActionValues(const Mdp& mdp, std::span<const double> v,
+                                 double gamma, int s) {
+  const CsrView model(mdp);
+  std::vector<double> q(model.num_actions);
+  for (int a = 0; a < model.num_actions; ++a) {
+    q[a] = model.ActionValue(model.row(s, a), v.data(), gamma);
+  }
+  return q;
+}
+
+std::vector<int> GreedyActions(const Mdp& mdp, std::span<const double> v,
+                               double gamma, int s, double tie_tolerance) {
+  const std::vector<double> q = ActionValues(mdp, v, gamma, s);
+  const double best = *std::max_element(q.begin(), q.end());
+  std::vector<int> actions;
+  for (int a = 0; a < static_cast<int>(q.size()); ++a) {
+    if (q[a] >= best - tie_tolerance) actions.push_back(a);
+  }
+  return actions;
+}
+
+PolicyAgreement ComparePolicies(const Mdp& mdp,
+                                const DeterministicPolicy& policy,
+                                const DeterministicPolicy& reference,
+                                std::span<const double> reference_values,
+                                double gamma, double tie_tolerance) {
+  PolicyAgreement agreement;
+  int counted = 0;
+  int exact = 0;
+  int within_ties = 0;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (mdp.is_terminal(s)) continue;
+    ++counted;
+    if (policy[s] == reference[s]) {
+      ++exact;
+      ++within_ties;
+      continue;
+    }
+    const std::vector<int> tied =
+        GreedyActions(mdp, reference_values, gamma, s, tie_tolerance);
+    if (std::find(tied.begin(), tied.end(), policy[s]) != tied.end()) {
+      ++within_ties;
+    } else {
+      agreement.disagreeing_states.push_back(s);
+    }
+  }
+  // With no non-terminal state, no state disagrees.
+  agreement.exact = counted > 0 ? static_cast<double>(exact) / counted : 1.0;
+  agreement.within_ties =
+      counted > 0 ? static_cast<double>(within_ties) / counted : 1.0;
+  return agreement;
+}
+
+}  // namespace bellman

@@ -1,0 +1,315 @@
+#include "bellman/algorithms/planning/planning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bellman/algorithms/planning/backup.h"
+#include "bellman/algorithms/planning/iteration_settings.h"
+#include "bellman/algorithms/planning/policy_evaluation.h"
+#include "bellman/mdp/analysis.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/base/strings.h"
+
+namespace bellman {
+namespace {
+
+constexpr PlanningAlgorithm kAllAlgorithms[] = {
+    PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
+    PlanningAlgorithm::kPolicyIteration,
+    PlanningAlgorithm::kModifiedPolicyIteration,
+    PlanningAlgorithm::kLinearProgram};
+
+// Fills the summary fields every planner shares, from the final values.
+void Finish(const Mdp& mdp, const PlanningOptions& options,
+            const Stopwatch& stopwatch, const char* unit_noun,
+            PlanningResult& result) {
+  GreedyPolicyAndResidual greedy = GreedyPolicyWithResidual(
+      mdp, result.values, options.gamma, options.tie_tolerance);
+  // Policy iteration returns the policy it evaluated: on a tie it kept its
+  // action, which the greedy rule might not (both are optimal).
+  if (result.policy.empty()) result.policy = std::move(greedy.policy);
+  Summary& summary = result.summary;
+  summary.algorithm = PlanningAlgorithmName(options.algorithm);
+  summary.seconds = stopwatch.Seconds();
+  if (summary.termination == Termination::kDiverged) {
+    summary.message = DivergedMessage(
+        "values", Counted(summary.iterations, unit_noun), kRewardsOverflow);
+    return;
+  }
+  summary.bellman_residual = greedy.residual;
+  if (options.gamma < 1.0) {
+    summary.value_error_bound = greedy.residual / (1.0 - options.gamma);
+    summary.policy_loss_bound = 2.0 * greedy.residual / (1.0 - options.gamma);
+  }
+  if (summary.converged()) {
+    summary.message = "converged in " + Counted(summary.iterations, unit_noun);
+  } else {
+    summary.message = "NOT CONVERGED: stopped at the limit of " +
+                      Counted(summary.iterations, unit_noun);
+  }
+  if (!std::isnan(summary.last_change)) {
+    summary.message += StrFormat(" (last change %.3g)", summary.last_change);
+  }
+}
+
+// Policy iteration's evaluation step: sparse LU on small models, where it is
+// exact and fast; BiCGSTAB from the previous values on large ones, where LU's
+// fill-in makes it several times slower (measured on random lakes; see
+// bench/README.md).
+constexpr int kLuStateLimit = 5000;
+
+EvaluationResult EvaluatePolicy(const Mdp& mdp,
+                                const DeterministicPolicy& policy, double gamma,
+                                const std::vector<double>& previous) {
+  if (mdp.num_states() <= kLuStateLimit) {
+    return EvaluatePolicyExact(mdp, policy, gamma);
+  }
+  return EvaluatePolicyKrylov(mdp, policy, gamma, previous);
+}
+
+// Ends iteration `iteration`: its change in the summary and to the callback.
+void RecordChange(const PlanningOptions& options, int iteration, double change,
+                  Summary& summary) {
+  summary.iterations = iteration;
+  summary.last_change = change;
+  summary.change_history.push_back(change);
+  if (options.on_iteration) options.on_iteration(iteration, change);
+}
+
+PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  const bool in_place = options.algorithm == PlanningAlgorithm::kGaussSeidel;
+  PlanningResult result;
+  std::vector<double> v(S, 0.0);
+  std::vector<double> next(in_place ? 0 : S, 0.0);
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    // A value that overflows makes its change infinite, or NaN once it meets
+    // another infinity, and the max keeps either.
+    double change = 0.0;
+    if (in_place) {
+      for (int s = 0; s < S; ++s) {
+        const double updated = model.OptimalBackup(s, v.data(), gamma);
+        change = MaxKeepingNaN(change, std::abs(updated - v[s]));
+        v[s] = updated;
+      }
+    } else {
+      for (int s = 0; s < S; ++s) {
+        next[s] = model.OptimalBackup(s, v.data(), gamma);
+        change = MaxKeepingNaN(change, std::abs(next[s] - v[s]));
+      }
+      v.swap(next);
+    }
+    RecordChange(options, iteration, change, summary);
+    if (!std::isfinite(change)) {
+      summary.termination = Termination::kDiverged;
+      break;
+    }
+    if (change < options.tolerance) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+  }
+  result.values = std::move(v);
+  Finish(mdp, options, stopwatch, "sweep", result);
+  return result;
+}
+
+PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  DeterministicPolicy policy = options.initial_policy;
+  if (policy.empty()) policy.assign(S, 0);
+  PlanningResult result;
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  std::vector<double> previous;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    EvaluationResult evaluated = EvaluatePolicy(mdp, policy, gamma, previous);
+    if (!evaluated.summary.answered()) {
+      summary.iterations = iteration;
+      summary.termination = evaluated.summary.termination;
+      previous = std::move(evaluated.values);
+      break;
+    }
+    std::vector<double> v = std::move(evaluated.values);
+    double change = 0.0;
+    for (size_t s = 0; s < previous.size(); ++s) {
+      change = std::max(change, std::abs(v[s] - previous[s]));
+    }
+    bool switched = false;
+    for (int s = 0; s < S; ++s) {
+      double best = model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
+      for (int a = 0; a < model.num_actions; ++a) {
+        const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
+        if (q > best + options.tie_tolerance) {
+          best = q;
+          policy[s] = a;
+          switched = true;
+        }
+      }
+    }
+    if (previous.empty()) {
+      // The first step has no values before it to change from.
+      summary.iterations = iteration;
+      if (options.on_iteration) {
+        options.on_iteration(iteration,
+                             std::numeric_limits<double>::quiet_NaN());
+      }
+    } else {
+      RecordChange(options, iteration, change, summary);
+    }
+    previous = std::move(v);
+    if (!switched) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+  }
+  // On the iteration limit `policy` has been improved once more than `previous`
+  // measures; evaluate it so values and policy belong together.
+  if (summary.termination == Termination::kIterationLimit) {
+    EvaluationResult evaluated = EvaluatePolicy(mdp, policy, gamma, previous);
+    summary.termination = evaluated.summary.answered()
+                              ? Termination::kIterationLimit
+                              : evaluated.summary.termination;
+    result.values = std::move(evaluated.values);
+  } else {
+    result.values = std::move(previous);
+  }
+  result.policy = std::move(policy);
+  Finish(mdp, options, stopwatch, "improvement step", result);
+  return result;
+}
+
+PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
+                                       const PlanningOptions& options) {
+  const Stopwatch stopwatch;
+  const CsrView model(mdp);
+  const int S = model.num_states;
+  const double gamma = options.gamma;
+  std::vector<double> v(S, 0.0), next(S, 0.0);
+  DeterministicPolicy policy(S, 0);
+  PlanningResult result;
+  Summary& summary = result.summary;
+  summary.termination = Termination::kIterationLimit;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    // Greedy step: next = T v, the policy achieving it, and ||T v - v||.
+    double residual = 0.0;
+    for (int s = 0; s < S; ++s) {
+      double best = model.ActionValue(s, v.data(), gamma);
+      int best_action = 0;
+      for (int a = 1; a < model.num_actions; ++a) {
+        const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
+        if (q > best + options.tie_tolerance) {
+          best = q;
+          best_action = a;
+        }
+      }
+      policy[s] = best_action;
+      next[s] = best;
+      residual = MaxKeepingNaN(residual, std::abs(best - v[s]));
+    }
+    RecordChange(options, iteration, residual, summary);
+    // The sweeps of T_pi between greedy steps overflow into this residual.
+    if (!std::isfinite(residual)) {
+      summary.termination = Termination::kDiverged;
+      break;
+    }
+    if (residual < options.tolerance) {
+      summary.termination = Termination::kConverged;
+      break;
+    }
+    v.swap(next);
+    for (int sweep = 1; sweep < options.evaluation_sweeps; ++sweep) {
+      for (int s = 0; s < S; ++s) {
+        next[s] = model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
+      }
+      v.swap(next);
+    }
+  }
+  result.values = std::move(v);
+  Finish(mdp, options, stopwatch, "improvement step", result);
+  return result;
+}
+
+}  // namespace
+
+const char* PlanningAlgorithmName(PlanningAlgorithm algorithm) {
+  switch (algorithm) {
+    case PlanningAlgorithm::kValueIteration:
+      return "value-iteration";
+    case PlanningAlgorithm::kGaussSeidel:
+      return "gauss-seidel";
+    case PlanningAlgorithm::kPolicyIteration:
+      return "policy-iteration";
+    case PlanningAlgorithm::kModifiedPolicyIteration:
+      return "modified-policy-iteration";
+    case PlanningAlgorithm::kLinearProgram:
+      return "lp";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> PlanningAlgorithmNames() {
+  std::vector<std::string> names;
+  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
+    names.push_back(PlanningAlgorithmName(algorithm));
+  }
+  return names;
+}
+
+PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name) {
+  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
+    if (name == PlanningAlgorithmName(algorithm)) return algorithm;
+  }
+  throw InvalidInput("unknown algorithm '" + std::string(name) +
+                     "'; available: " + JoinNames(PlanningAlgorithmNames()));
+}
+
+bool PlanningOptions::IsValid(std::string* error) const {
+  if (!IterationSettingsAreValid(gamma, tolerance, max_iterations, error)) {
+    return false;
+  }
+  if (evaluation_sweeps < 1) {
+    *error = StrFormat("evaluation sweeps must be at least 1, got %d",
+                       evaluation_sweeps);
+    return false;
+  }
+  if (!(tie_tolerance >= 0.0) || !std::isfinite(tie_tolerance)) {
+    *error = "tie tolerance must be a number >= 0, got " +
+             FormatNumber(tie_tolerance);
+    return false;
+  }
+  return true;
+}
+
+PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  CheckDiscount(mdp, options.gamma);
+  if (!options.initial_policy.empty())
+    ValidatePolicy(mdp, options.initial_policy);
+  switch (options.algorithm) {
+    case PlanningAlgorithm::kValueIteration:
+    case PlanningAlgorithm::kGaussSeidel:
+      return ValueIteration(mdp, options);
+    case PlanningAlgorithm::kPolicyIteration:
+      return PolicyIteration(mdp, options);
+    case PlanningAlgorithm::kModifiedPolicyIteration:
+      return ModifiedPolicyIteration(mdp, options);
+    case PlanningAlgorithm::kLinearProgram:
+      throw InvalidInput(
+          "the lp algorithm needs an LP backend: use PlanByLinearProgram");
+  }
+  throw InvalidInput("unknown planning algorithm");
+}
+
+}  // namespace bellman

@@ -1,0 +1,88 @@
+#ifndef BELLMAN_ALGORITHMS_PLANNING_PLANNING_H_
+#define BELLMAN_ALGORITHMS_PLANNING_PLANNING_H_
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bellman/algorithms/planning/greedy.h"
+#include "bellman/algorithms/planning/summary.h"
+#include "bellman/mdp/mdp.h"
+#include "bellman/mdp/policy.h"
+
+namespace bellman {
+
+// Planning: V* and an optimal policy of a known model.
+enum class PlanningAlgorithm {
+  // V_0 = 0; V_{k+1} = T V_k for every state at once; stop after the first
+  // sweep with ||V_{k+1} - V_k||_inf < tolerance. iterations = sweeps. The
+  // course's algorithm.
+  kValueIteration,
+  // The same, but each state's new value is used by the states after it in
+  // the same sweep (Gauss-Seidel); stops on the same rule.
+  kGaussSeidel,
+  // Howard: from the initial policy (action 0 everywhere unless given),
+  // evaluate exactly, then switch a state's action only to one strictly
+  // better (by more than the tie tolerance); stop when no state switches.
+  // iterations = improvement steps, the last (which changes nothing)
+  // included.
+  kPolicyIteration,
+  // From V_0 = 0: take the greedy policy of V and its residual ||T V - V||;
+  // stop when that is below the tolerance, else apply that policy's T_pi
+  // `evaluation_sweeps` times (the first is T V itself). iterations =
+  // improvement steps.
+  kModifiedPolicyIteration,
+  // The primal LP of V*, solved by an LP backend: PlanByLinearProgram in
+  // lp_planning.h, which takes the solver. Plan() has none and refuses it.
+  kLinearProgram,
+};
+
+// Command-line names: "value-iteration", "gauss-seidel", "policy-iteration",
+// "modified-policy-iteration", "lp".
+const char* PlanningAlgorithmName(PlanningAlgorithm algorithm);
+// Throws InvalidInput listing the valid names.
+PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name);
+std::vector<std::string> PlanningAlgorithmNames();
+
+struct PlanningOptions {
+  PlanningAlgorithm algorithm = PlanningAlgorithm::kValueIteration;
+  // In [0, 1); 1 only where every policy reaches a terminal state.
+  double gamma = 0.9;
+  // Sup-norm change (value iteration) or Bellman residual (modified PI) to stop
+  // at.
+  double tolerance = 1e-3;
+  int max_iterations = 1000;
+  // Modified policy iteration: applications of T_pi per improvement step.
+  int evaluation_sweeps = 20;
+  // Policy iteration: where to start; empty means action 0 in every state.
+  DeterministicPolicy initial_policy;
+  double tie_tolerance = kDefaultTieTolerance;
+  // Called after every sweep or improvement step with its number and the
+  // change it recorded (NaN for policy iteration's first step, which has
+  // nothing to compare with), for a progress line: algorithms never print.
+  // Empty: not called.
+  std::function<void(int iteration, double change)> on_iteration;
+
+  // Checks what can be checked without the model; Plan() also checks gamma = 1
+  // and the initial policy against the model.
+  bool IsValid(std::string* error) const;
+};
+
+struct PlanningResult {
+  std::vector<double> values;  // by state; 0 on terminal states
+  DeterministicPolicy policy;  // greedy in `values`, ties to the lowest action
+  Summary summary;
+};
+
+// Runs options.algorithm. Throws InvalidInput for invalid options, and for
+// rewards whose values would overflow a double (CheckDiscount). Hitting the
+// iteration limit is not an exception but Termination::kIterationLimit, with
+// the summary's message saying so; values that stop being finite (only
+// possible at gamma = 1, where no bound precedes the run) end it at that
+// sweep or step with Termination::kDiverged and no usable values.
+PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options);
+
+}  // namespace bellman
+
+#endif  // BELLMAN_ALGORITHMS_PLANNING_PLANNING_H_

@@ -1,0 +1,78 @@
+#include "bellman/algorithms/planning/summary.h"
+
+#include <cmath>
+
+#include "bellman/mdp/base/strings.h"
+
+namespace bellman {
+namespace {
+
+// A number that overflowed is not printed as "inf": a bound of inf reads as
+// a claim about the error, where it only says that the arithmetic ran out.
+std::string Number(double value) {
+  if (std::isnan(value)) return "none";
+  if (std::isinf(value)) return "beyond a double";
+  return StrFormat("%.3g", value);
+}
+
+}  // namespace
+
+const char* TerminationName(Termination termination) {
+  switch (termination) {
+    case Termination::kNotRun:
+      return "not-run";
+    case Termination::kConverged:
+      return "converged";
+    case Termination::kIterationLimit:
+      return "iteration-limit";
+    case Termination::kFailed:
+      return "failed";
+    case Termination::kDiverged:
+      return "diverged";
+  }
+  return "unknown";
+}
+
+std::string DivergedMessage(const std::string& what, const std::string& when,
+                            const std::string& remedy) {
+  return "diverged: the " + what + " are not finite after " + when + "; " +
+         remedy;
+}
+
+std::string Summary::BriefReport() const {
+  std::string report = algorithm + ": " + message;
+  // Policy gradient and TD have no Bellman residual of their own.
+  if (!std::isnan(bellman_residual)) {
+    report +=
+        StrFormat("; Bellman residual %s", Number(bellman_residual).c_str());
+  }
+  // An infinite bound is true but says nothing; it means eps / (1 - gamma)
+  // overflowed, not that the error may be unbounded.
+  if (std::isinf(value_error_bound)) {
+    report += "; no error bound (residual / (1 - gamma) exceeds a double)";
+  } else if (!std::isnan(value_error_bound)) {
+    report += StrFormat("; |V - V*| <= %s", Number(value_error_bound).c_str());
+    report += std::isinf(policy_loss_bound)
+                  ? std::string(", no policy loss bound (exceeds a double)")
+                  : ", policy loss <= " + Number(policy_loss_bound);
+  }
+  report += StrFormat("; %.3g s", seconds);
+  return report;
+}
+
+std::string Summary::FullReport() const {
+  std::string report;
+  report += "algorithm          " + algorithm + "\n";
+  report +=
+      std::string("termination        ") + TerminationName(termination) + "\n";
+  report += "message            " + message + "\n";
+  report += StrFormat("iterations         %d\n", iterations);
+  report += "last change        " + Number(last_change) + "\n";
+  report += "Bellman residual   " + Number(bellman_residual) + "\n";
+  report += "|V - V*| bound     " + Number(value_error_bound) + "\n";
+  report += "policy loss bound  " + Number(policy_loss_bound) + "\n";
+  report += StrFormat("seconds            %.6f\n", seconds);
+  return report;
+}
+
+}  // namespace bellman

@@ -1,0 +1,37 @@
+#include "bellman/tools/cli/json_fields.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace bellman {
+
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json ModelJson(const LoadedModel& model) {
+  const Mdp& mdp = model.mdp;
+  std::vector<std::string> action_names;
+  for (int a = 0; a < mdp.num_actions(); ++a)
+    action_names.push_back(mdp.action_name(a));
+  nlohmann::json json = {
+      {"world", model.name},
+      {"num_states", mdp.num_shown_states()},
+      {"num_actions", mdp.num_actions()},
+      {"action_names", action_names},
+  };
+  if (mdp.grid()) {
+    const GridLayout& grid = *mdp.grid();
+    std::vector<std::string> rows;
+    for (int r = 0; r < grid.rows; ++r) {
+      rows.emplace_back(
+          grid.cells.begin() + static_cast<size_t>(r) * grid.cols,
+          grid.cells.begin() + static_cast<size_t>(r + 1) * grid.cols);
+    }
+    json["grid"] = {{"rows", grid.rows}, {"cols", grid.cols}, {"cells", rows}};
+  }
+  return json;
+}
+
+}  // namespace bellman

@@ -1,0 +1,24 @@
+#ifndef BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
+#define BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace bellman {
+
+// The subcommands of `bellman`. Each takes its arguments (without the program
+// and subcommand names), writes its result, and returns an exit code
+// (command_line.h). Bad input is thrown as InvalidInput or a
+// Boost.Program_options error; main turns it into one line on stderr.
+int RunSolve(const std::vector<std::string>& args);
+int RunWorlds(const std::vector<std::string>& args);
+int RunMap(const std::vector<std::string>& args);
+int RunPg(const std::vector<std::string>& args);
+int RunEvaluate(const std::vector<std::string>& args);
+int RunReport(const std::vector<std::string>& args);
+// In tools/commands/lp_commands.h, with the LP options they share: RunIrl,
+// RunBackends.
+
+}  // namespace bellman
+
+#endif  // BELLMAN_TOOLS_COMMANDS_COMMANDS_H_

@@ -1,0 +1,575 @@
+#include <algorithm>
+#include <initializer_list>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bellman/algorithms/learning/td.h"
+#include "bellman/algorithms/learning/value_function.h"
+#include "bellman/algorithms/planning/policy_evaluation.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/tools/cli/command_line.h"
+#include "bellman/tools/cli/json_fields.h"
+#include "bellman/tools/cli/model_source.h"
+#include "bellman/tools/cli/plot_option.h"
+#include "bellman/tools/cli/policy_source.h"
+#include "bellman/tools/commands/commands.h"
+#include "bellman/tools/drawing/picture.h"
+#include "bellman/tools/drawing/render.h"
+#include "bellman/tools/process/atomic_file.h"
+#include "bellman/tools/process/progress.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace {
+
+constexpr const char* kMethods[] = {"exact", "td", "fitted-td", "lstd"};
+
+// What the command line asks for, beside the algorithms' own options.
+struct EvaluateSettings {
+  std::string method = "td";
+  std::string features = "tabular";
+  std::string policy_file;
+  std::string policy_kind = "optimal";
+  bool expected = false;
+};
+
+// One run's answer and how it was reached.
+struct Evaluation {
+  std::string policy_source;
+  // The evaluated policy's action per state, when it has one (not uniform).
+  DeterministicPolicy deterministic_policy;
+  FeatureSpec features;
+  TdResult result;
+  PredictionAssessment assessment;
+};
+
+StochasticPolicy ChooseEvaluatedPolicy(const EvaluateSettings& settings,
+                                       const Mdp& mdp, double gamma,
+                                       Evaluation& evaluation) {
+  if (settings.policy_kind == "uniform") {
+    evaluation.policy_source = "uniform random policy";
+    return StochasticPolicy(mdp.num_states(), mdp.num_actions());
+  }
+  ChosenPolicy chosen = ChoosePolicy(settings.policy_file, mdp, gamma);
+  evaluation.policy_source = chosen.source;
+  evaluation.deterministic_policy = std::move(chosen.policy);
+  return StochasticPolicy::FromDeterministic(evaluation.deterministic_policy,
+                                             mdp.num_actions());
+}
+
+// The transitions the batch methods learn from: samples, or the model's
+// expectation under the uniform nu.
+TransitionTable BatchTransitions(const Mdp& mdp, const StochasticPolicy& pi,
+                                 const OnlineTdOptions& sampling,
+                                 bool expected) {
+  if (expected)
+    return ExpectedTransitions(mdp, pi, UniformOverNonTerminal(mdp));
+  Rng rng(sampling.seed);
+  const ReplayBuffer buffer =
+      CollectSamples(mdp, pi, sampling.state_distribution, sampling.samples,
+                     sampling.horizon, rng);
+  return TabulateTransitions(buffer.transitions());
+}
+
+// What to choose instead of `failed`, whose LSTD matrix on `table` is
+// singular: the richest polynomial whose design over the table's states has
+// full column rank (not `failed` itself: full rank makes the matrix regular
+// for almost every gamma, not all), else tabular, which always fits.
+std::string FeaturesThatFit(const Mdp& mdp, const TransitionTable& table,
+                            const FeatureSpec& failed) {
+  const std::vector<int> states = SampledStates(table, mdp.num_states());
+  const std::string where =
+      "over the " + Counted(static_cast<long long>(states.size()), "state") +
+      " of these transitions";
+  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
+    if (candidate.rank.full() &&
+        candidate.spec.ToString() != failed.ToString()) {
+      return "choose " + candidate.spec.ToString() +
+             ", the richest polynomial whose design has full rank " + where +
+             ", or tabular";
+    }
+  }
+  return std::string("choose tabular: no polynomial") +
+         (mdp.grid() ? " has a design of full rank " + where
+                     : " fits a model without a grid");
+}
+
+// Shows online TD's samples and fitted TD's outer steps on `progress`, which
+// must outlive the runs.
+void ShowProgress(ProgressLine& progress, OnlineTdOptions& online,
+                  FittedTdOptions& fitted) {
+  if (!progress.shown()) return;
+  online.on_progress = [&progress, total = online.samples](int64_t samples) {
+    progress.Update("online TD", static_cast<double>(samples),
+                    static_cast<double>(total), "samples", "");
+  };
+  fitted.on_progress = [&progress, tolerance = fitted.tolerance,
+                        estimate = GeometricEstimate(fitted.tolerance)](
+                           int steps, double residual) mutable {
+    progress.UpdateTowardEstimate(
+        "fitted TD", steps, estimate.TotalIterations(steps, residual),
+        "outer steps",
+        StrFormat("projected Bellman residual %.3g (tolerance %s)", residual,
+                  FormatNumber(tolerance).c_str()));
+  };
+}
+
+Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
+                    OnlineTdOptions online, FittedTdOptions fitted,
+                    const LstdOptions& lstd, ProgressLine& progress) {
+  Evaluation evaluation;
+  progress.Show("choosing the policy...");
+  const StochasticPolicy pi =
+      ChooseEvaluatedPolicy(settings, mdp, online.gamma, evaluation);
+  evaluation.features = ParseFeatureSpec(settings.features);
+  ShowProgress(progress, online, fitted);
+  TdResult& result = evaluation.result;
+  if (settings.method == "exact") {
+    const EvaluationResult exact = EvaluatePolicyExact(mdp, pi, online.gamma);
+    result.values = exact.values;
+    result.summary = exact.summary;
+    result.state_weights = UniformOverNonTerminal(mdp);
+    if (!result.summary.answered()) {
+      throw InvalidInput(result.summary.algorithm + " " +
+                         result.summary.message);
+    }
+  } else {
+    const AnyValueFunction f = BuildValueFunction(evaluation.features, mdp);
+    if (settings.method == "td") {
+      progress.Show("online TD...");
+      result = RunOnlineTd(mdp, pi, f, online);
+    } else {
+      progress.Show(settings.expected ? "tabulating the model's transitions..."
+                                      : "collecting samples...");
+      const TransitionTable table =
+          BatchTransitions(mdp, pi, online, settings.expected);
+      progress.Show(settings.method == "lstd" ? "solving LSTD..."
+                                              : "fitted TD...");
+      result =
+          settings.method == "fitted-td"
+              ? RunFittedTd(mdp, table, f, fitted)
+              : RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd);
+      if (settings.method == "lstd" &&
+          result.summary.termination == Termination::kFailed) {
+        throw InvalidInput(result.summary.message + "; " +
+                           FeaturesThatFit(mdp, table, evaluation.features));
+      }
+    }
+    // The model's expectation is not a sample count.
+    if (settings.expected && settings.method != "td") result.samples = 0;
+    if (result.summary.termination == Termination::kFailed) {
+      throw InvalidInput(result.summary.message);
+    }
+    // Divergence is no answer, and prints nothing but this line.
+    if (result.summary.termination == Termination::kDiverged) {
+      throw InvalidInput(
+          result.summary.algorithm + " " + result.summary.message +
+          (settings.method == "td"
+               ? " (--step-size " + FormatNumber(online.step_size) + ")"
+               : std::string()));
+    }
+  }
+  progress.Show("comparing with the exact V^pi...");
+  evaluation.assessment = AssessPrediction(mdp, pi, result.values,
+                                           result.state_weights, online.gamma);
+  return evaluation;
+}
+
+// Where state_weights come from: exact V^pi is judged under the uniform nu
+// whatever --nu says, and --expected uses the uniform nu too.
+std::string NuName(const EvaluateSettings& settings,
+                   const OnlineTdOptions& online) {
+  if (settings.method == "exact") return "uniform";
+  if (settings.expected && settings.method != "td") return "expected-uniform";
+  return StateDistributionName(online.state_distribution);
+}
+
+std::string EvaluateJson(const LoadedModel& model,
+                         const EvaluateSettings& settings,
+                         const OnlineTdOptions& online,
+                         const FittedTdOptions& fitted,
+                         const Evaluation& evaluation, bool timings) {
+  const TdResult& result = evaluation.result;
+  const PredictionAssessment& assessment = evaluation.assessment;
+  const Summary& summary = result.summary;
+  nlohmann::json json = ModelJson(model);
+  json.update({
+      {"method", settings.method},
+      {"features", settings.method == "exact" ? std::string("exact")
+                                              : evaluation.features.ToString()},
+      {"gamma", online.gamma},
+      {"policy_source", evaluation.policy_source},
+      {"nu", NuName(settings, online)},
+      {"samples", result.samples},
+      {"seed", online.seed},
+      {"algorithm", summary.algorithm},
+      {"termination", TerminationName(summary.termination)},
+      {"converged", summary.converged()},
+      {"message", summary.message},
+      {"iterations", summary.iterations},
+      {"num_parameters", result.parameters.size()},
+      {"values", ShownStates(model.mdp, result.values)},
+      {"exact_values", ShownStates(model.mdp, assessment.exact_values)},
+      {"errors",
+       {{"sup", NumberOrNull(assessment.sup_error)},
+        {"nu_weighted", NumberOrNull(assessment.nu_weighted_error)}}},
+      {"bellman_error", NumberOrNull(assessment.bellman_error)},
+      {"bound", NumberOrNull(assessment.bound)},
+      // null where the bound exceeds a double: neither held nor violated.
+      {"bound_holds", assessment.bound_checked
+                          ? nlohmann::json(assessment.bound_holds)
+                          : nlohmann::json(nullptr)},
+      {"state_weights", ShownStates(model.mdp, result.state_weights)},
+  });
+  if (settings.method == "td") {
+    json.update({{"batch_size", online.batch_size},
+                 {"step_size", online.step_size},
+                 {"step_schedule", StepScheduleName(online.schedule)},
+                 {"step_decay_updates", online.decay_updates}});
+  }
+  if (settings.method == "fitted-td") {
+    json.update({{"loss", RegressionLossName(fitted.loss)},
+                 {"loss_scale", fitted.loss_scale},
+                 {"tolerance", fitted.tolerance},
+                 {"projected_residual_history", result.residual_history},
+                 {"ceres_iterations", result.inner_iterations}});
+  }
+  if (timings) {
+    json["seconds"] = summary.seconds;
+    json["build_seconds"] = model.build_seconds;
+  }
+  return json.dump(2) + "\n";
+}
+
+// Two drawings side by side, line by line.
+std::string SideBySide(const std::string& left, const std::string& right) {
+  std::istringstream left_lines(left), right_lines(right);
+  std::string a, b, out;
+  size_t width = 0;
+  for (std::istringstream probe(left); std::getline(probe, a);) {
+    width = std::max(width, a.size());
+  }
+  while (true) {
+    const bool more_left = static_cast<bool>(std::getline(left_lines, a));
+    const bool more_right = static_cast<bool>(std::getline(right_lines, b));
+    if (!more_left && !more_right) break;
+    if (!more_left) a.clear();
+    if (!more_right) b.clear();
+    out += a + std::string(width - a.size() + 4, ' ') + b + "\n";
+  }
+  return out;
+}
+
+std::string EvaluateText(const LoadedModel& model,
+                         const EvaluateSettings& settings,
+                         const OnlineTdOptions& online,
+                         const Evaluation& evaluation) {
+  const Mdp& mdp = model.mdp;
+  const TdResult& result = evaluation.result;
+  const PredictionAssessment& assessment = evaluation.assessment;
+  std::string text =
+      StrFormat("%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
+                model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
+                FormatNumber(online.gamma).c_str(),
+                evaluation.policy_source.c_str(), settings.method.c_str());
+  if (settings.method != "exact") {
+    text += StrFormat(", features %s (%zu parameters), ",
+                      evaluation.features.ToString().c_str(),
+                      result.parameters.size());
+    text += result.samples > 0
+                ? Counted(result.samples, "sample")
+                : std::string("the model's expected transitions");
+  }
+  text += "\n\n";
+  if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
+    text += SideBySide("f(s)\n" + RenderValueGrid(*mdp.grid(), result.values),
+                       "V^pi(s)\n" + RenderValueGrid(*mdp.grid(),
+                                                     assessment.exact_values)) +
+            "\n";
+  } else if (mdp.grid()) {
+    text += StrFormat(
+        "(a %dx%d grid is too large to draw as text; --format json gives "
+        "every value)\n\n",
+        mdp.grid()->rows, mdp.grid()->cols);
+  } else {
+    text += "state            f(s)       V^pi(s)\n";
+    const char* format =
+        NeedsExponents(result.values) || NeedsExponents(assessment.exact_values)
+            ? "%-12s %10.3e %10.3e\n"
+            : "%-12s %10.4f %10.4f\n";
+    for (int s = 0; s < mdp.num_shown_states(); ++s) {
+      text += StrFormat(format, mdp.state_name(s).c_str(), result.values[s],
+                        assessment.exact_values[s]);
+    }
+    text += "\n";
+  }
+  text += StrFormat(
+      "Prediction error: sup %.4g, nu-weighted %.4g\n"
+      "Largest Bellman error c = %.4g; ",
+      assessment.sup_error, assessment.nu_weighted_error,
+      assessment.bellman_error);
+  text += assessment.bound_checked
+              ? StrFormat("bound c/(1-gamma) = %.4g: %s\n", assessment.bound,
+                          assessment.bound_holds ? "holds" : "VIOLATED")
+              : std::string(
+                    "bound c/(1-gamma) exceeds a double: nothing to "
+                    "check\n");
+  text += result.summary.algorithm + ": " + result.summary.message + "\n";
+  return text;
+}
+
+}  // namespace
+
+int RunEvaluate(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  OutputOptions output;
+  bool quiet = false;
+  EvaluateSettings settings;
+  OnlineTdOptions online;
+  FittedTdOptions fitted;
+  LstdOptions lstd;
+  std::string nu = StateDistributionName(online.state_distribution);
+  std::string schedule = StepScheduleName(online.schedule);
+  std::string loss = RegressionLossName(fitted.loss);
+
+  po::options_description what = OptionGroup("What to evaluate");
+  what.add_options()(
+      "method", po::value(&settings.method)->default_value(settings.method),
+      "exact (sparse LU of V^pi), td (online TD(0), eq. 18-19), fitted-td "
+      "(batch regression on a fixed buffer with Ceres, target held per outer "
+      "step), lstd (closed form, linear features)")(
+      "features",
+      po::value(&settings.features)->default_value(settings.features),
+      "f(s; theta): tabular, poly:D (monomials of the grid row and column up "
+      "to degree D), rbf:K[:W] (K x K Gaussian bumps of width W, default the "
+      "spacing), file:PATH (S rows of d numbers), nn:H (H tanh units)")(
+      "gamma",
+      po::value(&online.gamma)
+          ->default_value(online.gamma, FormatNumber(online.gamma)),
+      "discount factor in [0, 1)")(
+      "policy", po::value(&settings.policy_file)->value_name("FILE"),
+      "the policy to evaluate: one action per state (JSON array, `bellman "
+      "solve --format json` output, or integers); default the optimal policy "
+      "by value iteration")(
+      "policy-kind",
+      po::value(&settings.policy_kind)->default_value(settings.policy_kind),
+      "without --policy: optimal, or uniform (every action with probability "
+      "1/A)");
+  po::options_description sampling = OptionGroup(
+      "Samples (--method td, or fitted-td and lstd without --expected)");
+  sampling.add_options()(
+      "samples",
+      IntegerValue<int64_t>(&online.samples, 1, kMaxSamples)
+          ->default_value(online.samples),
+      "N: transitions (td: consumed in N / batch updates; fitted-td, lstd: "
+      "the buffer)")(
+      "seed", SeedValue(&online.seed),
+      "seed of the samples (and of a network's initial weights)")(
+      "nu", po::value(&nu)->default_value(nu),
+      "where states come from: uniform (over non-terminal states), on-policy "
+      "(running pi from rho), replay (a buffer filled by running pi, sampled "
+      "uniformly; for fitted-td and lstd the same as on-policy)")(
+      "horizon",
+      IntegerValue(&online.horizon, 1)->default_value(online.horizon),
+      "on-policy, replay: steps before an episode restarts from rho")(
+      "buffer-size",
+      IntegerValue<int64_t>(&online.buffer_size, 0, kMaxSamples)
+          ->default_value(online.buffer_size),
+      "td with replay: transitions in the buffer (0: N)")(
+      "expected", po::bool_switch(&settings.expected),
+      "fitted-td, lstd: the model's expected transitions under the uniform nu "
+      "instead of samples (model-based)");
+  po::options_description td = OptionGroup("Online TD (--method td)");
+  td.add_options()(
+      "batch",
+      IntegerValue(&online.batch_size, 1)->default_value(online.batch_size),
+      "B: transitions per semi-gradient step")(
+      "step-size",
+      po::value(&online.step_size)
+          ->default_value(online.step_size, FormatNumber(online.step_size)),
+      "mu_0 > 0")("step-schedule",
+                  po::value(&schedule)->default_value(schedule),
+                  "constant (mu_n = mu_0) or decaying (mu_n = mu_0 / (1 + n / "
+                  "n_0), Robbins-Monro)")(
+      "step-decay",
+      po::value(&online.decay_updates)
+          ->default_value(online.decay_updates,
+                          FormatNumber(online.decay_updates)),
+      "n_0 of the decaying schedule, in updates");
+  po::options_description batch = OptionGroup("Fitted TD (--method fitted-td)");
+  batch.add_options()(
+      "loss", po::value(&loss)->default_value(loss),
+      ("rho of the regression, one of: " + JoinNames(RegressionLossNames()))
+          .c_str())(
+      "loss-scale",
+      po::value(&fitted.loss_scale)
+          ->default_value(fitted.loss_scale, FormatNumber(fitted.loss_scale)),
+      "delta of huber and soft-l1")(
+      "tolerance",
+      po::value(&fitted.tolerance)
+          ->default_value(fitted.tolerance, FormatNumber(fitted.tolerance)),
+      "stop when the projected Bellman residual is below this")(
+      "max-outer-iterations",
+      IntegerValue(&fitted.max_outer_iterations, 1)
+          ->default_value(fitted.max_outer_iterations),
+      "outer steps (Ceres solves) at most");
+  po::options_description lstd_group = OptionGroup("LSTD (--method lstd)");
+  lstd_group.add_options()(
+      "ridge",
+      po::value(&lstd.ridge)
+          ->default_value(lstd.ridge, FormatNumber(lstd.ridge)),
+      "solve (A + ridge I) theta = b");
+  OptionScopes scopes;
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source))
+      .add(what)
+      .add(sampling)
+      .add(td)
+      .add(batch)
+      .add(lstd_group)
+      .add(OutputDescription(output, scopes));
+  std::string plot;
+  po::options_description drawing = OptionGroup("Drawing");
+  AddPlotOption(drawing, plot,
+                "the learned f(s) on the grid with the evaluated policy's "
+                "arrows (grid worlds only)");
+  options.add(drawing).add(ProgressDescription(quiet));
+  const auto method_is = [&](std::initializer_list<std::string_view> any) {
+    return std::find(any.begin(), any.end(), settings.method) != any.end();
+  };
+  const auto sampled = [&] {
+    return method_is({"td"}) ||
+           (method_is({"fitted-td", "lstd"}) && !settings.expected);
+  };
+  scopes.Restrict({"features"},
+                  "applies only with --method td, fitted-td or lstd",
+                  [&] { return !method_is({"exact"}); });
+  scopes.Restrict({"policy-kind"}, "applies only without --policy",
+                  [&] { return settings.policy_file.empty(); });
+  scopes.Restrict({"expected"}, "applies only with --method fitted-td or lstd",
+                  [&] {
+                    return method_is({"fitted-td", "lstd"});
+                  });
+  scopes.Restrict({"seed"},
+                  "applies only where samples are drawn (--method td, or "
+                  "fitted-td and lstd without --expected) or a network is "
+                  "initialised (nn features)",
+                  [&] {
+                    return sampled() ||
+                           (!method_is({"exact"}) &&
+                            !ParseFeatureSpec(settings.features).linear());
+                  });
+  scopes.Restrict({"samples", "nu"},
+                  "applies only where samples are drawn (--method td, or "
+                  "fitted-td and lstd without --expected)",
+                  sampled);
+  scopes.Restrict({"horizon"},
+                  "applies only where samples come from episodes (--nu "
+                  "on-policy or replay)",
+                  [&] { return sampled() && nu != "uniform"; });
+  scopes.Restrict({"buffer-size"},
+                  "applies only with --method td and --nu replay",
+                  [&] { return method_is({"td"}) && nu == "replay"; });
+  scopes.RestrictGroup(td, "applies only with --method td",
+                       [&] { return method_is({"td"}); });
+  scopes.Restrict({"step-decay"}, "applies only with --step-schedule decaying",
+                  [&] { return schedule == "decaying"; });
+  scopes.RestrictGroup(batch, "applies only with --method fitted-td",
+                       [&] { return method_is({"fitted-td"}); });
+  scopes.Restrict({"loss-scale"}, "applies only with --loss huber or soft-l1",
+                  [&] { return loss == "huber" || loss == "soft-l1"; });
+  scopes.RestrictGroup(lstd_group, "applies only with --method lstd",
+                       [&] { return method_is({"lstd"}); });
+
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman evaluate [options]",
+          "Policy evaluation from samples: learns f(s; theta) ~ V^pi by "
+          "temporal differences\n"
+          "(online TD(0), fitted TD with Ceres, or LSTD) with tabular, linear "
+          "or neural\n"
+          "features, and judges it against the exact V^pi: the prediction "
+          "error (sup and\n"
+          "nu-weighted), the largest Bellman error c, and the course's bound "
+          "|f - V^pi| <= c/(1-gamma).\n"
+          "Exit code 3 if fitted TD stopped before its tolerance.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  CheckOutputFormat(output);
+  bool known = false;
+  for (const char* name : kMethods) known |= settings.method == name;
+  if (!known) {
+    throw InvalidInput("unknown --method '" + settings.method +
+                       "'; expected one of: exact, td, fitted-td, lstd");
+  }
+  if (settings.policy_kind != "optimal" && settings.policy_kind != "uniform") {
+    throw InvalidInput("unknown --policy-kind '" + settings.policy_kind +
+                       "'; expected optimal or uniform");
+  }
+  if (settings.policy_kind == "uniform" && !settings.policy_file.empty()) {
+    throw InvalidInput(
+        "choose --policy FILE or --policy-kind uniform, not both");
+  }
+  online.state_distribution = ParseStateDistribution(nu);
+  online.schedule = ParseStepSchedule(schedule);
+  fitted.loss = ParseRegressionLoss(loss);
+  scopes.Check(variables);
+  fitted.gamma = lstd.gamma = online.gamma;
+  fitted.seed = online.seed;
+  std::string error;
+  if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
+      !lstd.IsValid(&error)) {
+    throw InvalidInput(error);
+  }
+  // Bad specs fail before any work (sampling 10^6 transitions included).
+  if (!ParseFeatureSpec(settings.features).linear() &&
+      settings.method == "lstd") {
+    throw InvalidInput("--method lstd needs linear features, not '" +
+                       settings.features + "'");
+  }
+
+  CheckPlotFile(plot);
+  OutputFiles outputs;
+  outputs.Add("--output", output.output);
+  if (!plot.empty()) outputs.Add("--plot", plot);
+
+  ProgressLine progress(quiet);
+  progress.Show("building the model...");
+  const LoadedModel model = LoadModel(source);
+  CheckGridPlot(plot, model);
+  const Evaluation evaluation =
+      Evaluate(model.mdp, settings, online, fitted, lstd, progress);
+  progress.Clear();
+  if (!plot.empty()) {
+    GridPicture picture;
+    picture.title = "f(s) by " + settings.method + " (" +
+                    evaluation.features.ToString() + ")";
+    picture.value_label = "f(s)";
+    picture.values = evaluation.result.values;
+    if (!evaluation.deterministic_policy.empty()) {
+      picture.policy = &evaluation.deterministic_policy;
+    }
+    SetPicture(outputs, "--plot", [&](PictureFormat format) {
+      return DrawGridPicture(model.mdp, picture, format);
+    });
+  }
+  outputs.Set("--output",
+              output.format == "json"
+                  ? EvaluateJson(model, settings, online, fitted, evaluation,
+                                 output.timings)
+                  : EvaluateText(model, settings, online, evaluation));
+  outputs.Write();
+  const Summary& summary = evaluation.result.summary;
+  if (summary.termination == Termination::kIterationLimit) {
+    std::cerr << "bellman: warning: " << summary.algorithm << " "
+              << summary.message << "\n";
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace bellman

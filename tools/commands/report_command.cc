@@ -1,0 +1,903 @@
+// `bellman report`: the course study of one world in one folder.
+#include <cmark-gfm-core-extensions.h>
+#include <cmark-gfm.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/algorithms/learning/td.h"
+#include "bellman/algorithms/learning/value_function.h"
+#include "bellman/algorithms/lp/irl.h"
+#include "bellman/algorithms/planning/greedy.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/algorithms/planning/sampling.h"
+#include "bellman/backends/lp_registry.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/stopwatch.h"
+#include "bellman/mdp/base/strings.h"
+#include "bellman/tools/cli/command_line.h"
+#include "bellman/tools/cli/json_fields.h"
+#include "bellman/tools/cli/model_source.h"
+#include "bellman/tools/commands/commands.h"
+#include "bellman/tools/drawing/picture.h"
+#include "bellman/tools/drawing/study_pictures.h"
+#include "bellman/tools/process/atomic_file.h"
+#include "bellman/tools/process/progress.h"
+
+namespace bellman {
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+namespace {
+
+// Per-state tables and arrays go into the report only up to this many states:
+// beyond it the pictures carry the values, and the text stays readable.
+constexpr int kMaxTabulatedStates = 1024;
+
+// The l1 path of IRL is 13 more LPs (its threshold and 12 points): on a 32x32
+// lake each takes about 1.5 s, on 64x64 about 45 s (the LP's cost grows as
+// S^2.5), so beyond this many states the report leaves the path to `bellman
+// irl --l1`.
+constexpr int kMaxPathStates = 1024;
+
+// Every number in report.md is printed by this rule, so that a script can find
+// each number of results.json in the text (tests/cli_report_test.cc does).
+// Integers in full, everything else to 4 significant digits.
+std::string Number(double value) {
+  if (std::isnan(value)) return "n/a";
+  if (value == std::round(value) && std::abs(value) < 1e15) {
+    return StrFormat("%.0f", value);
+  }
+  return StrFormat("%.4g", value);
+}
+
+// a / b, and NaN (printed "n/a", null in results.json) when b is 0: a share
+// of nothing.
+double RelativeTo(double a, double b) {
+  return b == 0.0 ? std::numeric_limits<double>::quiet_NaN() : a / b;
+}
+
+std::string Percent(double fraction) {
+  return std::isnan(fraction) ? Number(fraction)
+                              : Number(100.0 * fraction) + "%";
+}
+
+// The report as it is assembled: its Markdown text, its numbers, and the
+// pictures that go beside it.
+class Report {
+ public:
+  Report(PendingFolder& folder, const Mdp& mdp, PictureFormat format)
+      : folder_(folder), mdp_(mdp), format_(format) {}
+
+  void Text(const std::string& markdown) { markdown_ += markdown; }
+  nlohmann::json& results() { return results_; }
+  const std::string& markdown() const { return markdown_; }
+
+  // The format the pictures are drawn in.
+  PictureFormat format() const { return format_; }
+  // Writes the picture, drawn in format(), as NAME.png or NAME.svg into the
+  // folder and links it in the text.
+  void Picture(const std::string& name, const std::string& caption,
+               const std::string& bytes) {
+    const std::string file =
+        name + (format_ == PictureFormat::kPng ? ".png" : ".svg");
+    folder_.Write(file, bytes);
+    markdown_ += "![" + caption + "](" + file + ")\n\n";
+  }
+  bool has_grid() const { return mdp_.grid().has_value(); }
+  bool tabulated() const {
+    return mdp_.num_shown_states() <= kMaxTabulatedStates;
+  }
+
+  // A per-state table: a grid of numbers on grid worlds, else a list.
+  void StateTable(std::span<const double> values) {
+    if (!tabulated()) return;
+    if (has_grid()) {
+      const GridLayout& grid = *mdp_.grid();
+      std::string header = "|";
+      std::string rule = "|";
+      for (int col = 0; col < grid.cols; ++col) {
+        header += StrFormat(" %d |", col);
+        rule += "---:|";
+      }
+      markdown_ += header + "\n" + rule + "\n";
+      for (int row = 0; row < grid.rows; ++row) {
+        markdown_ += "|";
+        for (int col = 0; col < grid.cols; ++col) {
+          markdown_ += ' ';
+          markdown_ += Number(values[row * grid.cols + col]);
+          markdown_ += " |";
+        }
+        markdown_ += "\n";
+      }
+    } else {
+      markdown_ += "| state | value |\n|---|---:|\n";
+      for (int s = 0; s < mdp_.num_shown_states(); ++s) {
+        markdown_ +=
+            "| " + mdp_.state_name(s) + " | " + Number(values[s]) + " |\n";
+      }
+    }
+    markdown_ += "\n";
+  }
+
+ private:
+  PendingFolder& folder_;
+  const Mdp& mdp_;
+  PictureFormat format_;
+  std::string markdown_;
+  nlohmann::json results_;
+};
+
+nlohmann::json SummaryJson(const Summary& summary) {
+  return {{"algorithm", summary.algorithm},
+          {"iterations", summary.iterations},
+          {"converged", summary.converged()},
+          {"residual", NumberOrNull(summary.bellman_residual)},
+          {"bound", NumberOrNull(summary.value_error_bound)}};
+}
+
+void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
+  const PlanningAlgorithm kAlgorithms[] = {
+      PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
+      PlanningAlgorithm::kPolicyIteration,
+      PlanningAlgorithm::kModifiedPolicyIteration};
+  std::vector<PlanningResult> results;
+  for (const PlanningAlgorithm algorithm : kAlgorithms) {
+    PlanningOptions options;
+    options.algorithm = algorithm;
+    options.gamma = gamma;
+    results.push_back(Plan(mdp, options));
+  }
+  const PlanningResult& vi = results[0];
+  const PlanningResult& pi = results[2];
+  report.Text(
+      "## 1. Planning\n\n"
+      "Each planner at the course's settings (tolerance 1e-3 on the sup-norm "
+      "change, at most 1000 iterations). The residual is ‖TV − V‖ of the "
+      "answer; the bound ‖V − V*‖ <= residual / (1 - gamma) holds for "
+      "every one of them.\n\n"
+      "| algorithm | iterations | converged | residual | bound on the "
+      "value error |\n|---|---:|---|---:|---:|\n");
+  nlohmann::json planners = nlohmann::json::array();
+  for (const PlanningResult& result : results) {
+    const Summary& summary = result.summary;
+    report.Text(StrFormat("| %s | %s | %s | %s | %s |\n",
+                          summary.algorithm.c_str(),
+                          Number(summary.iterations).c_str(),
+                          summary.converged() ? "yes" : "**no**",
+                          Number(summary.bellman_residual).c_str(),
+                          Number(summary.value_error_bound).c_str()));
+    planners.push_back(SummaryJson(summary));
+  }
+  report.Text("\n");
+  report.results()["planning"] = {{"planners", planners}};
+
+  const PolicyAgreement agreement = ComparePolicies(
+      mdp, vi.policy, pi.policy, pi.values, gamma, kDefaultTieTolerance);
+  report.results()["planning"]["vi_vs_pi"] = {
+      {"exact_percent", 100.0 * agreement.exact},
+      {"within_ties_percent", 100.0 * agreement.within_ties}};
+  report.Text(StrFormat(
+      "Value iteration's policy agrees with policy iteration's on %s of the "
+      "non-terminal states exactly and on %s within ties (the VI action is "
+      "among the best under PI's exact values).\n\n",
+      Percent(agreement.exact).c_str(),
+      Percent(agreement.within_ties).c_str()));
+
+  if (report.has_grid()) {
+    GridPicture values;
+    values.title = "Value iteration: V and its greedy policy";
+    values.values = vi.values;
+    values.policy = &vi.policy;
+    report.Picture("vi_values", "Value iteration values and policy",
+                   DrawGridPicture(mdp, values, report.format()));
+    values.title = "Policy iteration: V and its policy";
+    values.values = pi.values;
+    values.policy = &pi.policy;
+    report.Picture("pi_values", "Policy iteration values and policy",
+                   DrawGridPicture(mdp, values, report.format()));
+    GridPicture comparison;
+    comparison.title = "Value iteration's policy against policy iteration's";
+    comparison.policy = &vi.policy;
+    comparison.framed_states = agreement.disagreeing_states;
+    comparison.framed_label =
+        "the VI action is not among the best under PI's values";
+    report.Picture("vi_vs_pi", "Value iteration against policy iteration",
+                   DrawGridPicture(mdp, comparison, report.format()));
+  }
+  report.Text("Values by value iteration:\n\n");
+  report.StateTable(vi.values);
+  if (report.tabulated()) {
+    report.results()["planning"]["vi_values"] = ShownStates(mdp, vi.values);
+  }
+
+  CurvePicture curves;
+  curves.title = "Convergence: sup-norm change per iteration";
+  curves.x_label = "iteration";
+  curves.y_label = "‖V_k − V_(k−1)‖";
+  curves.log_y = true;
+  for (const PlanningResult& result : results) {
+    Curve curve{result.summary.algorithm, {}, result.summary.change_history};
+    // The last change is the last iteration's; policy iteration has none for
+    // its first step, which had nothing to compare with.
+    const double first = result.summary.iterations - curve.y.size() + 1.0;
+    for (size_t k = 0; k < curve.y.size(); ++k) curve.x.push_back(first + k);
+    curves.curves.push_back(std::move(curve));
+  }
+  report.Picture("convergence", "Convergence of the planners",
+                 DrawCurves(curves, report.format()));
+}
+
+// The lambda path on `backend`, up to just past the threshold where R = 0
+// becomes optimal; left out, with the reason, where an LP of it fails.
+void IrlPath(const Mdp& mdp, const DeterministicPolicy& expert,
+             const IrlOptions& options, const std::string& backend,
+             Report& report) {
+  const auto leave_out = [&](const std::string& why) {
+    report.Text("The l1 path is left out: " + why + ".\n\n");
+    report.results()["irl"]["l1_path_left_out"] = why;
+  };
+  if (mdp.num_states() > kMaxPathStates) {
+    return leave_out(
+        StrFormat("its 13 LPs take minutes beyond %d states; `bellman irl --l1 "
+                  "0:2:0.25` walks it",
+                  kMaxPathStates));
+  }
+  const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+  const IrlThreshold threshold = IrlL1Threshold(mdp, expert, options, *solver);
+  if (!threshold.found()) {
+    return leave_out("its threshold on " + backend + ": " + threshold.message);
+  }
+  constexpr int kPathPoints = 12;
+  std::vector<IrlPathPoint> points;
+  nlohmann::json path = nlohmann::json::array();
+  for (int k = 0; k < kPathPoints; ++k) {
+    IrlOptions point = options;
+    point.l1 = 1.1 * threshold.l1 * k / (kPathPoints - 1);
+    const IrlResult result = SolveIrl(mdp, expert, point, *solver);
+    if (!result.solved()) {
+      return leave_out(StrFormat("%s at l1 %s: %s", backend.c_str(),
+                                 Number(point.l1).c_str(),
+                                 result.message.c_str()));
+    }
+    points.push_back({point.l1, result.objective, result.reward_l1_norm});
+    path.push_back({{"l1", point.l1},
+                    {"objective", result.objective},
+                    {"reward_l1_norm", result.reward_l1_norm}});
+  }
+  report.results()["irl"]["l1_threshold"] = threshold.l1;
+  report.results()["irl"]["l1_path"] = path;
+  report.Text(StrFormat(
+      "The l1 weight trades the margin for sparsity: above lambda* = %s "
+      "(%s), R = 0 is the only optimum.\n\n"
+      "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
+      Number(threshold.l1).c_str(), backend.c_str()));
+  for (const IrlPathPoint& point : points) {
+    report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
+                          Number(point.objective).c_str(),
+                          Number(point.reward_l1_norm).c_str()));
+  }
+  report.Text("\n");
+  report.Picture(
+      "irl_path", "The l1 path",
+      DrawCurves(IrlPathPicture("The l1 path of IRL (" + backend + ")", points),
+                 report.format()));
+}
+
+void IrlSection(const Mdp& mdp, double gamma, Report& report) {
+  const std::vector<std::string> backends = AvailableLpBackends();
+  report.Text(
+      "## 2. Inverse reinforcement learning\n\n"
+      "Ng & Russell's linear program recovers a reward R(s) under which value "
+      "iteration's policy (the expert) is optimal, with |R| <= 1 and weight "
+      "0.5 on ‖R‖₁ (docs/irl.md). Each LP backend solves it; re-planning on "
+      "R (paid on arrival, as the course re-runs value iteration) gives a "
+      "policy to compare with the expert's. |R(s)| below 1e-8 is shown as "
+      "0: the simplex's round-off.\n\n");
+  if (backends.empty()) {
+    report.Text("No LP backend is compiled in, so this section is empty.\n\n");
+    return;
+  }
+  PlanningOptions course;
+  course.gamma = gamma;
+  const DeterministicPolicy expert = Plan(mdp, course).policy;
+  IrlOptions options;
+  options.gamma = gamma;
+  report.Text(
+      "| backend | objective | ‖R‖₁ | states with R != 0 | expert optimal "
+      "under R | agreement (exact) | agreement (within ties) |\n"
+      "|---|---:|---:|---:|---|---:|---:|\n");
+  nlohmann::json runs = nlohmann::json::array();
+  nlohmann::json failures = nlohmann::json::array();
+  std::vector<std::pair<std::string, IrlResult>> solved;
+  // Pictures follow the table: (name, caption, bytes).
+  std::vector<std::array<std::string, 3>> pictures;
+  for (const std::string& backend : backends) {
+    const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+    IrlResult result = SolveIrl(mdp, expert, options, *solver);
+    // A backend's failure is its outcome, reported beside the others' rows.
+    if (!result.solved()) {
+      failures.push_back({{"backend", backend}, {"message", result.message}});
+      continue;
+    }
+    result.reward = WithoutRoundOff(result.reward, options);
+    const IrlReplanning replanned =
+        ReplanOnReward(mdp, expert, result.reward, options);
+    const PolicyAgreement& agreement = replanned.course_rerun.agreement;
+    report.Text(StrFormat(
+        "| %s | %s | %s | %s | %s | %s | %s |\n", backend.c_str(),
+        Number(result.objective).c_str(), Number(result.reward_l1_norm).c_str(),
+        Number(result.nonzeros).c_str(), result.expert_optimal ? "yes" : "no",
+        Percent(agreement.exact).c_str(),
+        Percent(agreement.within_ties).c_str()));
+    nlohmann::json run = {
+        {"backend", backend},
+        {"objective", result.objective},
+        {"reward_l1_norm", result.reward_l1_norm},
+        {"nonzeros", result.nonzeros},
+        {"expert_optimal", result.expert_optimal},
+        {"agreement_exact_percent", 100.0 * agreement.exact},
+        {"agreement_within_ties_percent", 100.0 * agreement.within_ties}};
+    if (report.tabulated()) run["reward"] = ShownStates(mdp, result.reward);
+    runs.push_back(std::move(run));
+    solved.emplace_back(backend, std::move(result));
+    if (report.has_grid()) {
+      const IrlResult& last = solved.back().second;
+      const DeterministicPolicy& replanned_policy =
+          replanned.course_rerun.plan.policy;
+      const GridPicture reward = IrlRewardPicture(
+          "Recovered reward R(s) and the policy re-planned on it, " + backend,
+          last.reward, replanned_policy, agreement);
+      pictures.push_back({"irl_reward_" + backend,
+                          "Recovered reward (" + backend + ")",
+                          DrawGridPicture(mdp, reward, report.format())});
+    }
+  }
+  report.Text("\n");
+  for (const nlohmann::json& failure : failures) {
+    report.Text(failure["backend"].get<std::string>() + " did not solve it: " +
+                failure["message"].get<std::string>() + "\n\n");
+  }
+  report.results()["irl"] = {{"runs", runs}, {"failures", failures}};
+  if (solved.empty()) return;
+  for (const auto& [name, caption, bytes] : pictures) {
+    report.Picture(name, caption, bytes);
+  }
+  // IRL optima are often not unique: each backend's reward is its own.
+  for (const auto& [backend, result] : solved) {
+    report.Text("The recovered reward (" + backend + "):\n\n");
+    report.StateTable(result.reward);
+  }
+  IrlPath(mdp, expert, options, solved.front().first, report);
+}
+
+// The compact features of the TD study: the richest of RankCompactFeatures
+// whose design over the sampled states has full column rank and whose LSTD
+// system is regular (full rank makes it so for almost every gamma, not all:
+// the uniform nu is not pi's own). Each richer family goes into
+// `passed_over` with the reason; on success *lstd holds its LSTD run.
+std::optional<FeatureSpec> ChooseCompactFeatures(
+    const Mdp& mdp, const TransitionTable& table, std::span<const int> states,
+    const LstdOptions& options, TdResult* lstd, nlohmann::json& passed_over) {
+  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
+    std::string reason;
+    if (candidate.rank.full()) {
+      *lstd = RunLstd(mdp, table,
+                      LinearValueFunction(BuildFeatures(candidate.spec, mdp)),
+                      options);
+      if (lstd->summary.termination != Termination::kFailed) {
+        return candidate.spec;
+      }
+      reason = lstd->summary.message;
+    } else {
+      reason = StrFormat(
+          "its %s have rank %d over %s",
+          Counted(candidate.rank.features, "feature").c_str(),
+          candidate.rank.rank,
+          Counted(static_cast<long long>(states.size()), "state").c_str());
+    }
+    passed_over.push_back(
+        {{"features", candidate.spec.ToString()}, {"reason", reason}});
+  }
+  return std::nullopt;
+}
+
+// "poly:3: why; poly:2: why" of passed_over.
+std::string PassedOverText(const nlohmann::json& passed_over) {
+  std::string text;
+  for (const nlohmann::json& entry : passed_over) {
+    if (!text.empty()) text += "; ";
+    text += entry["features"].get<std::string>() + ": " +
+            entry["reason"].get<std::string>();
+  }
+  return text;
+}
+
+void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
+  report.Text("## 3. TD policy evaluation\n\n");
+  if (mdp.num_terminal_states() == mdp.num_states()) {
+    const std::string why =
+        "every state is terminal, so V^π = 0 and there is no state to sample";
+    report.Text("Skipped: " + why + ".\n\n");
+    report.results()["td"] = {{"skipped", why}};
+    return;
+  }
+  PlanningOptions course;
+  course.gamma = gamma;
+  const StochasticPolicy pi = StochasticPolicy::FromDeterministic(
+      Plan(mdp, course).policy, mdp.num_actions());
+  constexpr int64_t kSamples = 200000;
+  Rng rng(seed);
+  const ReplayBuffer buffer = CollectSamples(
+      mdp, pi, StateDistribution::kUniform, kSamples, /*horizon=*/1000, rng);
+  const TransitionTable table = TabulateTransitions(buffer.transitions());
+  const std::vector<double> nu = UniformOverNonTerminal(mdp);
+  const std::vector<int> states = SampledStates(table, mdp.num_states());
+
+  OnlineTdOptions online;
+  online.gamma = gamma;
+  online.samples = kSamples;
+  online.seed = seed;
+  LstdOptions lstd;
+  lstd.gamma = gamma;
+  FittedTdOptions fitted;
+  fitted.gamma = gamma;
+  nlohmann::json passed_over = nlohmann::json::array();
+  TdResult compact_lstd;
+  const std::optional<FeatureSpec> compact = ChooseCompactFeatures(
+      mdp, table, states, lstd, &compact_lstd, passed_over);
+  nlohmann::json choice = {{"states_sampled", states.size()},
+                           {"passed_over", passed_over}};
+  std::string features_text =
+      "Tabular features (one per state) fit any model; beside them the study "
+      "takes the richest polynomial of poly:3, poly:2, poly:1 whose design "
+      "(its features at the " +
+      Counted(static_cast<long long>(states.size()), "state") +
+      " sampled) has full column rank, so that its fit is unique. ";
+  if (compact) {
+    choice["chosen"] = compact->ToString();
+    features_text += "Here that is " + compact->ToString();
+    if (!passed_over.empty()) {
+      features_text += ", after " + PassedOverText(passed_over);
+    }
+    features_text += ".";
+  } else {
+    choice["chosen"] = nullptr;
+    const std::string why =
+        mdp.grid() ? "no polynomial fits: " + PassedOverText(passed_over)
+                   : "the polynomials need a grid, and this model has none";
+    choice["reason"] = why;
+    features_text += "Here " + why + "; TD runs with tabular features alone.";
+  }
+  report.Text(
+      "The optimal policy's V^π estimated from samples (s uniform over the "
+      "non-terminal states, a ~ π, s' ~ P) and judged against the exact V^π. "
+      "c is the largest Bellman error max_s |f(s) − (T_π f)(s)|; the course's "
+      "bound says the sup error is at most c / (1 − γ). " +
+      features_text +
+      "\n\n"
+      "| method | features | samples | sup error | ν-weighted error | c | "
+      "bound c/(1−γ) | bound holds |\n"
+      "|---|---|---:|---:|---:|---:|---:|---|\n");
+  nlohmann::json runs = nlohmann::json::array();
+  // The features here have a full-rank design, where every method is
+  // well-posed: a failure is a fault, not a property of the lake.
+  const auto add = [&](const std::string& method, const std::string& features,
+                       const TdResult& result) {
+    if (result.summary.termination == Termination::kFailed) {
+      throw InvalidInput(method + " with " + features +
+                         " features: " + result.summary.message);
+    }
+    const PredictionAssessment assessment =
+        AssessPrediction(mdp, pi, result.values, nu, gamma);
+    report.Text(StrFormat("| %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                          method.c_str(), features.c_str(),
+                          Number(result.samples).c_str(),
+                          Number(assessment.sup_error).c_str(),
+                          Number(assessment.nu_weighted_error).c_str(),
+                          Number(assessment.bellman_error).c_str(),
+                          Number(assessment.bound).c_str(),
+                          assessment.bound_holds ? "yes" : "**no**"));
+    runs.push_back({{"method", method},
+                    {"features", features},
+                    {"samples", result.samples},
+                    {"sup_error", assessment.sup_error},
+                    {"nu_weighted_error", assessment.nu_weighted_error},
+                    {"bellman_error", assessment.bellman_error},
+                    {"bound", assessment.bound},
+                    {"bound_holds", assessment.bound_holds}});
+  };
+  const auto run_methods = [&](const FeatureSpec& spec,
+                               const TdResult& lstd_result) {
+    const AnyValueFunction f = BuildValueFunction(spec, mdp);
+    // A step moves f(s) by mu_n |phi(s)|^2 times its TD error; at most half
+    // of it, so that no update overshoots its target (with poly:3, whose
+    // |phi|^2 reaches 10 in a corner, a step of 0.5 diverges on the 4x4 lake
+    // at gamma = 0). Tabular steps stay 0.5.
+    const FeatureMatrix& phi = std::get<LinearValueFunction>(f).features();
+    double largest = 0.0;
+    for (const int s : states) largest = std::max(largest, phi.SquaredNorm(s));
+    OnlineTdOptions normalised = online;
+    normalised.step_size = 0.5 / largest;
+    add("online TD", spec.ToString(),
+        RunOnlineTdOnBuffer(mdp, buffer, f, normalised));
+    add("fitted TD (Ceres)", spec.ToString(),
+        RunFittedTd(mdp, table, f, fitted));
+    add("LSTD", spec.ToString(), lstd_result);
+  };
+  const FeatureSpec tabular_spec = ParseFeatureSpec("tabular");
+  run_methods(
+      tabular_spec,
+      RunLstd(mdp, table, LinearValueFunction(BuildFeatures(tabular_spec, mdp)),
+              lstd));
+  if (compact) run_methods(*compact, compact_lstd);
+  report.Text("\n");
+  report.results()["td"] = {{"features", choice}, {"runs", runs}};
+
+  // Online TD's error against the samples it has seen, tabular, from fresh
+  // uniform samples: each count is its own seeded run.
+  Curve error{"online TD, tabular: sup error", {}, {}};
+  Curve weighted{"online TD, tabular: ν-weighted error", {}, {}};
+  const AnyValueFunction tabular = BuildValueFunction(tabular_spec, mdp);
+  nlohmann::json curve = nlohmann::json::array();
+  for (const int64_t samples : {1000, 3000, 10000, 30000, 100000, 300000}) {
+    OnlineTdOptions run = online;
+    run.samples = samples;
+    const TdResult result = RunOnlineTd(mdp, pi, tabular, run);
+    const PredictionAssessment assessment =
+        AssessPrediction(mdp, pi, result.values, nu, gamma);
+    error.x.push_back(samples);
+    error.y.push_back(assessment.sup_error);
+    weighted.x.push_back(samples);
+    weighted.y.push_back(assessment.nu_weighted_error);
+    curve.push_back({{"samples", samples},
+                     {"sup_error", assessment.sup_error},
+                     {"nu_weighted_error", assessment.nu_weighted_error}});
+  }
+  report.results()["td"]["error_curve"] = curve;
+  report.Text(
+      "Online TD's error falls with the samples it sees:\n\n"
+      "| samples | sup error | ν-weighted error |\n|---:|---:|---:|\n");
+  for (size_t k = 0; k < error.x.size(); ++k) {
+    report.Text(StrFormat("| %s | %s | %s |\n", Number(error.x[k]).c_str(),
+                          Number(error.y[k]).c_str(),
+                          Number(weighted.y[k]).c_str()));
+  }
+  report.Text("\n");
+  CurvePicture picture;
+  picture.title = "Online TD: error against samples";
+  picture.x_label = "samples";
+  picture.y_label = "|f − V^π|";
+  picture.log_x = true;
+  picture.log_y = true;
+  picture.curves = {error, weighted};
+  report.Picture("td_error", "Online TD error against samples",
+                 DrawCurves(picture, report.format()));
+}
+
+// The course's three estimators, the one with the least variance last.
+constexpr std::array kEstimators = {GradientEstimator::kFullReturn,
+                                    GradientEstimator::kRewardToGo,
+                                    GradientEstimator::kBaseline};
+
+void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
+                           ProgressLine& progress, Report& report) {
+  constexpr int kEpisodes = 1000;
+  PolicyGradientOptions options;
+  options.seed = seed;
+  options.iterations = iterations;
+  const StochasticPolicy uniform(mdp.num_states(), mdp.num_actions());
+  const ExactPolicyGradient exact =
+      ComputeExactPolicyGradient(mdp, uniform, options.horizon);
+  Rng rng(seed);
+  std::vector<Episode> episodes;
+  for (int k = 0; k < kEpisodes; ++k) {
+    episodes.push_back(SampleEpisode(mdp, uniform, options.horizon, rng));
+  }
+  double exact_norm = 0.0;
+  for (const double g : exact.gradient_s_a) exact_norm += g * g;
+  exact_norm = std::sqrt(exact_norm);
+  report.Text(StrFormat(
+      "## 4. Policy gradient\n\n"
+      "A softmax policy with a parameter per (s, a), horizon H = %d, "
+      "undiscounted as in the course. First the three estimators of the "
+      "gradient at the uniform policy (θ = 0), on the same %d episodes, "
+      "against the exact gradient from the model (norm %s): reward-to-go "
+      "and a baseline leave the mean alone and cut the variance.\n\n"
+      "| estimator | ‖g − ∇J‖ | ‖g − ∇J‖ / ‖∇J‖ | total variance |\n"
+      "|---|---:|---:|---:|\n",
+      options.horizon, kEpisodes, Number(exact_norm).c_str()));
+  nlohmann::json estimators = nlohmann::json::array();
+  for (const GradientEstimator estimator : kEstimators) {
+    const Baseline baseline =
+        estimator == GradientEstimator::kBaseline
+            ? Baseline::TimeValues(exact.values_t_s, mdp.num_states())
+            : Baseline();
+    const GradientEstimate estimate =
+        EstimatePolicyGradient(mdp, uniform, episodes, estimator, baseline);
+    double distance = 0.0;
+    for (size_t i = 0; i < estimate.mean_s_a.size(); ++i) {
+      const double d = estimate.mean_s_a[i] - exact.gradient_s_a[i];
+      distance += d * d;
+    }
+    distance = std::sqrt(distance);
+    const std::string name = GradientEstimatorName(estimator);
+    const double relative = RelativeTo(distance, exact_norm);
+    report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
+                          Number(distance).c_str(), Number(relative).c_str(),
+                          Number(estimate.total_variance).c_str()));
+    estimators.push_back({{"estimator", name},
+                          {"distance_to_exact", distance},
+                          {"relative_distance", NumberOrNull(relative)},
+                          {"total_variance", estimate.total_variance}});
+  }
+  report.Text(exact_norm == 0.0
+                  ? "\nThe exact gradient is 0 here (J does not depend on the "
+                    "policy near the uniform one), so relative distances are "
+                    "not defined.\n\n"
+                  : "\n");
+  report.results()["policy_gradient"] = {{"horizon", options.horizon},
+                                         {"exact_gradient_norm", exact_norm},
+                                         {"estimators", estimators}};
+
+  const double optimum =
+      ComputeFiniteHorizonOptimum(mdp, options.horizon).objective;
+  report.Text(StrFormat(
+      "Then training by gradient ascent with each estimator, from the same "
+      "seed (%s ascent, %d episodes a step, %d steps), against the "
+      "finite-horizon optimum J* = %s (the gap J* − J, and as a share of "
+      "|J*| where J* is not 0):\n\n"
+      "| estimator | learned J | J* − J | gap to J* |\n|---|---:|---:|---:|\n",
+      AscentName(options.ascent), options.episodes_per_step, options.iterations,
+      Number(optimum).c_str()));
+  // Kept in place: the curves' runs point into it.
+  std::vector<PolicyGradientResult> trained;
+  trained.reserve(kEstimators.size());
+  std::vector<LearningRun> runs;
+  nlohmann::json training = nlohmann::json::array();
+  for (const GradientEstimator estimator : kEstimators) {
+    const std::string name = GradientEstimatorName(estimator);
+    const std::string stage =
+        StrFormat("report: policy gradient %zu/%zu, %s", trained.size() + 1,
+                  kEstimators.size(), name.c_str());
+    PolicyGradientOptions run = options;
+    run.estimator = estimator;
+    if (progress.shown()) {
+      run.on_progress = [&progress, &run, &stage](int steps, double) {
+        progress.Update(stage, steps, run.iterations, "steps", "");
+      };
+    }
+    progress.Show(stage + "...");
+    trained.push_back(TrainPolicyGradient(mdp, run));
+    runs.push_back({name, &trained.back()});
+    const double learned = trained.back().exact_objective;
+    const double gap = RelativeTo(optimum - learned, std::abs(optimum));
+    report.Text(StrFormat(
+        "| %s | %s | %s | %s |\n", name.c_str(), Number(learned).c_str(),
+        Number(optimum - learned).c_str(), Percent(gap).c_str()));
+    training.push_back({{"estimator", name},
+                        {"learned_objective", learned},
+                        {"gap", optimum - learned},
+                        {"gap_percent", NumberOrNull(100.0 * gap)}});
+  }
+  report.Text(
+      "\nThe estimators differ in their noise alone, so the ones with less "
+      "variance climb more steadily.\n\n");
+  report.results()["policy_gradient"]["optimum"] = optimum;
+  report.results()["policy_gradient"]["training"] = training;
+  report.Picture(
+      "pg_learning", "Policy-gradient learning curves",
+      DrawCurves(
+          LearningCurvePicture("Policy gradient: the gap to the optimum during "
+                               "training, by estimator",
+                               runs, optimum),
+          report.format()));
+  if (report.has_grid()) {
+    const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
+    GridPicture learned_policy;
+    learned_policy.title =
+        "The most likely actions of the policy learned with " +
+        runs.back().name;
+    learned_policy.policy = &greedy;
+    report.Picture("pg_policy", "The learned policy",
+                   DrawGridPicture(mdp, learned_policy, report.format()));
+  }
+}
+
+// report.md as an HTML page, through cmark-gfm (GitHub's CommonMark, with its
+// table extension), so the two say the same.
+std::string MarkdownToHtml(const std::string& markdown,
+                           const std::string& title) {
+  cmark_gfm_core_extensions_ensure_registered();
+  cmark_parser* parser = cmark_parser_new(CMARK_OPT_DEFAULT);
+  cmark_syntax_extension* table = cmark_find_syntax_extension("table");
+  cmark_parser_attach_syntax_extension(parser, table);
+  cmark_parser_feed(parser, markdown.data(), markdown.size());
+  cmark_node* document = cmark_parser_finish(parser);
+  char* body = cmark_render_html(document, CMARK_OPT_DEFAULT,
+                                 cmark_parser_get_syntax_extensions(parser));
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<title>" +
+      title +
+      "</title>\n<style>\n"
+      "body { font-family: 'DejaVu Sans', sans-serif; max-width: 60em; "
+      "margin: 2em auto; padding: 0 1em; color: #222; }\n"
+      "table { border-collapse: collapse; margin: 1em 0; }\n"
+      "th, td { border: 1px solid #ccc; padding: 0.2em 0.6em; }\n"
+      "img { max-width: 100%; }\n</style>\n</head>\n<body>\n" +
+      std::string(body) + "</body>\n</html>\n";
+  free(body);
+  cmark_node_free(document);
+  cmark_parser_free(parser);
+  return html;
+}
+
+// The folder --out names, checked before any work: a Bellman report there is
+// replaced; anything else is refused. The report is made beside it and put in
+// its place at the end (PendingFolder), so an error or Ctrl-C leaves no
+// half-written report.
+fs::path CheckedReportTarget(const std::string& out) {
+  fs::path target = fs::path(out).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "rep/"
+  const std::string name = target.filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    throw InvalidInput("--out '" + out +
+                       "' names no folder of its own; give the report a "
+                       "folder name, e.g. --out bellman-report");
+  }
+  std::error_code error;
+  if (fs::exists(target, error)) {
+    if (!fs::is_directory(target, error)) {
+      throw InvalidInput(target.string() +
+                         ": exists and is not a folder; --out needs a "
+                         "folder to write the report into");
+    }
+    if (!fs::is_empty(target, error) &&
+        !fs::exists(target / "results.json", error)) {
+      throw InvalidInput(target.string() +
+                         ": a folder that holds something other than a "
+                         "Bellman report; choose another --out");
+    }
+  }
+  const fs::path parent =
+      target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, error)) {
+    throw InvalidInput(parent.string() + ": no such folder to put " + name +
+                       " in");
+  }
+  return target;
+}
+
+// An input file in the folder the report replaces would be gone after the
+// run: refused, before any work.
+void CheckInputsOutside(const ModelSourceOptions& source,
+                        const fs::path& target) {
+  std::error_code error;
+  const fs::path folder = fs::canonical(target, error);
+  if (error) return;  // no folder yet: nothing in it
+  for (const auto& [option, file] : {std::pair{"--map", &source.map_file},
+                                     {"--mdp", &source.mdp_file},
+                                     {"--gym", &source.gym_file}}) {
+    if (file->empty()) continue;
+    const fs::path input = fs::canonical(*file, error);
+    if (error) continue;  // reading it will say what is wrong
+    const fs::path inside = input.lexically_relative(folder);
+    if (!inside.empty() && *inside.begin() != "..") {
+      throw InvalidInput(std::string(option) + " " + *file +
+                         " is inside --out " + target.string() +
+                         ", which the report replaces; move it or choose "
+                         "another --out");
+    }
+  }
+}
+
+}  // namespace
+
+int RunReport(const std::vector<std::string>& args) {
+  ModelSourceOptions source;
+  std::string out = "bellman-report";
+  double gamma = 0.9;
+  uint64_t sample_seed = 1;
+  int pg_iterations = PolicyGradientOptions{}.iterations;
+  std::string pictures = "png";
+  bool quiet = false;
+  po::options_description report_group = OptionGroup("Report");
+  report_group.add_options()(
+      "out", po::value(&out)->default_value(out)->value_name("DIR"),
+      "the folder to write report.md, report.html, results.json and the "
+      "pictures into (an existing report there is replaced)")(
+      "gamma", po::value(&gamma)->default_value(gamma, FormatNumber(gamma)),
+      "discount factor in [0, 1) of planning, IRL and TD (policy gradient "
+      "is undiscounted over its horizon, as in the course)")(
+      "seed", SeedValue(&sample_seed),
+      "seed of the samples of TD and policy gradient: the same seed gives the "
+      "same report")(
+      "pictures",
+      po::value(&pictures)->default_value(pictures)->value_name("png|svg"),
+      "png (cairo) or svg (scales in the browser; every cell an element)")(
+      "pg-iterations",
+      IntegerValue(&pg_iterations, 1)->default_value(pg_iterations),
+      "gradient steps of each estimator's policy-gradient training (with "
+      "the default the baseline estimator reaches within 5% of the 8x8 "
+      "optimum; fewer for a quick look)");
+  po::options_description options = OptionGroup("");
+  options.add(ModelSourceDescription(source))
+      .add(report_group)
+      .add(ProgressDescription(quiet));
+  po::variables_map variables;
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman report [options]",
+          "Runs the course's study on one world and writes it up in a folder "
+          "a person can\nopen: planning by every planner (values, policies, "
+          "convergence), inverse RL\non every LP backend (the recovered "
+          "reward, the re-planned policy, the l1 path),\nTD evaluation "
+          "against the exact V^pi, and policy gradient (the estimators'\n"
+          "variances, then training with each of them to compare with the "
+          "finite-horizon\noptimum): pictures, report.md, the same as "
+          "report.html, and every number in\nresults.json.",
+          variables)) {
+    return kExitOk;
+  }
+  CheckModelSource(variables);
+  if (!(gamma >= 0.0 && gamma < 1.0)) {
+    throw InvalidInput("--gamma must be in [0, 1), got " + FormatNumber(gamma));
+  }
+  if (pictures != "png" && pictures != "svg") {
+    throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
+  }
+  const fs::path target = CheckedReportTarget(out);
+  CheckInputsOutside(source, target);
+  PendingFolder folder(target.string());
+  // The line that says where the report is, on standard output.
+  OutputFiles where;
+  where.Add("-", "-");
+  ProgressLine progress(quiet);
+  // Each stage shows its name while it runs, then how long it took.
+  const auto stage = [&](const std::string& name, const auto& run) {
+    progress.Show("report: " + name + "...");
+    const Stopwatch stopwatch;
+    run();
+    progress.Finish(
+        StrFormat("report: %s (%.2f s)", name.c_str(), stopwatch.Seconds()));
+  };
+  std::optional<LoadedModel> model;
+  stage("building the model", [&] { model.emplace(LoadModel(source)); });
+  const Mdp& mdp = model->mdp;
+  Report report(folder, mdp,
+                pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg);
+  report.Text(StrFormat(
+      "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
+      model->name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
+      Number(gamma).c_str()));
+  report.results()["model"] = ModelJson(*model);
+  report.results()["gamma"] = gamma;
+  stage("planning", [&] { PlanningSection(mdp, gamma, report); });
+  stage("inverse RL", [&] { IrlSection(mdp, gamma, report); });
+  stage("TD evaluation", [&] { TdSection(mdp, gamma, sample_seed, report); });
+  stage("policy gradient", [&] {
+    PolicyGradientSection(mdp, sample_seed, pg_iterations, progress, report);
+  });
+  folder.Write("report.md", report.markdown());
+  folder.Write("report.html", MarkdownToHtml(report.markdown(),
+                                             "Bellman report: " + model->name));
+  folder.Write("results.json", report.results().dump(2) + "\n");
+  // As with every command's outputs: standard output before the renaming,
+  // so that a closed pipe leaves the previous report.
+  where.Set("-", "wrote " + (target / "report.html").string() + "\n");
+  where.Write();
+  folder.Keep();
+  return kExitOk;
+}
+
+}  // namespace bellman

@@ -1,0 +1,80 @@
+#include "bellman/tools/drawing/render.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bellman/mdp/base/strings.h"
+
+namespace bellman {
+namespace {
+constexpr double kLargestFixedValue = 1e6;
+}  // namespace
+
+bool NeedsExponents(std::span<const double> values) {
+  return std::any_of(values.begin(), values.end(), [](double v) {
+    return std::abs(v) >= kLargestFixedValue;
+  });
+}
+
+const char* ActionArrow(int action, bool ascii) {
+  static const char* const kArrows[] = {"←", "↓", "→", "↑"};
+  static const char* const kAscii[] = {"<", "v", ">", "^"};
+  if (action < 0 || action > 3) return "?";
+  return ascii ? kAscii[action] : kArrows[action];
+}
+
+std::string RenderValueGrid(const GridLayout& grid,
+                            std::span<const double> values) {
+  const char* format = NeedsExponents(values) ? "%9.2e" : "%6.3f";
+  std::string text;
+  for (int row = 0; row < grid.rows; ++row) {
+    for (int col = 0; col < grid.cols; ++col) {
+      if (col > 0) text += ' ';
+      text += StrFormat(format, values[row * grid.cols + col]);
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
+                             bool ascii) {
+  const GridLayout& grid = *mdp.grid();
+  std::string text;
+  for (int row = 0; row < grid.rows; ++row) {
+    for (int col = 0; col < grid.cols; ++col) {
+      const int s = row * grid.cols + col;
+      const char kind = grid.cell_of_state(s);
+      if (col > 0) text += "  ";
+      if (mdp.is_terminal(s)) {
+        text += kind;
+        text += ' ';
+        continue;
+      }
+      text += kind == 'F' ? ' ' : kind;
+      text += ActionArrow(policy[s], ascii);
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
+                             const DeterministicPolicy& policy) {
+  size_t width = 5;
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
+    width = std::max(width, mdp.state_name(s).size());
+  }
+  const char* format =
+      NeedsExponents(values) ? "%-*s  %10.3e  %s\n" : "%-*s  %10.4f  %s\n";
+  std::string text = StrFormat("%-*s  %10s  %s\n", static_cast<int>(width),
+                               "state", "value", "action");
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
+    text += StrFormat(
+        format, static_cast<int>(width), mdp.state_name(s).c_str(), values[s],
+        mdp.is_terminal(s) ? "(terminal)" : mdp.action_name(policy[s]).c_str());
+  }
+  return text;
+}
+
+}  // namespace bellman
