@@ -1,39 +1,52 @@
 cmake_minimum_required(VERSION 3.25)
 project(Bellman VERSION 0.1.0 LANGUAGES CXX)
 
+# Our targets require C++20 themselves (target_compile_features in
+# cmake/BellmanHelpers.cmake), so these settings only fill in what the targets do
+# not say, for this folder and below.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(BELLMAN_WITH_GLPK "Build the GLPK LP backend" ON)
 option(BELLMAN_WITH_CLP "Build the COIN-OR CLP LP backend" ON)
-option(BELLMAN_BUILD_TESTS "Build the test suite" ON)
-option(BELLMAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# A project that adds Bellman with add_subdirectory or FetchContent builds its
+# libraries and the bellman command, not our tests and benchmarks.
+option(BELLMAN_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(BELLMAN_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 
 option(BELLMAN_SANITIZE
        "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests in CI)" OFF)
 option(BELLMAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(BELLMAN_SANITIZE)
-  # -O1 keeps the suite fast enough for CI, and -g1 (line tables only) gives
-  # reports their file:line at a fraction of -g's compile time; no recovery,
-  # so the first report fails the test that triggered it.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O1 -g1)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-if(BELLMAN_FUZZ)
-  # Every library is instrumented for libFuzzer's coverage and checked by ASan
-  # and UBSan; only the fuzz targets link libFuzzer's main (fuzz/).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                      -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
-  add_link_options(-fsanitize=address,undefined)
+# The build type, the warnings and the instrumented builds are ours to choose
+# only when Bellman is the project being built; as a subproject it compiles with
+# the flags of the project that includes it.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  add_compile_options(-Wall -Wextra -Wpedantic)
+  if(BELLMAN_SANITIZE)
+    # -O1 keeps the suite fast enough for CI, and -g1 (line tables only) gives
+    # reports their file:line at a fraction of -g's compile time; no recovery,
+    # so the first report fails the test that triggered it.
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer -O1 -g1)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
+  if(BELLMAN_FUZZ)
+    # Every library is instrumented for libFuzzer's coverage and checked by ASan
+    # and UBSan; only the fuzz targets link libFuzzer's main (fuzz/).
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                        -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
+elseif(BELLMAN_SANITIZE OR BELLMAN_FUZZ)
+  message(FATAL_ERROR "BELLMAN_SANITIZE and BELLMAN_FUZZ apply only when Bellman "
+                      "is the top-level project; a parent project sets its own flags.")
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -61,6 +74,7 @@ add_subdirectory(backends)
 add_subdirectory(worlds)
 add_subdirectory(algorithms)
 add_subdirectory(tools)
+include(BellmanPackage)
 if(BELLMAN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -9,3 +9,5 @@ add_library(bellman_algorithms INTERFACE)
 add_library(bellman::algorithms ALIAS bellman_algorithms)
 target_link_libraries(bellman_algorithms
                       INTERFACE bellman::planning bellman::lp bellman::learning)
+bellman_package_target(bellman_algorithms algorithms
+                       USES bellman::planning bellman::lp bellman::learning)

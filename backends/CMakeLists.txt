@@ -15,6 +15,7 @@ macro(bellman_lp_backend name option target debian_package)
         "-D${option}=OFF.")
     endif()
     list(APPEND backend_targets ${target})
+    list(APPEND backend_packages ${name})
     list(APPEND backend_definitions BELLMAN_HAVE_${name})
   else()
     string(TOLOWER ${name} lower_name)
@@ -23,11 +24,13 @@ macro(bellman_lp_backend name option target debian_package)
 endmacro()
 
 set(backend_targets)
+set(backend_packages)
 set(backend_definitions)
 set(disabled_sources)
 bellman_lp_backend(GLPK BELLMAN_WITH_GLPK GLPK::GLPK libglpk-dev)
 bellman_lp_backend(CLP BELLMAN_WITH_CLP CLP::CLP coinor-libclp-dev)
 
-bellman_module(backends DEPS bellman::base PRIVATE_DEPS ${backend_targets}
+bellman_module(backends PACKAGE DEPS bellman::base PRIVATE_DEPS ${backend_targets}
+               FINDS ${backend_packages}
                EXCLUDE ${disabled_sources})
 target_compile_definitions(bellman_backends PUBLIC ${backend_definitions})

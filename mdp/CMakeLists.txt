@@ -1,2 +1,2 @@
 add_subdirectory(base)
-bellman_module(mdp DEPS bellman::base TEST_DEPS bellman::testing)
+bellman_module(mdp PACKAGE DEPS bellman::base TEST_DEPS bellman::testing)

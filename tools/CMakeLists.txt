@@ -21,3 +21,4 @@ target_link_libraries(bellman PRIVATE bellman::tools)
 # `bellman --version` prints the project's version, set once in project().
 set_property(SOURCE subcommands.cc APPEND PROPERTY COMPILE_DEFINITIONS
              BELLMAN_VERSION="${PROJECT_VERSION}")
+install(TARGETS bellman RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

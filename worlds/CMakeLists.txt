@@ -1,2 +1,3 @@
-bellman_module(worlds DEPS bellman::mdp PRIVATE_DEPS nlohmann_json::nlohmann_json
+bellman_module(worlds PACKAGE DEPS bellman::mdp
+               PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                TEST_DEPS bellman::testing nlohmann_json::nlohmann_json)

@@ -1,4 +1,5 @@
 # bellman::planning: V* and optimal policies of a known model (value iteration and
 # its variants, policy iteration), policy evaluation, greedy policies, sampling.
-bellman_module(planning DEPS bellman::mdp PRIVATE_DEPS Eigen3::Eigen
+bellman_module(planning PACKAGE DEPS bellman::mdp
+               PRIVATE_DEPS $<BUILD_INTERFACE:Eigen3::Eigen>
                TEST_DEPS bellman::testing bellman::worlds Eigen3::Eigen)

@@ -1,0 +1,60 @@
+#ifndef BELLMAN_BELLMAN_H_
+#define BELLMAN_BELLMAN_H_
+
+// Every public header of Bellman's libraries, for a program that links
+// Bellman::bellman: #include <bellman/bellman.h>. A program that links only
+// some of the libraries (Bellman::planning, say) includes their headers one by
+// one.
+//
+// Installed but left out here, being helpers of the library's own code rather
+// than its interface: bellman/mdp/base/strings.h and
+// bellman/mdp/base/read_file.h (message formatting, reading files),
+// bellman/algorithms/planning/backup.h (the inner loop of a Bellman backup) and
+// bellman/algorithms/planning/iteration_settings.h (the checks the Options
+// structs share).
+
+// Errors, seeded random numbers, stopwatches.
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/random.h"
+#include "bellman/mdp/base/stopwatch.h"
+
+// The model.
+#include "bellman/mdp/analysis.h"
+#include "bellman/mdp/mdp.h"
+#include "bellman/mdp/mdp_builder.h"
+#include "bellman/mdp/policy.h"
+
+// Worlds and model files.
+#include "bellman/worlds/frozen_lake.h"
+#include "bellman/worlds/mdp_json.h"
+#include "bellman/worlds/world_registry.h"
+
+// Linear programs and their solvers (a backend's own header only when the
+// library was built with it; CreateLpSolver reaches every one by name).
+#include "bellman/backends/lp_problem.h"
+#include "bellman/backends/lp_registry.h"
+#include "bellman/backends/lp_solver.h"
+#ifdef BELLMAN_HAVE_GLPK
+#include "bellman/backends/glpk_solver.h"
+#endif
+#ifdef BELLMAN_HAVE_CLP
+#include "bellman/backends/clp_solver.h"
+#endif
+
+// Planning and evaluation of a known model.
+#include "bellman/algorithms/planning/greedy.h"
+#include "bellman/algorithms/planning/planning.h"
+#include "bellman/algorithms/planning/policy_evaluation.h"
+#include "bellman/algorithms/planning/sampling.h"
+#include "bellman/algorithms/planning/summary.h"
+
+// Linear programming: planning and inverse RL.
+#include "bellman/algorithms/lp/irl.h"
+#include "bellman/algorithms/lp/lp_planning.h"
+
+// Learning from samples: TD and policy gradient.
+#include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/algorithms/learning/td.h"
+#include "bellman/algorithms/learning/value_function.h"
+
+#endif  // BELLMAN_BELLMAN_H_
