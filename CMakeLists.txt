@@ -15,6 +15,8 @@ option(BELLMAN_WITH_CLP "Build the COIN-OR CLP LP backend" ON)
 # libraries and the bellman command, not our tests and benchmarks.
 option(BELLMAN_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(BELLMAN_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(BELLMAN_INSTALL "Install the headers, libraries, bellman and the CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
 
 option(BELLMAN_SANITIZE
        "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests in CI)" OFF)

@@ -74,10 +74,12 @@ function(bellman_package_target target name)
   set_property(GLOBAL PROPERTY BELLMAN_PACKAGE_USES_${name} ${uses})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   add_library(Bellman::${name} ALIAS ${target})
-  install(TARGETS ${target} EXPORT BellmanTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(BELLMAN_INSTALL)
+    install(TARGETS ${target} EXPORT BellmanTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
   set_property(GLOBAL APPEND PROPERTY BELLMAN_PACKAGE_TARGETS ${name})
 endfunction()
 

@@ -45,6 +45,9 @@ foreach(name ${bellman_package_targets})
 endforeach()
 set(BELLMAN_PACKAGE_TARGETS "${bellman_package_targets}")
 
+if(NOT BELLMAN_INSTALL)
+  return()
+endif()
 set(bellman_config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/Bellman)
 configure_package_config_file(cmake/BellmanConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/BellmanConfig.cmake
@@ -53,8 +56,15 @@ configure_package_config_file(cmake/BellmanConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/BellmanConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(EXPORT BellmanTargets NAMESPACE Bellman:: DESTINATION ${bellman_config_dir})
+# The find modules of our own (cmake/Find<Package>.cmake) that the config needs for
+# the packages this build links: GLPK and CLP, when their backends are built.
+bellman_package_closure(bellman bellman_finds)
+set(bellman_find_modules)
+foreach(package ${bellman_finds})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/Find${package}.cmake)
+    list(APPEND bellman_find_modules ${PROJECT_SOURCE_DIR}/cmake/Find${package}.cmake)
+  endif()
+endforeach()
 install(FILES ${PROJECT_BINARY_DIR}/BellmanConfig.cmake
-              ${PROJECT_BINARY_DIR}/BellmanConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/FindGLPK.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/FindCLP.cmake
+              ${PROJECT_BINARY_DIR}/BellmanConfigVersion.cmake ${bellman_find_modules}
         DESTINATION ${bellman_config_dir})

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The whole test suite, as CI runs it (.ci/run), in three stages:
+# The whole test suite, as CI runs it (.ci/run), in four stages:
 # 1. sets up, builds everything (library, tools, tests, benchmarks) in
 #    ${BELLMAN_BUILD_DIR:-build} and runs every test with CTest;
+# 1b. installs that build to a temporary prefix and builds examples/ (and
+#    examples/planning_only/) against it alone, the way another project would,
+#    and runs them (scripts/examples.sh);
 # 2. builds the tests again with clang, AddressSanitizer and
 #    UndefinedBehaviorSanitizer in ${BELLMAN_SANITIZE_BUILD_DIR:-build-sanitize}
 #    and runs them: any report fails the run (BELLMAN_SANITIZE=0 skips this
@@ -22,6 +25,9 @@ stage() { printf '\n== %s (%s)\n' "$1" "$(date -u +%H:%M:%S)" >&2; }
 stage "Release build and tests"
 "$root/scripts/build.sh"
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 600
+
+stage "Installed package: examples/ built against it"
+"$root/scripts/examples.sh" "$build_dir"
 
 sanitized=0
 if [ "${BELLMAN_SANITIZE:-1}" != 0 ]; then

@@ -21,4 +21,6 @@ target_link_libraries(bellman PRIVATE bellman::tools)
 # `bellman --version` prints the project's version, set once in project().
 set_property(SOURCE subcommands.cc APPEND PROPERTY COMPILE_DEFINITIONS
              BELLMAN_VERSION="${PROJECT_VERSION}")
-install(TARGETS bellman RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(BELLMAN_INSTALL)
+  install(TARGETS bellman RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
