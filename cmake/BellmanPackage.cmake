@@ -10,7 +10,7 @@ foreach(name ${bellman_package_targets})
   list(APPEND bellman_package_uses bellman::${name})
 endforeach()
 add_library(bellman_everything INTERFACE)
-target_sources(bellman_everything PUBLIC FILE_SET HEADERS BASE_DIRS ${BELLMAN_INCLUDE_DIR}
+target_sources(bellman_everything INTERFACE FILE_SET HEADERS BASE_DIRS ${BELLMAN_INCLUDE_DIR}
                FILES ${BELLMAN_INCLUDE_DIR}/bellman/bellman.h)
 target_link_libraries(bellman_everything INTERFACE ${bellman_package_uses})
 bellman_package_target(bellman_everything bellman USES ${bellman_package_uses})
