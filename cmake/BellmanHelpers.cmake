@@ -11,7 +11,7 @@ include(GNUInstallDirs)
 #
 # PACKAGE makes the library part of the installed package: its headers (every .h of
 # the folder) install under include/bellman/<folder>/ and the library is exported as
-# Bellman::NAME (bellman_package, BellmanConfig.cmake). A header-only dependency that
+# Bellman::NAME (cmake/BellmanPackage.cmake). A header-only dependency that
 # no installed header includes (Eigen, nlohmann_json) goes in PRIVATE_DEPS as
 # $<BUILD_INTERFACE:...>: a static library exports its private dependencies as
 # link-only ones, which a consumer would otherwise have to find for nothing. FINDS
