@@ -9,6 +9,7 @@
 #include "bellman/algorithms/planning/backup.h"
 #include "bellman/mdp/analysis.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 #include "bellman/mdp/base/strings.h"
 
@@ -17,12 +18,21 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-constexpr GradientEstimator kAllEstimators[] = {GradientEstimator::kFullReturn,
-                                                GradientEstimator::kRewardToGo,
-                                                GradientEstimator::kBaseline};
+constexpr auto kEstimatorNames = MakeNameTable<GradientEstimator>(
+    "estimator", {{GradientEstimator::kFullReturn, "full-return"},
+                  {GradientEstimator::kRewardToGo, "reward-to-go"},
+                  {GradientEstimator::kBaseline, "baseline"}});
 
-constexpr Ascent kAllAscents[] = {Ascent::kPlain, Ascent::kPerVisit,
-                                  Ascent::kNatural};
+constexpr auto kBaselineSourceNames = MakeNameTable<BaselineSource>(
+    "baseline", {{BaselineSource::kNone, "none"},
+                 {BaselineSource::kExact, "exact"},
+                 {BaselineSource::kStateValues, "state-values"},
+                 {BaselineSource::kTd, "td"}});
+
+constexpr auto kAscentNames =
+    MakeNameTable<Ascent>("ascent", {{Ascent::kPlain, "plain"},
+                                     {Ascent::kPerVisit, "per-visit"},
+                                     {Ascent::kNatural, "natural"}});
 
 void CheckHorizonAndDiscount(int horizon, double gamma) {
   if (horizon <= 0) {
@@ -188,31 +198,15 @@ FiniteHorizonOptimum ComputeFiniteHorizonOptimum(const Mdp& mdp, int horizon,
 }
 
 const char* GradientEstimatorName(GradientEstimator estimator) {
-  switch (estimator) {
-    case GradientEstimator::kFullReturn:
-      return "full-return";
-    case GradientEstimator::kRewardToGo:
-      return "reward-to-go";
-    case GradientEstimator::kBaseline:
-      return "baseline";
-  }
-  return "unknown";
+  return kEstimatorNames.Name(estimator);
 }
 
 std::vector<std::string> GradientEstimatorNames() {
-  std::vector<std::string> names;
-  for (GradientEstimator estimator : kAllEstimators) {
-    names.push_back(GradientEstimatorName(estimator));
-  }
-  return names;
+  return kEstimatorNames.Names();
 }
 
 GradientEstimator ParseGradientEstimator(std::string_view name) {
-  for (GradientEstimator estimator : kAllEstimators) {
-    if (name == GradientEstimatorName(estimator)) return estimator;
-  }
-  throw InvalidInput("unknown estimator '" + std::string(name) +
-                     "'; available: " + JoinNames(GradientEstimatorNames()));
+  return kEstimatorNames.Parse(name);
 }
 
 void Baseline::Check(int num_states, int horizon) const {
@@ -417,44 +411,22 @@ std::vector<double> LearnTdBaseline(const Mdp& mdp,
 }
 
 const char* BaselineSourceName(BaselineSource source) {
-  switch (source) {
-    case BaselineSource::kNone:
-      return "none";
-    case BaselineSource::kExact:
-      return "exact";
-    case BaselineSource::kStateValues:
-      return "state-values";
-    case BaselineSource::kTd:
-      return "td";
-  }
-  return "unknown";
+  return kBaselineSourceNames.Name(source);
 }
 
-const char* AscentName(Ascent ascent) {
-  switch (ascent) {
-    case Ascent::kPlain:
-      return "plain";
-    case Ascent::kPerVisit:
-      return "per-visit";
-    case Ascent::kNatural:
-      return "natural";
-  }
-  return "unknown";
+std::vector<std::string> BaselineSourceNames() {
+  return kBaselineSourceNames.Names();
 }
 
-std::vector<std::string> AscentNames() {
-  std::vector<std::string> names;
-  for (Ascent ascent : kAllAscents) names.push_back(AscentName(ascent));
-  return names;
+BaselineSource ParseBaselineSource(std::string_view name) {
+  return kBaselineSourceNames.Parse(name);
 }
 
-Ascent ParseAscent(std::string_view name) {
-  for (Ascent ascent : kAllAscents) {
-    if (name == AscentName(ascent)) return ascent;
-  }
-  throw InvalidInput("unknown ascent '" + std::string(name) +
-                     "'; available: " + JoinNames(AscentNames()));
-}
+const char* AscentName(Ascent ascent) { return kAscentNames.Name(ascent); }
+
+std::vector<std::string> AscentNames() { return kAscentNames.Names(); }
+
+Ascent ParseAscent(std::string_view name) { return kAscentNames.Parse(name); }
 
 bool PolicyGradientOptions::IsValid(std::string* error) const {
   if (horizon <= 0) {

@@ -181,6 +181,9 @@ enum class BaselineSource {
 };
 // "none", "exact", "state-values", "td".
 const char* BaselineSourceName(BaselineSource source);
+std::vector<std::string> BaselineSourceNames();
+// Throws InvalidInput listing the valid names.
+BaselineSource ParseBaselineSource(std::string_view name);
 
 // How the estimate g becomes a step. Each is g times a positive diagonal
 // matrix, so each ascends J in expectation (the per-state ratios below use the

@@ -15,28 +15,24 @@
 #include "bellman/algorithms/planning/policy_evaluation.h"
 #include "bellman/mdp/analysis.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 #include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {
 
-// Names of an enum, in the order of its values.
-template <typename Enum, size_t N>
-Enum ParseName(const std::string& name, const char* const (&names)[N],
-               const char* what) {
-  for (size_t i = 0; i < N; ++i) {
-    if (name == names[i]) return static_cast<Enum>(i);
-  }
-  std::vector<std::string> all(std::begin(names), std::end(names));
-  throw InvalidInput(StrFormat("unknown %s '%s'; expected one of: %s", what,
-                               name.c_str(), JoinNames(all).c_str()));
-}
-
-constexpr const char* kStateDistributionNames[] = {"uniform", "on-policy",
-                                                   "replay"};
-constexpr const char* kStepScheduleNames[] = {"constant", "decaying"};
-constexpr const char* kRegressionLossNames[] = {"squared", "huber", "soft-l1"};
+constexpr auto kStateDistributionNames = MakeNameTable<StateDistribution>(
+    "state distribution", {{StateDistribution::kUniform, "uniform"},
+                           {StateDistribution::kOnPolicy, "on-policy"},
+                           {StateDistribution::kReplay, "replay"}});
+constexpr auto kStepScheduleNames = MakeNameTable<StepSchedule>(
+    "step schedule", {{StepSchedule::kConstant, "constant"},
+                      {StepSchedule::kDecaying, "decaying"}});
+constexpr auto kRegressionLossNames = MakeNameTable<RegressionLoss>(
+    "loss", {{RegressionLoss::kSquared, "squared"},
+             {RegressionLoss::kHuber, "huber"},
+             {RegressionLoss::kSoftL1, "soft-l1"}});
 
 bool GammaIsValid(double gamma, std::string* error) {
   if (!(gamma >= 0.0 && gamma < 1.0)) {
@@ -549,35 +545,33 @@ bool SolveLstd(const FeatureMatrix& phi, const TransitionTable& table,
 }  // namespace
 
 const char* StateDistributionName(StateDistribution nu) {
-  return kStateDistributionNames[static_cast<int>(nu)];
+  return kStateDistributionNames.Name(nu);
 }
 std::vector<std::string> StateDistributionNames() {
-  return {std::begin(kStateDistributionNames),
-          std::end(kStateDistributionNames)};
+  return kStateDistributionNames.Names();
 }
 StateDistribution ParseStateDistribution(const std::string& name) {
-  return ParseName<StateDistribution>(name, kStateDistributionNames,
-                                      "state distribution");
+  return kStateDistributionNames.Parse(name);
 }
 
 const char* StepScheduleName(StepSchedule schedule) {
-  return kStepScheduleNames[static_cast<int>(schedule)];
+  return kStepScheduleNames.Name(schedule);
 }
 std::vector<std::string> StepScheduleNames() {
-  return {std::begin(kStepScheduleNames), std::end(kStepScheduleNames)};
+  return kStepScheduleNames.Names();
 }
 StepSchedule ParseStepSchedule(const std::string& name) {
-  return ParseName<StepSchedule>(name, kStepScheduleNames, "step schedule");
+  return kStepScheduleNames.Parse(name);
 }
 
 const char* RegressionLossName(RegressionLoss loss) {
-  return kRegressionLossNames[static_cast<int>(loss)];
+  return kRegressionLossNames.Name(loss);
 }
 std::vector<std::string> RegressionLossNames() {
-  return {std::begin(kRegressionLossNames), std::end(kRegressionLossNames)};
+  return kRegressionLossNames.Names();
 }
 RegressionLoss ParseRegressionLoss(const std::string& name) {
-  return ParseName<RegressionLoss>(name, kRegressionLossNames, "loss");
+  return kRegressionLossNames.Parse(name);
 }
 
 bool OnlineTdOptions::IsValid(std::string* error) const {

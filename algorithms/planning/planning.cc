@@ -9,17 +9,20 @@
 #include "bellman/algorithms/planning/policy_evaluation.h"
 #include "bellman/mdp/analysis.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 #include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {
 
-constexpr PlanningAlgorithm kAllAlgorithms[] = {
-    PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
-    PlanningAlgorithm::kPolicyIteration,
-    PlanningAlgorithm::kModifiedPolicyIteration,
-    PlanningAlgorithm::kLinearProgram};
+constexpr auto kAlgorithmNames = MakeNameTable<PlanningAlgorithm>(
+    "algorithm",
+    {{PlanningAlgorithm::kValueIteration, "value-iteration"},
+     {PlanningAlgorithm::kGaussSeidel, "gauss-seidel"},
+     {PlanningAlgorithm::kPolicyIteration, "policy-iteration"},
+     {PlanningAlgorithm::kModifiedPolicyIteration, "modified-policy-iteration"},
+     {PlanningAlgorithm::kLinearProgram, "lp"}});
 
 // Fills the summary fields every planner shares, from the final values.
 void Finish(const Mdp& mdp, const PlanningOptions& options,
@@ -243,35 +246,15 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
 }  // namespace
 
 const char* PlanningAlgorithmName(PlanningAlgorithm algorithm) {
-  switch (algorithm) {
-    case PlanningAlgorithm::kValueIteration:
-      return "value-iteration";
-    case PlanningAlgorithm::kGaussSeidel:
-      return "gauss-seidel";
-    case PlanningAlgorithm::kPolicyIteration:
-      return "policy-iteration";
-    case PlanningAlgorithm::kModifiedPolicyIteration:
-      return "modified-policy-iteration";
-    case PlanningAlgorithm::kLinearProgram:
-      return "lp";
-  }
-  return "unknown";
+  return kAlgorithmNames.Name(algorithm);
 }
 
 std::vector<std::string> PlanningAlgorithmNames() {
-  std::vector<std::string> names;
-  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
-    names.push_back(PlanningAlgorithmName(algorithm));
-  }
-  return names;
+  return kAlgorithmNames.Names();
 }
 
 PlanningAlgorithm ParsePlanningAlgorithm(std::string_view name) {
-  for (PlanningAlgorithm algorithm : kAllAlgorithms) {
-    if (name == PlanningAlgorithmName(algorithm)) return algorithm;
-  }
-  throw InvalidInput("unknown algorithm '" + std::string(name) +
-                     "'; available: " + JoinNames(PlanningAlgorithmNames()));
+  return kAlgorithmNames.Parse(name);
 }
 
 bool PlanningOptions::IsValid(std::string* error) const {

@@ -32,10 +32,21 @@ using testing::NamedModel;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-constexpr PlanningAlgorithm kAlgorithms[] = {
-    PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
-    PlanningAlgorithm::kPolicyIteration,
-    PlanningAlgorithm::kModifiedPolicyIteration};
+// Plan()'s algorithms, read from its name table: all but the LP, which needs
+// a backend (lp_planning_test.cc; algorithms/planners_test.cc runs every
+// registered planner, the LP included).
+std::vector<PlanningAlgorithm> IterativeAlgorithms() {
+  std::vector<PlanningAlgorithm> algorithms;
+  for (const std::string& name : PlanningAlgorithmNames()) {
+    const PlanningAlgorithm algorithm = ParsePlanningAlgorithm(name);
+    if (algorithm != PlanningAlgorithm::kLinearProgram) {
+      algorithms.push_back(algorithm);
+    }
+  }
+  return algorithms;
+}
+
+const std::vector<PlanningAlgorithm> kAlgorithms = IterativeAlgorithms();
 
 // "value-iteration" -> "ValueIteration", for test names.
 std::string CamelName(PlanningAlgorithm algorithm) {
@@ -747,9 +758,6 @@ INSTANTIATE_TEST_SUITE_P(Cases, InvalidOptionsTest,
 
 TEST(PlanningAlgorithmNamesTest, EveryNameParsesBackToItsAlgorithm) {
   std::vector<std::string> names = PlanningAlgorithmNames();
-  // The iterative planners, and the LP, which needs a backend and so is tested
-  // in lp_planning_test.cc.
-  ASSERT_EQ(names.size(), std::size(kAlgorithms) + 1);
   EXPECT_EQ(ParsePlanningAlgorithm("lp"), PlanningAlgorithm::kLinearProgram);
   for (PlanningAlgorithm algorithm : kAlgorithms) {
     EXPECT_EQ(ParsePlanningAlgorithm(PlanningAlgorithmName(algorithm)),

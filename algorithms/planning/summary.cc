@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/strings.h"
 
 namespace bellman {
@@ -15,22 +16,17 @@ std::string Number(double value) {
   return StrFormat("%.3g", value);
 }
 
+constexpr auto kTerminationNames = MakeNameTable<Termination>(
+    "termination", {{Termination::kNotRun, "not-run"},
+                    {Termination::kConverged, "converged"},
+                    {Termination::kIterationLimit, "iteration-limit"},
+                    {Termination::kFailed, "failed"},
+                    {Termination::kDiverged, "diverged"}});
+
 }  // namespace
 
 const char* TerminationName(Termination termination) {
-  switch (termination) {
-    case Termination::kNotRun:
-      return "not-run";
-    case Termination::kConverged:
-      return "converged";
-    case Termination::kIterationLimit:
-      return "iteration-limit";
-    case Termination::kFailed:
-      return "failed";
-    case Termination::kDiverged:
-      return "diverged";
-  }
-  return "unknown";
+  return kTerminationNames.Name(termination);
 }
 
 std::string DivergedMessage(const std::string& what, const std::string& when,

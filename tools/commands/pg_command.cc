@@ -68,14 +68,6 @@ Baseline ChooseBaseline(const std::string& baseline, int num_states,
   return Baseline();
 }
 
-BaselineSource ParseBaselineSource(const std::string& name) {
-  if (name == "exact") return BaselineSource::kExact;
-  if (name == "none") return BaselineSource::kNone;
-  if (name == "td") return BaselineSource::kTd;
-  throw InvalidInput("unknown baseline '" + name +
-                     "'; available: exact, none, td");
-}
-
 // Only eq. 10 subtracts a baseline; the others ignore --baseline.
 bool UsesBaseline(const PolicyGradientOptions& options) {
   return options.estimator == GradientEstimator::kBaseline &&

@@ -5,7 +5,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "bellman/algorithms/lp/lp_planning.h"
+#include "bellman/algorithms/planners.h"
 #include "bellman/algorithms/planning/planning.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
@@ -26,7 +26,7 @@ namespace {
 
 // The fields that describe the model and the run, without the solution arrays;
 // the wall-clock ones only when `timings`.
-nlohmann::json SolveJsonHeader(const LoadedModel& model,
+nlohmann::json SolveJsonHeader(const LoadedModel& model, const Planner& planner,
                                const PlanningOptions& options,
                                const Summary& summary, bool timings) {
   nlohmann::json json = ModelJson(model);
@@ -49,7 +49,7 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
     json["seconds"] = summary.seconds;
     json["build_seconds"] = model.build_seconds;
   }
-  if (options.algorithm == PlanningAlgorithm::kModifiedPolicyIteration) {
+  if (planner.uses_evaluation_sweeps) {
     json["evaluation_sweeps"] = options.evaluation_sweeps;
   }
   return json;
@@ -58,11 +58,12 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model,
 // Consumes the model: on a large lake the JSON text is a third the size of the
 // model, so the model is released before the text is made, and the peak memory
 // is the solve.
-std::string SolveJson(LoadedModel&& model, const PlanningOptions& options,
+std::string SolveJson(LoadedModel&& model, const Planner& planner,
+                      const PlanningOptions& options,
                       const PlanningResult& result,
                       const nlohmann::json& lp_fields, bool timings) {
   nlohmann::json json =
-      SolveJsonHeader(model, options, result.summary, timings);
+      SolveJsonHeader(model, planner, options, result.summary, timings);
   json.update(lp_fields);
   json["policy"] = ShownStates(model.mdp, result.policy);
   std::vector<double> values = ShownStates(model.mdp, result.values);
@@ -95,24 +96,19 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
   return text;
 }
 
-// Shows each sweep or improvement step on `progress`: value iteration,
-// Gauss-Seidel and modified PI toward the count their geometric convergence
-// predicts, policy iteration (a few slow steps, no such estimate) by count
-// alone.
-void ShowIterations(ProgressLine& progress, PlanningOptions& planning) {
+// Shows each iteration on `progress`: planners that stop on the tolerance
+// converge geometrically, so toward the count that predicts; the others (policy
+// iteration's few slow steps) by count alone.
+void ShowIterations(ProgressLine& progress, const Planner& planner,
+                    PlanningOptions& planning) {
   if (!progress.shown()) return;
-  const std::string name = PlanningAlgorithmName(planning.algorithm);
-  const bool sweeps =
-      planning.algorithm == PlanningAlgorithm::kValueIteration ||
-      planning.algorithm == PlanningAlgorithm::kGaussSeidel;
-  const std::string unit = sweeps ? "sweeps" : "improvement steps";
+  const std::string name = planner.name;
+  const std::string unit = planner.iteration_unit;
   const double tolerance = planning.tolerance;
-  const bool estimated =
-      planning.algorithm != PlanningAlgorithm::kPolicyIteration;
+  const bool estimated = planner.tolerance_meaning != nullptr;
   planning.on_iteration = [&progress, name, unit, tolerance, estimated,
                            estimate = GeometricEstimate(tolerance)](
                               int iteration, double change) mutable {
-    // Policy iteration stops when no action switches, not on the tolerance.
     const std::string detail =
         std::isnan(change) ? std::string()
         : estimated        ? StrFormat("change %.3g (tolerance %s)", change,
@@ -128,6 +124,28 @@ void ShowIterations(ProgressLine& progress, PlanningOptions& planning) {
   };
 }
 
+// --help's list of the algorithms, one a line.
+std::string AlgorithmList() {
+  std::string list;
+  for (const Planner& planner : Planners()) {
+    list += StrFormat("  %-26s %s\n", planner.name, planner.description);
+  }
+  return list;
+}
+
+// --tolerance's help: what it bounds for each planner that stops on it.
+std::string ToleranceHelp() {
+  std::string help = "stop when this bounds the";
+  bool first = true;
+  for (const Planner& planner : Planners()) {
+    if (planner.tolerance_meaning == nullptr) continue;
+    help += StrFormat("%s %s (%s)", first ? "" : ";", planner.tolerance_meaning,
+                      planner.name);
+    first = false;
+  }
+  return help;
+}
+
 }  // namespace
 
 int RunSolve(const std::vector<std::string>& args) {
@@ -135,16 +153,15 @@ int RunSolve(const std::vector<std::string>& args) {
   PlanningOptions planning;
   OutputOptions output;
   LpCommandOptions lp;
-  std::string algorithm = PlanningAlgorithmName(planning.algorithm);
+  std::string algorithm = Planners().front().name;
   bool ascii = false;
   bool quiet = false;
   std::string plot;
 
-  const std::string algorithm_names = JoinNames(PlanningAlgorithmNames());
   po::options_description solver = OptionGroup("Planning");
   solver.add_options()("algorithm",
                        po::value(&algorithm)->default_value(algorithm),
-                       ("one of: " + algorithm_names).c_str())(
+                       ("one of: " + JoinNames(PlannerNames())).c_str())(
       "gamma",
       po::value(&planning.gamma)
           ->default_value(planning.gamma, FormatNumber(planning.gamma)),
@@ -153,45 +170,44 @@ int RunSolve(const std::vector<std::string>& args) {
       "tolerance",
       po::value(&planning.tolerance)
           ->default_value(planning.tolerance, FormatNumber(planning.tolerance)),
-      "stop after the first sweep whose sup-norm change is below this "
-      "(modified policy iteration: whose Bellman residual is; policy "
-      "iteration stops when no action changes, lp solves exactly)")(
+      ToleranceHelp().c_str())(
       "max-iterations",
       IntegerValue(&planning.max_iterations, 1)
           ->default_value(planning.max_iterations),
-      "sweeps (value iteration) or improvement steps (policy iteration) at "
-      "most; not for lp")(
+      "iterations at most (sweeps or improvement steps, as the algorithm "
+      "counts them)")(
       "evaluation-sweeps",
       IntegerValue(&planning.evaluation_sweeps, 1)
           ->default_value(planning.evaluation_sweeps),
       "modified policy iteration: sweeps of T_pi per improvement step");
   OptionScopes scopes;
-  const auto algorithm_is = [&](std::initializer_list<PlanningAlgorithm> any) {
-    return std::find(any.begin(), any.end(), planning.algorithm) != any.end();
-  };
-  scopes.Restrict(
-      {"evaluation-sweeps"},
-      "applies only with --algorithm modified-policy-iteration", [&] {
-        return algorithm_is({PlanningAlgorithm::kModifiedPolicyIteration});
-      });
-  scopes.Restrict(
-      {"tolerance"},
-      "applies only with --algorithm value-iteration, "
-      "gauss-seidel or modified-policy-iteration",
-      [&] {
-        return algorithm_is({PlanningAlgorithm::kValueIteration,
-                             PlanningAlgorithm::kGaussSeidel,
-                             PlanningAlgorithm::kModifiedPolicyIteration});
-      });
-  scopes.Restrict(
-      {"max-iterations"},
-      "does not apply to --algorithm lp (--lp-iteration-limit "
-      "limits the LP)",
-      [&] { return !algorithm_is({PlanningAlgorithm::kLinearProgram}); });
+  const Planner* planner = nullptr;
+  scopes.Restrict({"evaluation-sweeps"},
+                  "applies only with --algorithm " +
+                      PlannerNamesWhere([](const Planner& p) {
+                        return p.uses_evaluation_sweeps;
+                      }),
+                  [&] { return planner->uses_evaluation_sweeps; });
+  scopes.Restrict({"tolerance"},
+                  "applies only with --algorithm " +
+                      PlannerNamesWhere([](const Planner& p) {
+                        return p.tolerance_meaning != nullptr;
+                      }),
+                  [&] { return planner->tolerance_meaning != nullptr; });
+  // The LP planner's own limit takes the place of --max-iterations.
+  scopes.Restrict({"max-iterations"},
+                  "does not apply to --algorithm " +
+                      PlannerNamesWhere([](const Planner& p) {
+                        return !p.uses_max_iterations;
+                      }) +
+                      " (--lp-iteration-limit limits the LP)",
+                  [&] { return planner->uses_max_iterations; });
   const po::options_description lp_group = LpDescription(lp);
-  scopes.RestrictGroup(lp_group, "applies only with --algorithm lp", [&] {
-    return algorithm_is({PlanningAlgorithm::kLinearProgram});
-  });
+  scopes.RestrictGroup(
+      lp_group,
+      "applies only with --algorithm " +
+          PlannerNamesWhere([](const Planner& p) { return p.needs_lp_solver; }),
+      [&] { return planner->needs_lp_solver; });
   po::options_description drawing = OptionGroup("Drawing");
   AddAsciiOption(drawing, ascii, "the policy", output, scopes);
   AddPlotOption(drawing, plot,
@@ -206,30 +222,29 @@ int RunSolve(const std::vector<std::string>& args) {
       .add(ProgressDescription(quiet));
 
   po::variables_map variables;
-  if (!ParseSubcommand(args, options, "Usage: bellman solve [options]",
-                       "Plans on a known MDP: value iteration (the course's: "
-                       "V0 = 0, synchronous\n"
-                       "sweeps), Gauss-Seidel, policy iteration, modified "
-                       "policy iteration, or the\n"
-                       "linear program of V* on an LP backend. Prints the "
-                       "values and the greedy\n"
-                       "policy, the iterations, and how far from optimal the "
-                       "answer is guaranteed\n"
-                       "to be. Exit code 3 if the iteration limit stopped it "
-                       "before convergence.",
-                       variables)) {
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman solve [options]",
+          "Plans on a known MDP by one of these algorithms:\n" +
+              AlgorithmList() +
+              "Prints the values and the greedy policy, the "
+              "iterations, and how far from\n"
+              "optimal the answer is guaranteed to be. Exit code 3 "
+              "if the iteration limit\n"
+              "stopped it before convergence.",
+          variables)) {
     return kExitOk;
   }
   CheckModelSource(variables);
   CheckOutputFormat(output);
-  planning.algorithm = ParsePlanningAlgorithm(algorithm);
+  planner = &FindPlanner(algorithm);
   scopes.Check(variables);
   std::string error;
   if (!planning.IsValid(&error)) throw InvalidInput(error);
-  const bool by_lp = planning.algorithm == PlanningAlgorithm::kLinearProgram;
-  const LpOptions lp_options = ToLpOptions(lp);
+  PlannerLp planner_lp;
+  planner_lp.options = ToLpOptions(lp);
   const std::unique_ptr<LpSolver> lp_solver =
-      by_lp ? CreateSolver(lp) : nullptr;
+      planner->needs_lp_solver ? CreateSolver(lp) : nullptr;
+  planner_lp.solver = lp_solver.get();
 
   CheckPlotFile(plot);
   OutputFiles outputs;
@@ -242,25 +257,25 @@ int RunSolve(const std::vector<std::string>& args) {
   CheckGridPlot(plot, model);
   PlanningResult result;
   nlohmann::json lp_fields = nlohmann::json::object();
-  if (by_lp) {
+  LpResult lp_result;
+  if (lp_solver) {
     progress.Show("solving the LP of V* on " + lp_solver->name() + "...");
-    LpResult lp_result;
-    result = PlanByLinearProgram(model.mdp, planning, *lp_solver, lp_options,
-                                 &lp_result);
-    if (result.summary.termination == Termination::kFailed) {
-      throw InvalidInput(result.summary.message);
-    }
-    lp_fields = LpJson(lp_solver->name(), lp_result, output.timings);
+    planner_lp.result = &lp_result;
   } else {
-    progress.Show(std::string(PlanningAlgorithmName(planning.algorithm)) +
-                  "...");
-    ShowIterations(progress, planning);
-    result = Plan(model.mdp, planning);
-    // Values that overflowed are no answer: nothing is written.
-    if (!result.summary.answered()) {
-      throw InvalidInput(result.summary.algorithm + " " +
-                         result.summary.message);
-    }
+    progress.Show(std::string(planner->name) + "...");
+    ShowIterations(progress, *planner, planning);
+  }
+  result = RunPlanner(*planner, model.mdp, planning, planner_lp);
+  // Values that overflowed, or an LP the backend did not solve, are no
+  // answer: nothing is written. An LP's message names its backend.
+  if (lp_solver && result.summary.termination == Termination::kFailed) {
+    throw InvalidInput(result.summary.message);
+  }
+  if (!result.summary.answered()) {
+    throw InvalidInput(result.summary.algorithm + " " + result.summary.message);
+  }
+  if (lp_solver) {
+    lp_fields = LpJson(lp_solver->name(), lp_result, output.timings);
   }
   progress.Clear();
   if (!plot.empty()) {
@@ -273,8 +288,8 @@ int RunSolve(const std::vector<std::string>& args) {
     });
   }
   outputs.Set("--output", output.format == "json"
-                              ? SolveJson(std::move(model), planning, result,
-                                          lp_fields, output.timings)
+                              ? SolveJson(std::move(model), *planner, planning,
+                                          result, lp_fields, output.timings)
                               : SolveText(model, planning, result, ascii));
   outputs.Write();
   if (!result.summary.converged()) {
