@@ -69,12 +69,7 @@ std::string PlannerNamesWhere(bool (*selected)(const Planner& planner)) {
   for (const Planner& planner : kPlanners) {
     if (selected(planner)) names.push_back(planner.name);
   }
-  std::string joined;
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) joined += i + 1 == names.size() ? " or " : ", ";
-    joined += names[i];
-  }
-  return joined;
+  return JoinNamesWithOr(names);
 }
 
 PlanningResult RunPlanner(const Planner& planner, const Mdp& mdp,

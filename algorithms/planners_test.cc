@@ -134,7 +134,9 @@ TEST(PlannerRegistryTest, NamesAreUniqueKebabCaseAndFoundAgain) {
       return std::islower(static_cast<unsigned char>(c)) || c == '-';
     })) << name;
     EXPECT_EQ(&FindPlanner(name), &planner);
-    EXPECT_NE(std::string(planner.description), "");
+    // One line of --help beside the longest name.
+    EXPECT_GT(std::string(planner.description).size(), 0u) << name;
+    EXPECT_LE(std::string(planner.description).size(), 50u) << name;
     EXPECT_NE(std::string(planner.iteration_unit), "");
   }
 }

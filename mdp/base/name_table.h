@@ -23,6 +23,16 @@ inline std::string UnknownNameMessage(std::string_view what,
          "'; available: " + JoinNames(valid);
 }
 
+// "a, b or c": for messages that say which choices something applies to.
+inline std::string JoinNamesWithOr(const std::vector<std::string>& names) {
+  std::string joined;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) joined += i + 1 == names.size() ? " or " : ", ";
+    joined += names[i];
+  }
+  return joined;
+}
+
 template <typename Enum>
 struct NamedValue {
   Enum value;

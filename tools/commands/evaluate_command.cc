@@ -4,10 +4,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bellman/algorithms/evaluation_methods.h"
 #include "bellman/algorithms/learning/td.h"
 #include "bellman/algorithms/learning/value_function.h"
 #include "bellman/algorithms/planning/policy_evaluation.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/tools/cli/command_line.h"
 #include "bellman/tools/cli/json_fields.h"
@@ -24,11 +26,12 @@ namespace bellman {
 namespace po = boost::program_options;
 namespace {
 
-constexpr const char* kMethods[] = {"exact", "td", "fitted-td", "lstd"};
+constexpr const char* kPolicyKinds[] = {"optimal", "uniform"};
 
 // What the command line asks for, beside the algorithms' own options.
 struct EvaluateSettings {
-  std::string method = "td";
+  std::string method_name = "td";
+  const EvaluationMethod* method = nullptr;  // found from method_name
   std::string features = "tabular";
   std::string policy_file;
   std::string policy_kind = "optimal";
@@ -59,41 +62,23 @@ StochasticPolicy ChooseEvaluatedPolicy(const EvaluateSettings& settings,
                                              mdp.num_actions());
 }
 
-// The transitions the batch methods learn from: samples, or the model's
-// expectation under the uniform nu.
-TransitionTable BatchTransitions(const Mdp& mdp, const StochasticPolicy& pi,
-                                 const OnlineTdOptions& sampling,
-                                 bool expected) {
-  if (expected)
-    return ExpectedTransitions(mdp, pi, UniformOverNonTerminal(mdp));
-  Rng rng(sampling.seed);
-  const ReplayBuffer buffer =
-      CollectSamples(mdp, pi, sampling.state_distribution, sampling.samples,
-                     sampling.horizon, rng);
-  return TabulateTransitions(buffer.transitions());
+// --method's help: each method and what it does.
+std::string MethodHelp() {
+  std::string help;
+  for (const EvaluationMethod& method : EvaluationMethods()) {
+    if (!help.empty()) help += ", ";
+    help += std::string(method.name) + " (" + method.description + ")";
+  }
+  return help;
 }
 
-// What to choose instead of `failed`, whose LSTD matrix on `table` is
-// singular: the richest polynomial whose design over the table's states has
-// full column rank (not `failed` itself: full rank makes the matrix regular
-// for almost every gamma, not all), else tabular, which always fits.
-std::string FeaturesThatFit(const Mdp& mdp, const TransitionTable& table,
-                            const FeatureSpec& failed) {
-  const std::vector<int> states = SampledStates(table, mdp.num_states());
-  const std::string where =
-      "over the " + Counted(static_cast<long long>(states.size()), "state") +
-      " of these transitions";
-  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
-    if (candidate.rank.full() &&
-        candidate.spec.ToString() != failed.ToString()) {
-      return "choose " + candidate.spec.ToString() +
-             ", the richest polynomial whose design has full rank " + where +
-             ", or tabular";
-    }
+// The names of the methods for which `selected` holds, "a, b or c".
+std::string MethodNamesWhere(bool (*selected)(const EvaluationMethod&)) {
+  std::vector<std::string> names;
+  for (const EvaluationMethod& method : EvaluationMethods()) {
+    if (selected(method)) names.push_back(method.name);
   }
-  return std::string("choose tabular: no polynomial") +
-         (mdp.grid() ? " has a design of full rank " + where
-                     : " fits a model without a grid");
+  return JoinNamesWithOr(names);
 }
 
 // Shows online TD's samples and fitted TD's outer steps on `progress`, which
@@ -125,51 +110,27 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
       ChooseEvaluatedPolicy(settings, mdp, online.gamma, evaluation);
   evaluation.features = ParseFeatureSpec(settings.features);
   ShowProgress(progress, online, fitted);
+  EvaluationInputs inputs;
+  inputs.features = evaluation.features;
+  inputs.expected = settings.expected;
+  inputs.online = online;
+  inputs.fitted = fitted;
+  inputs.lstd = lstd;
+  inputs.on_stage = [&progress](const std::string& stage) {
+    progress.Show(stage);
+  };
   TdResult& result = evaluation.result;
-  if (settings.method == "exact") {
-    const EvaluationResult exact = EvaluatePolicyExact(mdp, pi, online.gamma);
-    result.values = exact.values;
-    result.summary = exact.summary;
-    result.state_weights = UniformOverNonTerminal(mdp);
-    if (!result.summary.answered()) {
-      throw InvalidInput(result.summary.algorithm + " " +
-                         result.summary.message);
-    }
-  } else {
-    const AnyValueFunction f = BuildValueFunction(evaluation.features, mdp);
-    if (settings.method == "td") {
-      progress.Show("online TD...");
-      result = RunOnlineTd(mdp, pi, f, online);
-    } else {
-      progress.Show(settings.expected ? "tabulating the model's transitions..."
-                                      : "collecting samples...");
-      const TransitionTable table =
-          BatchTransitions(mdp, pi, online, settings.expected);
-      progress.Show(settings.method == "lstd" ? "solving LSTD..."
-                                              : "fitted TD...");
-      result =
-          settings.method == "fitted-td"
-              ? RunFittedTd(mdp, table, f, fitted)
-              : RunLstd(mdp, table, std::get<LinearValueFunction>(f), lstd);
-      if (settings.method == "lstd" &&
-          result.summary.termination == Termination::kFailed) {
-        throw InvalidInput(result.summary.message + "; " +
-                           FeaturesThatFit(mdp, table, evaluation.features));
-      }
-    }
-    // The model's expectation is not a sample count.
-    if (settings.expected && settings.method != "td") result.samples = 0;
-    if (result.summary.termination == Termination::kFailed) {
-      throw InvalidInput(result.summary.message);
-    }
-    // Divergence is no answer, and prints nothing but this line.
-    if (result.summary.termination == Termination::kDiverged) {
-      throw InvalidInput(
-          result.summary.algorithm + " " + result.summary.message +
-          (settings.method == "td"
-               ? " (--step-size " + FormatNumber(online.step_size) + ")"
-               : std::string()));
-    }
+  result = RunEvaluation(*settings.method, mdp, pi, inputs);
+  if (result.summary.termination == Termination::kFailed) {
+    throw InvalidInput(result.summary.message);
+  }
+  // Divergence is no answer, and prints nothing but this line.
+  if (!result.summary.answered()) {
+    throw InvalidInput(
+        result.summary.algorithm + " " + result.summary.message +
+        (settings.method_name == "td"
+             ? " (--step-size " + FormatNumber(online.step_size) + ")"
+             : std::string()));
   }
   progress.Show("comparing with the exact V^pi...");
   evaluation.assessment = AssessPrediction(mdp, pi, result.values,
@@ -181,8 +142,10 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
 // whatever --nu says, and --expected uses the uniform nu too.
 std::string NuName(const EvaluateSettings& settings,
                    const OnlineTdOptions& online) {
-  if (settings.method == "exact") return "uniform";
-  if (settings.expected && settings.method != "td") return "expected-uniform";
+  if (!settings.method->draws_samples) return "uniform";
+  if (!DrawsSamples(*settings.method, settings.expected)) {
+    return "expected-uniform";
+  }
   return StateDistributionName(online.state_distribution);
 }
 
@@ -196,9 +159,10 @@ std::string EvaluateJson(const LoadedModel& model,
   const Summary& summary = result.summary;
   nlohmann::json json = ModelJson(model);
   json.update({
-      {"method", settings.method},
-      {"features", settings.method == "exact" ? std::string("exact")
-                                              : evaluation.features.ToString()},
+      {"method", settings.method_name},
+      {"features", !settings.method->uses_features
+                       ? std::string("exact")
+                       : evaluation.features.ToString()},
       {"gamma", online.gamma},
       {"policy_source", evaluation.policy_source},
       {"nu", NuName(settings, online)},
@@ -223,13 +187,13 @@ std::string EvaluateJson(const LoadedModel& model,
                           : nlohmann::json(nullptr)},
       {"state_weights", ShownStates(model.mdp, result.state_weights)},
   });
-  if (settings.method == "td") {
+  if (settings.method_name == "td") {
     json.update({{"batch_size", online.batch_size},
                  {"step_size", online.step_size},
                  {"step_schedule", StepScheduleName(online.schedule)},
                  {"step_decay_updates", online.decay_updates}});
   }
-  if (settings.method == "fitted-td") {
+  if (settings.method_name == "fitted-td") {
     json.update({{"loss", RegressionLossName(fitted.loss)},
                  {"loss_scale", fitted.loss_scale},
                  {"tolerance", fitted.tolerance},
@@ -273,8 +237,8 @@ std::string EvaluateText(const LoadedModel& model,
       StrFormat("%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
                 model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
                 FormatNumber(online.gamma).c_str(),
-                evaluation.policy_source.c_str(), settings.method.c_str());
-  if (settings.method != "exact") {
+                evaluation.policy_source.c_str(), settings.method_name.c_str());
+  if (settings.method->uses_features) {
     text += StrFormat(", features %s (%zu parameters), ",
                       evaluation.features.ToString().c_str(),
                       result.parameters.size());
@@ -336,10 +300,9 @@ int RunEvaluate(const std::vector<std::string>& args) {
 
   po::options_description what = OptionGroup("What to evaluate");
   what.add_options()(
-      "method", po::value(&settings.method)->default_value(settings.method),
-      "exact (sparse LU of V^pi), td (online TD(0), eq. 18-19), fitted-td "
-      "(batch regression on a fixed buffer with Ceres, target held per outer "
-      "step), lstd (closed form, linear features)")(
+      "method",
+      po::value(&settings.method_name)->default_value(settings.method_name),
+      MethodHelp().c_str())(
       "features",
       po::value(&settings.features)->default_value(settings.features),
       "f(s; theta): tabular, poly:D (monomials of the grid row and column up "
@@ -436,29 +399,33 @@ int RunEvaluate(const std::vector<std::string>& args) {
                 "the learned f(s) on the grid with the evaluated policy's "
                 "arrows (grid worlds only)");
   options.add(drawing).add(ProgressDescription(quiet));
-  const auto method_is = [&](std::initializer_list<std::string_view> any) {
-    return std::find(any.begin(), any.end(), settings.method) != any.end();
+  const auto method_is = [&](std::string_view name) {
+    return settings.method_name == name;
   };
   const auto sampled = [&] {
-    return method_is({"td"}) ||
-           (method_is({"fitted-td", "lstd"}) && !settings.expected);
+    return DrawsSamples(*settings.method, settings.expected);
   };
   scopes.Restrict({"features"},
-                  "applies only with --method td, fitted-td or lstd",
-                  [&] { return !method_is({"exact"}); });
+                  "applies only with --method " +
+                      MethodNamesWhere([](const EvaluationMethod& m) {
+                        return m.uses_features;
+                      }),
+                  [&] { return settings.method->uses_features; });
   scopes.Restrict({"policy-kind"}, "applies only without --policy",
                   [&] { return settings.policy_file.empty(); });
-  scopes.Restrict({"expected"}, "applies only with --method fitted-td or lstd",
-                  [&] {
-                    return method_is({"fitted-td", "lstd"});
-                  });
+  scopes.Restrict({"expected"},
+                  "applies only with --method " +
+                      MethodNamesWhere([](const EvaluationMethod& m) {
+                        return m.takes_expected;
+                      }),
+                  [&] { return settings.method->takes_expected; });
   scopes.Restrict({"seed"},
                   "applies only where samples are drawn (--method td, or "
                   "fitted-td and lstd without --expected) or a network is "
                   "initialised (nn features)",
                   [&] {
                     return sampled() ||
-                           (!method_is({"exact"}) &&
+                           (settings.method->uses_features &&
                             !ParseFeatureSpec(settings.features).linear());
                   });
   scopes.Restrict({"samples", "nu"},
@@ -471,17 +438,17 @@ int RunEvaluate(const std::vector<std::string>& args) {
                   [&] { return sampled() && nu != "uniform"; });
   scopes.Restrict({"buffer-size"},
                   "applies only with --method td and --nu replay",
-                  [&] { return method_is({"td"}) && nu == "replay"; });
+                  [&] { return method_is("td") && nu == "replay"; });
   scopes.RestrictGroup(td, "applies only with --method td",
-                       [&] { return method_is({"td"}); });
+                       [&] { return method_is("td"); });
   scopes.Restrict({"step-decay"}, "applies only with --step-schedule decaying",
                   [&] { return schedule == "decaying"; });
   scopes.RestrictGroup(batch, "applies only with --method fitted-td",
-                       [&] { return method_is({"fitted-td"}); });
+                       [&] { return method_is("fitted-td"); });
   scopes.Restrict({"loss-scale"}, "applies only with --loss huber or soft-l1",
                   [&] { return loss == "huber" || loss == "soft-l1"; });
   scopes.RestrictGroup(lstd_group, "applies only with --method lstd",
-                       [&] { return method_is({"lstd"}); });
+                       [&] { return method_is("lstd"); });
 
   po::variables_map variables;
   if (!ParseSubcommand(
@@ -500,15 +467,12 @@ int RunEvaluate(const std::vector<std::string>& args) {
   }
   CheckModelSource(variables);
   CheckOutputFormat(output);
-  bool known = false;
-  for (const char* name : kMethods) known |= settings.method == name;
-  if (!known) {
-    throw InvalidInput("unknown --method '" + settings.method +
-                       "'; expected one of: exact, td, fitted-td, lstd");
-  }
-  if (settings.policy_kind != "optimal" && settings.policy_kind != "uniform") {
-    throw InvalidInput("unknown --policy-kind '" + settings.policy_kind +
-                       "'; expected optimal or uniform");
+  settings.method = &FindEvaluationMethod(settings.method_name);
+  if (std::find(std::begin(kPolicyKinds), std::end(kPolicyKinds),
+                settings.policy_kind) == std::end(kPolicyKinds)) {
+    throw InvalidInput(
+        UnknownNameMessage("policy kind", settings.policy_kind,
+                           {std::begin(kPolicyKinds), std::end(kPolicyKinds)}));
   }
   if (settings.policy_kind == "uniform" && !settings.policy_file.empty()) {
     throw InvalidInput(
@@ -527,9 +491,10 @@ int RunEvaluate(const std::vector<std::string>& args) {
   }
   // Bad specs fail before any work (sampling 10^6 transitions included).
   if (!ParseFeatureSpec(settings.features).linear() &&
-      settings.method == "lstd") {
-    throw InvalidInput("--method lstd needs linear features, not '" +
-                       settings.features + "'");
+      settings.method->linear_features) {
+    throw InvalidInput("--method " + settings.method_name +
+                       " needs linear features, not '" + settings.features +
+                       "'");
   }
 
   CheckPlotFile(plot);
@@ -546,7 +511,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
   progress.Clear();
   if (!plot.empty()) {
     GridPicture picture;
-    picture.title = "f(s) by " + settings.method + " (" +
+    picture.title = "f(s) by " + settings.method_name + " (" +
                     evaluation.features.ToString() + ")";
     picture.value_label = "f(s)";
     picture.values = evaluation.result.values;
