@@ -43,8 +43,8 @@ struct Planner {
   bool needs_lp_solver;         // PlannerLp::solver must be set
 };
 
-// Every planning algorithm, the only list of them: --help, --algorithm's
-// parsing and errors, the tests of every planner and the report read it.
+// Every planning algorithm, the only list of them: solve's --help, parsing,
+// option scopes and progress, and the tests of every planner read it.
 std::span<const Planner> Planners();
 std::vector<std::string> PlannerNames();
 // Throws InvalidInput naming the valid algorithms.
