@@ -157,7 +157,7 @@ TEST_F(CliTest, EvaluateRejectsBadInputWithOneLine) {
       "need a grid world");
   ExpectFailure("evaluate --method lstd --features nn:4", 1,
                 "needs linear features");
-  ExpectFailure("evaluate --method mc", 1, "unknown --method 'mc'");
+  ExpectFailure("evaluate --method mc", 1, "unknown evaluation method 'mc'");
   ExpectFailure("evaluate --nu everywhere", 1, "unknown state distribution");
   ExpectFailure("evaluate --method fitted-td --loss cauchy", 1, "unknown loss");
   const std::string rows = Write("rows.txt", "1\n2\n3\n").string();
