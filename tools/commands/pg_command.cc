@@ -58,13 +58,15 @@ std::string Cell(double value) {
 
 // --check: the exact V_t, or a TD baseline learned from episodes sampled
 // before (and independent of) those it is applied to.
-Baseline ChooseBaseline(const std::string& baseline, int num_states,
+Baseline ChooseBaseline(BaselineSource baseline, int num_states,
                         const ExactPolicyGradient& exact,
                         const std::vector<double>& td_values_s) {
-  if (baseline == "exact") {
+  if (baseline == BaselineSource::kExact) {
     return Baseline::TimeValues(exact.values_t_s, num_states);
   }
-  if (baseline == "td") return Baseline::StateValues(td_values_s);
+  if (baseline == BaselineSource::kTd) {
+    return Baseline::StateValues(td_values_s);
+  }
   return Baseline();
 }
 
@@ -176,8 +178,8 @@ nlohmann::json TrainJson(const LoadedModel& model,
 // gradient.
 std::string Check(const LoadedModel& model,
                   const PolicyGradientOptions& options,
-                  const std::string& baseline_name,
                   const OutputOptions& output) {
+  const std::string baseline_name = BaselineSourceName(options.baseline);
   const Stopwatch stopwatch;
   const Mdp& mdp = model.mdp;
   const int S = mdp.num_states();
@@ -187,7 +189,7 @@ std::string Check(const LoadedModel& model,
   Rng rng(options.seed);
   std::vector<double> td_values_s;
   std::vector<Episode> episodes;
-  if (baseline_name == "td") {
+  if (options.baseline == BaselineSource::kTd) {
     for (int k = 0; k < options.episodes_per_step; ++k) {
       episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
     }
@@ -199,7 +201,7 @@ std::string Check(const LoadedModel& model,
     episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
   }
   const Baseline baseline =
-      ChooseBaseline(baseline_name, S, exact, td_values_s);
+      ChooseBaseline(options.baseline, S, exact, td_values_s);
   const double exact_norm = Norm(exact.gradient_s_a);
   nlohmann::json rows = nlohmann::json::array();
   std::string table =
@@ -396,7 +398,7 @@ int RunPg(const std::vector<std::string>& args) {
   if (check) {
     PolicyGradientOptions check_options = pg;
     check_options.episodes_per_step = check_episodes;
-    outputs.Set("--output", Check(model, check_options, baseline, output));
+    outputs.Set("--output", Check(model, check_options, output));
     outputs.Write();
     return kExitOk;
   }
