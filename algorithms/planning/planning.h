@@ -13,7 +13,10 @@
 
 namespace bellman {
 
-// Planning: V* and an optimal policy of a known model.
+// Planning: V* and an optimal policy of a known model. These are Plan()'s
+// choices; the planner registry (algorithms/planners.h) lists every planner,
+// these and any that need more than this library, and is what a command line
+// or a test iterates over.
 enum class PlanningAlgorithm {
   // V_0 = 0; V_{k+1} = T V_k for every state at once; stop after the first
   // sweep with ||V_{k+1} - V_k||_inf < tolerance. iterations = sweeps. The
