@@ -4,10 +4,7 @@ add_subdirectory(planning)
 add_subdirectory(lp)
 add_subdirectory(learning)
 
-# bellman::algorithms: every algorithm.
-add_library(bellman_algorithms INTERFACE)
-add_library(bellman::algorithms ALIAS bellman_algorithms)
-target_link_libraries(bellman_algorithms
-                      INTERFACE bellman::planning bellman::lp bellman::learning)
-bellman_package_target(bellman_algorithms algorithms
-                       USES bellman::planning bellman::lp bellman::learning)
+# bellman::algorithms: every algorithm, and what spans the three: the registries of
+# planners and evaluation methods, and the course study.
+bellman_module(algorithms PACKAGE DEPS bellman::planning bellman::lp bellman::learning
+               TEST_DEPS bellman::testing bellman::worlds)
