@@ -5,7 +5,5 @@ add_subdirectory(lp)
 add_subdirectory(learning)
 
 # bellman::algorithms: every algorithm.
-add_library(bellman_algorithms INTERFACE)
-add_library(bellman::algorithms ALIAS bellman_algorithms)
-target_link_libraries(bellman_algorithms
-                      INTERFACE bellman::planning bellman::lp bellman::learning)
+bellman_module(algorithms DEPS bellman::planning bellman::lp bellman::learning
+               TEST_DEPS bellman::testing bellman::worlds)

@@ -421,6 +421,42 @@ TEST_F(ReportTest, WorksOnEverySmallLake) {
   EXPECT_GT(no_polynomial, 0);
 }
 
+// A model whose file name and state names hold HTML's and Markdown's own
+// characters: the page's <title> carries the name as entities, and the text
+// shows every name as itself (no element, no emphasis, no extra table cell).
+TEST_F(ReportTest, EscapesNamesInTheTitleAndTheText) {
+  const fs::path model = Write("a<b>&\"c.json", R"({
+  "states": 3,
+  "actions": 2,
+  "transitions": [
+    [0, 0, 1, 0.5, 0.0], [0, 0, 2, 0.5, 1.0], [1, 0, 2, 1.0, 1.0],
+    [0, 1, 0, 1.0, 0.0], [1, 1, 0, 1.0, 0.0]
+  ],
+  "terminal": [2],
+  "start": [1.0, 0.0, 0.0],
+  "state_names": ["x|y", "<i>n</i>", "*g*"]
+})");
+  const fs::path out = dir_ / "report";
+  const CommandResult result = Run("report --mdp '" + model.string() +
+                                   "' --pg-iterations 10 --out " +
+                                   out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string html = ReadFile(out / "report.html");
+  // Written out by hand, not by the code under test.
+  const std::string folder = dir_.string();
+  const std::string entities = folder + "/a&lt;b&gt;&amp;&quot;c.json";
+  EXPECT_THAT(html, HasSubstr("<title>Bellman report: " + entities +
+                              "</title>"));
+  EXPECT_EQ(html.find("<title>"), html.rfind("<title>"));
+  EXPECT_THAT(html, HasSubstr("<h1>Bellman report: " + entities + "</h1>"));
+  EXPECT_THAT(html, HasSubstr("<td>x|y</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>&lt;i&gt;n&lt;/i&gt;</td>"));
+  EXPECT_THAT(html, HasSubstr("<td>*g*</td>"));
+  EXPECT_EQ(html.find("<i>"), std::string::npos);
+  EXPECT_EQ(html.find("<em>g</em>"), std::string::npos);
+  EXPECT_EQ(html.find("raw HTML omitted"), std::string::npos);
+}
+
 TEST_F(ReportTest, RefusesOutputsItCannotOwn) {
   const fs::path file = Write("a_file", "keep me\n");
   ExpectFailure("report --out " + file.string(), 1, "is not a folder");

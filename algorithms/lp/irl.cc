@@ -507,6 +507,8 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
   IrlResult result;
   result.formulation = Resolve(options.formulation, mdp);
   result.lp_backend = solver.name();
+  result.summary.algorithm =
+      std::string("irl-") + IrlFormulationName(result.formulation);
   // The LP solved: rmax 1 (R and the objective scale with rmax), and l1 no
   // larger than twice the collapse bound, or 1 where the bound is 0 (above it
   // R = 0 is the only optimum, whatever l1), so that its costs stay within a
@@ -520,8 +522,12 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
   result.build_seconds = stopwatch.Seconds();
   result.lp = solver.Solve(lp, lp_options);
   const std::string backend = "LP " + result.lp_backend;
-  result.message = CheckOptimum(backend, lp, result.lp, lp_options);
-  if (result.message.empty()) {
+  Summary& summary = result.summary;
+  summary.iterations = result.lp.iterations;
+  summary.message = CheckOptimum(backend, lp, result.lp, lp_options);
+  summary.termination = Termination::kFailed;
+  if (summary.message.empty()) {
+    summary.termination = Termination::kConverged;
     const std::vector<double> unit_reward = irl.Reward(result.lp.primal);
     // Least advantage and round-off are judged on the unit problem, relative
     // to rmax.
@@ -538,16 +544,16 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
       result.reward_l1_norm += options.rmax * std::abs(r);
       result.nonzeros += !IsRoundOff(r, unit);
     }
-    result.message = backend + ": " + result.lp.BriefReport();
+    summary.message = backend + ": " + result.lp.BriefReport();
     if (options.rmax != 1.0) {
-      result.message +=
+      summary.message +=
           " (solved for rmax 1, scaled by " + FormatNumber(options.rmax) + ")";
     }
   }
   result.lp.primal.clear();
   result.lp.dual.clear();
   result.lp.reduced_costs.clear();
-  result.seconds = stopwatch.Seconds();
+  summary.seconds = stopwatch.Seconds();
   return result;
 }
 

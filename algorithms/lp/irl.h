@@ -10,6 +10,7 @@
 
 #include "bellman/algorithms/planning/greedy.h"
 #include "bellman/algorithms/planning/planning.h"
+#include "bellman/algorithms/planning/summary.h"
 #include "bellman/backends/lp_problem.h"
 #include "bellman/backends/lp_solver.h"
 #include "bellman/mdp/mdp.h"
@@ -124,19 +125,30 @@ struct IrlResult {
   // -tolerance x rmax.
   double min_advantage = std::numeric_limits<double>::quiet_NaN();
   bool expert_optimal = false;
-  // Building the LP (the dense rows' solves included) and solving it.
+  // Building the LP (the dense rows' solves included); summary.seconds is
+  // the whole solve, building included.
   double build_seconds = 0.0;
-  double seconds = 0.0;
 
-  // One line: "LP glpk: optimal, objective 0.25, 180 iterations, 0.002 s", or
-  // what went wrong in the backend's words.
-  std::string message = "not solved yet";
+  // As every algorithm's: algorithm "irl-dense" or "irl-sparse";
+  // termination kConverged when solved(), else kFailed; iterations the LP's
+  // (the backend's count, -1 where it gives none); message one line, "LP
+  // glpk: optimal, objective 0.25, 180 iterations, 0.002 s", or what went
+  // wrong in the backend's words. No residual or bound: NaN.
+  Summary summary;
 
   // False when the LP was not optimal, or its optimum failed our check (a
   // primal violation over 1000 x the backend's tolerance, relative to the
   // solution's size, or a gap over 1e-6 relative to the weak-duality bound of
-  // the backend's own duals): message says which, in the backend's words.
+  // the backend's own duals): summary.message says which, in the backend's
+  // words.
   bool solved() const { return !reward.empty(); }
+};
+
+// One point of IRL's l1 path: the LP objective and ||R||_1 at a weight l1.
+struct IrlPathPoint {
+  double l1 = 0.0;
+  double objective = 0.0;
+  double reward_l1_norm = 0.0;
 };
 
 // The LP above for `expert` on `mdp`, and where R sits in its columns.
@@ -165,7 +177,7 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
 double IrlCollapseBound(const Mdp& mdp, double gamma);
 
 // Solves the LP with `solver` and checks the answer. An LP that is not
-// optimal is not an exception: IrlResult::message and lp say what the backend
+// optimal is not an exception: IrlResult::summary and lp say what the backend
 // said, and reward is empty.
 //
 // Scaling: the LP is homogeneous in rmax (R at rmax c is c times R at rmax 1,

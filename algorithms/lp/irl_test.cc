@@ -171,7 +171,7 @@ TEST_P(IrlTest, ExpertIsOptimalUnderTheRecoveredReward) {
   const Mdp mdp = std::get<1>(GetParam()).build();
   const DeterministicPolicy expert = CourseExpert(mdp);
   const IrlResult result = SolveIrl(mdp, expert, options_, *solver_);
-  ASSERT_TRUE(result.solved()) << result.message;
+  ASSERT_TRUE(result.solved()) << result.summary.message;
   EXPECT_EQ(result.formulation, options_.formulation);
   ASSERT_EQ(static_cast<int>(result.reward.size()), mdp.num_states());
   for (const double r : result.reward) {
@@ -259,8 +259,8 @@ class IrlBackendTest : public ::testing::TestWithParam<std::string> {
     options.formulation = IrlFormulation::kSparse;
     const IrlResult sparse = SolveIrl(mdp, expert, options, *solver_);
     ASSERT_TRUE(dense.solved() && sparse.solved())
-        << world << " l1 " << l1 << ": " << dense.message << " / "
-        << sparse.message;
+        << world << " l1 " << l1 << ": " << dense.summary.message << " / "
+        << sparse.summary.message;
     EXPECT_TRUE(dense.expert_optimal && sparse.expert_optimal)
         << world << " l1 " << l1;
     EXPECT_LT(RelativeDifference(dense.objective, sparse.objective),
@@ -307,7 +307,7 @@ TEST_P(IrlBackendTest, ObjectiveDoesNotIncreaseWithL1) {
   for (double l1 = 0.0; l1 <= 2.0; l1 += 0.25) {
     options.l1 = l1;
     const IrlResult result = SolveIrl(mdp, expert, options, *solver_);
-    ASSERT_TRUE(result.solved()) << result.message;
+    ASSERT_TRUE(result.solved()) << result.summary.message;
     // The feasible set does not depend on l1 and the objective is
     // non-increasing in l1 for every R, so the optimum is too.
     EXPECT_LE(result.objective, previous + kObjectiveTolerance) << "l1 " << l1;
@@ -354,7 +354,7 @@ TEST_P(IrlBackendTest, RmaxOfAnyMagnitudeScalesTheAnswer) {
     IrlOptions options;
     options.formulation = formulation;
     const IrlResult unit = SolveIrl(mdp, expert, options, *solver_);
-    ASSERT_TRUE(unit.solved()) << unit.message;
+    ASSERT_TRUE(unit.solved()) << unit.summary.message;
     ASSERT_GT(unit.objective, 0.1);
     for (const double c : {0.1, 10.0, 1000.0}) {
       IrlOptions scaled = options;
@@ -373,7 +373,7 @@ TEST_P(IrlBackendTest, RmaxOfAnyMagnitudeScalesTheAnswer) {
       IrlOptions scaled = options;
       scaled.rmax = c;
       const IrlResult result = SolveIrl(mdp, expert, scaled, *solver_);
-      ASSERT_TRUE(result.solved()) << result.message;
+      ASSERT_TRUE(result.solved()) << result.summary.message;
       EXPECT_LT(RelativeDifference(result.objective / c, unit.objective),
                 kObjectiveTolerance);
       std::vector<double> shrunk = result.reward;
@@ -406,7 +406,7 @@ TEST_P(IrlBackendTest, HugeL1GivesZeroReward) {
       options.formulation = formulation;
       options.l1 = l1;
       const IrlResult result = SolveIrl(mdp, expert, options, *solver_);
-      ASSERT_TRUE(result.solved()) << result.message;
+      ASSERT_TRUE(result.solved()) << result.summary.message;
       EXPECT_EQ(result.nonzeros, 0);
       EXPECT_NEAR(result.objective, 0.0, kObjectiveTolerance);
       EXPECT_TRUE(result.expert_optimal);
@@ -490,9 +490,30 @@ TEST_P(IrlBackendTest, SolverLimitIsReportedNotThrown) {
       SolveIrl(mdp, CourseExpert(mdp), IrlOptions{}, *solver_, limited);
   EXPECT_FALSE(result.solved());
   EXPECT_NE(result.lp.status, LpStatus::kOptimal);
-  EXPECT_THAT(result.message, HasSubstr("LP " + GetParam()));
-  EXPECT_THAT(result.message, HasSubstr(LpStatusName(result.lp.status)));
+  EXPECT_THAT(result.summary.message, HasSubstr("LP " + GetParam()));
+  EXPECT_THAT(result.summary.message,
+              HasSubstr(LpStatusName(result.lp.status)));
   EXPECT_THAT(result.reward, IsEmpty());
+  EXPECT_EQ(result.summary.termination, Termination::kFailed);
+  EXPECT_EQ(result.summary.iterations, result.lp.iterations);
+}
+
+// The Summary says what the rest of the result says: converged exactly when
+// solved, the LP's own iteration count, a time that contains the building.
+TEST_P(IrlBackendTest, SummaryAgreesWithTheResult) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  IrlOptions options;
+  options.formulation = IrlFormulation::kSparse;
+  const IrlResult result = SolveIrl(mdp, CourseExpert(mdp), options, *solver_);
+  ASSERT_TRUE(result.solved()) << result.summary.message;
+  const Summary& summary = result.summary;
+  EXPECT_EQ(summary.termination, Termination::kConverged);
+  EXPECT_EQ(summary.algorithm, "irl-sparse");
+  EXPECT_EQ(summary.iterations, result.lp.iterations);
+  EXPECT_GE(summary.seconds, result.build_seconds);
+  EXPECT_GE(result.build_seconds, 0.0);
+  EXPECT_THAT(summary.BriefReport(),
+              HasSubstr("irl-sparse: LP " + GetParam() + ": optimal"));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, IrlBackendTest,
@@ -514,7 +535,7 @@ TEST(IrlCrossBackendTest, BackendsReachTheSameOptimum) {
       for (const std::string& backend : backends) {
         const IrlResult result =
             SolveIrl(mdp, expert, options, *CreateLpSolver(backend));
-        ASSERT_TRUE(result.solved()) << result.message;
+        ASSERT_TRUE(result.solved()) << result.summary.message;
         objectives.push_back(result.objective);
       }
       for (size_t k = 1; k < objectives.size(); ++k) {

@@ -38,6 +38,32 @@ inline std::string JoinNames(const std::vector<std::string>& names) {
   return joined;
 }
 
+// `text` with &, <, > and " as entities: for text inside an XML or HTML
+// element or a quoted attribute, where a name such as "a<b" would otherwise
+// end the element.
+inline std::string XmlEscaped(const std::string& text) {
+  std::string escaped;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        escaped += "&amp;";
+        break;
+      case '<':
+        escaped += "&lt;";
+        break;
+      case '>':
+        escaped += "&gt;";
+        break;
+      case '"':
+        escaped += "&quot;";
+        break;
+      default:
+        escaped += c;
+    }
+  }
+  return escaped;
+}
+
 }  // namespace bellman
 
 #endif  // BELLMAN_MDP_BASE_STRINGS_H_

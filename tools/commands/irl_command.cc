@@ -115,8 +115,12 @@ nlohmann::json RunJson(const Mdp& mdp, const IrlRun& run, bool timings) {
       {"min_advantage", NumberOrNull(result.min_advantage)},
       {"expert_optimal", result.expert_optimal},
       {"agreement", AgreementJson(run.replanning)},
+      {"algorithm", result.summary.algorithm},
+      {"termination", TerminationName(result.summary.termination)},
+      {"iterations", result.summary.iterations},
+      {"message", result.summary.message},
   };
-  if (timings) json["seconds"] = result.seconds;
+  if (timings) json["seconds"] = result.summary.seconds;
   json.update(LpJson(result.lp_backend, result.lp, timings));
   return json;
 }
@@ -186,7 +190,7 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
   const IrlReplanning& replanning = run.replanning;
   std::string text = HeaderText(setting, result.formulation);
   text += StrFormat("l1 %s: %s\n\n", FormatNumber(run.l1).c_str(),
-                    result.message.c_str());
+                    result.summary.message.c_str());
   const bool draw = mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns;
   if (draw) {
     const std::vector<double> shown =
@@ -302,7 +306,7 @@ void WarnIfNeeded(const IrlRun& run) {
     }
   }
   if (run.result.lp.call_status != LpCallStatus::kOk) {
-    warning() << run.result.message << "\n";
+    warning() << run.result.summary.message << "\n";
   }
   if (!run.result.expert_optimal) {
     warning() << "the expert is not optimal under the recovered reward "
@@ -445,7 +449,7 @@ int RunIrl(const std::vector<std::string>& args) {
     IrlRun run{l1, SolveIrl(mdp, expert, point, *solver, lp_options), {}};
     if (!run.result.solved()) {
       throw InvalidInput(StrFormat("l1 %s: %s", FormatNumber(l1).c_str(),
-                                   run.result.message.c_str()));
+                                   run.result.summary.message.c_str()));
     }
     run.replanning = ReplanOnReward(mdp, expert, run.result.reward, point);
     WarnIfNeeded(run);

@@ -2,26 +2,18 @@
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm.h>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
 
-#include "bellman/algorithms/learning/policy_gradient.h"
-#include "bellman/algorithms/learning/td.h"
-#include "bellman/algorithms/learning/value_function.h"
-#include "bellman/algorithms/lp/irl.h"
-#include "bellman/algorithms/planning/greedy.h"
-#include "bellman/algorithms/planning/planning.h"
-#include "bellman/algorithms/planning/sampling.h"
+#include "bellman/algorithms/study.h"
 #include "bellman/backends/lp_registry.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/stopwatch.h"
@@ -44,12 +36,6 @@ namespace {
 // beyond it the pictures carry the values, and the text stays readable.
 constexpr int kMaxTabulatedStates = 1024;
 
-// The l1 path of IRL is 13 more LPs (its threshold and 12 points): on a 32x32
-// lake each takes about 1.5 s, on 64x64 about 45 s (the LP's cost grows as
-// S^2.5), so beyond this many states the report leaves the path to `bellman
-// irl --l1`.
-constexpr int kMaxPathStates = 1024;
-
 // Every number in report.md is printed by this rule, so that a script can find
 // each number of results.json in the text (tests/cli_report_test.cc does).
 // Integers in full, everything else to 4 significant digits.
@@ -61,15 +47,25 @@ std::string Number(double value) {
   return StrFormat("%.4g", value);
 }
 
-// a / b, and NaN (printed "n/a", null in results.json) when b is 0: a share
-// of nothing.
-double RelativeTo(double a, double b) {
-  return b == 0.0 ? std::numeric_limits<double>::quiet_NaN() : a / b;
-}
-
 std::string Percent(double fraction) {
   return std::isnan(fraction) ? Number(fraction)
                               : Number(100.0 * fraction) + "%";
+}
+
+// `text` for Markdown's inline text, with every character that could start
+// markup escaped by a backslash (CommonMark escapes any ASCII punctuation
+// so), so that a name such as "<b>|*x*" reads as itself, in a table cell
+// too. '/', '.', '-' and '_' are left alone: file names are full of them,
+// and they start no markup inside a word.
+std::string MarkdownEscaped(const std::string& text) {
+  std::string escaped;
+  for (const char c : text) {
+    if (std::string_view("\\`*[]<>&|!#").find(c) != std::string_view::npos) {
+      escaped += '\\';
+    }
+    escaped += c;
+  }
+  return escaped;
 }
 
 // The report as it is assembled: its Markdown text, its numbers, and the
@@ -123,8 +119,8 @@ class Report {
     } else {
       markdown_ += "| state | value |\n|---|---:|\n";
       for (int s = 0; s < mdp_.num_shown_states(); ++s) {
-        markdown_ +=
-            "| " + mdp_.state_name(s) + " | " + Number(values[s]) + " |\n";
+        markdown_ += "| " + MarkdownEscaped(mdp_.state_name(s)) + " | " +
+                     Number(values[s]) + " |\n";
       }
     }
     markdown_ += "\n";
@@ -146,20 +142,10 @@ nlohmann::json SummaryJson(const Summary& summary) {
           {"bound", NumberOrNull(summary.value_error_bound)}};
 }
 
-void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
-  const PlanningAlgorithm kAlgorithms[] = {
-      PlanningAlgorithm::kValueIteration, PlanningAlgorithm::kGaussSeidel,
-      PlanningAlgorithm::kPolicyIteration,
-      PlanningAlgorithm::kModifiedPolicyIteration};
-  std::vector<PlanningResult> results;
-  for (const PlanningAlgorithm algorithm : kAlgorithms) {
-    PlanningOptions options;
-    options.algorithm = algorithm;
-    options.gamma = gamma;
-    results.push_back(Plan(mdp, options));
-  }
-  const PlanningResult& vi = results[0];
-  const PlanningResult& pi = results[2];
+void PlanningSection(const Mdp& mdp, const StudyPlanning& planning,
+                     Report& report) {
+  const PlanningResult& vi = planning.Of(PlanningAlgorithm::kValueIteration);
+  const PlanningResult& pi = planning.Of(PlanningAlgorithm::kPolicyIteration);
   report.Text(
       "## 1. Planning\n\n"
       "Each planner at the course's settings (tolerance 1e-3 on the sup-norm "
@@ -169,7 +155,7 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
       "| algorithm | iterations | converged | residual | bound on the "
       "value error |\n|---|---:|---|---:|---:|\n");
   nlohmann::json planners = nlohmann::json::array();
-  for (const PlanningResult& result : results) {
+  for (const PlanningResult& result : planning.results) {
     const Summary& summary = result.summary;
     report.Text(StrFormat("| %s | %s | %s | %s | %s |\n",
                           summary.algorithm.c_str(),
@@ -182,8 +168,7 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
   report.Text("\n");
   report.results()["planning"] = {{"planners", planners}};
 
-  const PolicyAgreement agreement = ComparePolicies(
-      mdp, vi.policy, pi.policy, pi.values, gamma, kDefaultTieTolerance);
+  const PolicyAgreement& agreement = planning.vi_vs_pi;
   report.results()["planning"]["vi_vs_pi"] = {
       {"exact_percent", 100.0 * agreement.exact},
       {"within_ties_percent", 100.0 * agreement.within_ties}};
@@ -226,7 +211,7 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
   curves.x_label = "iteration";
   curves.y_label = "‖V_k − V_(k−1)‖";
   curves.log_y = true;
-  for (const PlanningResult& result : results) {
+  for (const PlanningResult& result : planning.results) {
     Curve curve{result.summary.algorithm, {}, result.summary.change_history};
     // The last change is the last iteration's; policy iteration has none for
     // its first step, which had nothing to compare with.
@@ -238,51 +223,46 @@ void PlanningSection(const Mdp& mdp, double gamma, Report& report) {
                  DrawCurves(curves, report.format()));
 }
 
-// The lambda path on `backend`, up to just past the threshold where R = 0
-// becomes optimal; left out, with the reason, where an LP of it fails.
-void IrlPath(const Mdp& mdp, const DeterministicPolicy& expert,
-             const IrlOptions& options, const std::string& backend,
-             Report& report) {
+// The l1 path, or why it is left out.
+void IrlPath(const StudyIrl& irl, Report& report) {
   const auto leave_out = [&](const std::string& why) {
     report.Text("The l1 path is left out: " + why + ".\n\n");
     report.results()["irl"]["l1_path_left_out"] = why;
   };
-  if (mdp.num_states() > kMaxPathStates) {
-    return leave_out(
-        StrFormat("its 13 LPs take minutes beyond %d states; `bellman irl --l1 "
-                  "0:2:0.25` walks it",
-                  kMaxPathStates));
-  }
-  const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-  const IrlThreshold threshold = IrlL1Threshold(mdp, expert, options, *solver);
-  if (!threshold.found()) {
-    return leave_out("its threshold on " + backend + ": " + threshold.message);
-  }
-  constexpr int kPathPoints = 12;
-  std::vector<IrlPathPoint> points;
-  nlohmann::json path = nlohmann::json::array();
-  for (int k = 0; k < kPathPoints; ++k) {
-    IrlOptions point = options;
-    point.l1 = 1.1 * threshold.l1 * k / (kPathPoints - 1);
-    const IrlResult result = SolveIrl(mdp, expert, point, *solver);
-    if (!result.solved()) {
+  const std::string& backend = irl.path_backend;
+  switch (irl.path_outcome) {
+    case StudyPathOutcome::kNotRun:
+    case StudyPathOutcome::kWalked:
+      break;
+    case StudyPathOutcome::kTooLarge:
+      return leave_out(
+          StrFormat("its 13 LPs take minutes beyond %d states; `bellman irl "
+                    "--l1 0:2:0.25` walks it",
+                    StudyOptions{}.max_path_states));
+    case StudyPathOutcome::kFailed:
+      if (std::isnan(irl.path_failure_l1)) {
+        return leave_out("its threshold on " + backend + ": " +
+                         irl.path_failure);
+      }
       return leave_out(StrFormat("%s at l1 %s: %s", backend.c_str(),
-                                 Number(point.l1).c_str(),
-                                 result.message.c_str()));
-    }
-    points.push_back({point.l1, result.objective, result.reward_l1_norm});
-    path.push_back({{"l1", point.l1},
-                    {"objective", result.objective},
-                    {"reward_l1_norm", result.reward_l1_norm}});
+                                 Number(irl.path_failure_l1).c_str(),
+                                 irl.path_failure.c_str()));
   }
-  report.results()["irl"]["l1_threshold"] = threshold.l1;
+  if (irl.path_outcome != StudyPathOutcome::kWalked) return;
+  nlohmann::json path = nlohmann::json::array();
+  for (const IrlPathPoint& point : irl.path) {
+    path.push_back({{"l1", point.l1},
+                    {"objective", point.objective},
+                    {"reward_l1_norm", point.reward_l1_norm}});
+  }
+  report.results()["irl"]["l1_threshold"] = irl.threshold.l1;
   report.results()["irl"]["l1_path"] = path;
   report.Text(StrFormat(
       "The l1 weight trades the margin for sparsity: above lambda* = %s "
       "(%s), R = 0 is the only optimum.\n\n"
       "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
-      Number(threshold.l1).c_str(), backend.c_str()));
-  for (const IrlPathPoint& point : points) {
+      Number(irl.threshold.l1).c_str(), backend.c_str()));
+  for (const IrlPathPoint& point : irl.path) {
     report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
                           Number(point.objective).c_str(),
                           Number(point.reward_l1_norm).c_str()));
@@ -290,12 +270,12 @@ void IrlPath(const Mdp& mdp, const DeterministicPolicy& expert,
   report.Text("\n");
   report.Picture(
       "irl_path", "The l1 path",
-      DrawCurves(IrlPathPicture("The l1 path of IRL (" + backend + ")", points),
-                 report.format()));
+      DrawCurves(
+          IrlPathPicture("The l1 path of IRL (" + backend + ")", irl.path),
+          report.format()));
 }
 
-void IrlSection(const Mdp& mdp, double gamma, Report& report) {
-  const std::vector<std::string> backends = AvailableLpBackends();
+void IrlSection(const Mdp& mdp, const StudyIrl& irl, Report& report) {
   report.Text(
       "## 2. Inverse reinforcement learning\n\n"
       "Ng & Russell's linear program recovers a reward R(s) under which value "
@@ -304,180 +284,100 @@ void IrlSection(const Mdp& mdp, double gamma, Report& report) {
       "R (paid on arrival, as the course re-runs value iteration) gives a "
       "policy to compare with the expert's. |R(s)| below 1e-8 is shown as "
       "0: the simplex's round-off.\n\n");
-  if (backends.empty()) {
+  if (irl.backends.empty()) {
     report.Text("No LP backend is compiled in, so this section is empty.\n\n");
     return;
   }
-  PlanningOptions course;
-  course.gamma = gamma;
-  const DeterministicPolicy expert = Plan(mdp, course).policy;
-  IrlOptions options;
-  options.gamma = gamma;
   report.Text(
       "| backend | objective | ‖R‖₁ | states with R != 0 | expert optimal "
       "under R | agreement (exact) | agreement (within ties) |\n"
       "|---|---:|---:|---:|---|---:|---:|\n");
   nlohmann::json runs = nlohmann::json::array();
-  nlohmann::json failures = nlohmann::json::array();
-  std::vector<std::pair<std::string, IrlResult>> solved;
-  // Pictures follow the table: (name, caption, bytes).
-  std::vector<std::array<std::string, 3>> pictures;
-  for (const std::string& backend : backends) {
-    const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-    IrlResult result = SolveIrl(mdp, expert, options, *solver);
-    // A backend's failure is its outcome, reported beside the others' rows.
-    if (!result.solved()) {
-      failures.push_back({{"backend", backend}, {"message", result.message}});
-      continue;
-    }
-    result.reward = WithoutRoundOff(result.reward, options);
-    const IrlReplanning replanned =
-        ReplanOnReward(mdp, expert, result.reward, options);
-    const PolicyAgreement& agreement = replanned.course_rerun.agreement;
+  for (const StudyIrlRun& run : irl.solved) {
+    const IrlResult& result = run.result;
+    const PolicyAgreement& agreement = run.replanning.course_rerun.agreement;
     report.Text(StrFormat(
-        "| %s | %s | %s | %s | %s | %s | %s |\n", backend.c_str(),
+        "| %s | %s | %s | %s | %s | %s | %s |\n", run.backend.c_str(),
         Number(result.objective).c_str(), Number(result.reward_l1_norm).c_str(),
         Number(result.nonzeros).c_str(), result.expert_optimal ? "yes" : "no",
         Percent(agreement.exact).c_str(),
         Percent(agreement.within_ties).c_str()));
-    nlohmann::json run = {
-        {"backend", backend},
+    nlohmann::json json = {
+        {"backend", run.backend},
         {"objective", result.objective},
         {"reward_l1_norm", result.reward_l1_norm},
         {"nonzeros", result.nonzeros},
         {"expert_optimal", result.expert_optimal},
         {"agreement_exact_percent", 100.0 * agreement.exact},
         {"agreement_within_ties_percent", 100.0 * agreement.within_ties}};
-    if (report.tabulated()) run["reward"] = ShownStates(mdp, result.reward);
-    runs.push_back(std::move(run));
-    solved.emplace_back(backend, std::move(result));
-    if (report.has_grid()) {
-      const IrlResult& last = solved.back().second;
-      const DeterministicPolicy& replanned_policy =
-          replanned.course_rerun.plan.policy;
-      const GridPicture reward = IrlRewardPicture(
-          "Recovered reward R(s) and the policy re-planned on it, " + backend,
-          last.reward, replanned_policy, agreement);
-      pictures.push_back({"irl_reward_" + backend,
-                          "Recovered reward (" + backend + ")",
-                          DrawGridPicture(mdp, reward, report.format())});
-    }
+    if (report.tabulated()) json["reward"] = ShownStates(mdp, result.reward);
+    runs.push_back(std::move(json));
   }
   report.Text("\n");
-  for (const nlohmann::json& failure : failures) {
-    report.Text(failure["backend"].get<std::string>() + " did not solve it: " +
-                failure["message"].get<std::string>() + "\n\n");
+  nlohmann::json failures = nlohmann::json::array();
+  for (const StudyIrlRun& run : irl.failed) {
+    failures.push_back(
+        {{"backend", run.backend}, {"message", run.result.summary.message}});
+    report.Text(run.backend +
+                " did not solve it: " + run.result.summary.message + "\n\n");
   }
   report.results()["irl"] = {{"runs", runs}, {"failures", failures}};
-  if (solved.empty()) return;
-  for (const auto& [name, caption, bytes] : pictures) {
-    report.Picture(name, caption, bytes);
+  if (irl.solved.empty()) return;
+  if (report.has_grid()) {
+    for (const StudyIrlRun& run : irl.solved) {
+      const Replanning& replanned = run.replanning.course_rerun;
+      const GridPicture reward = IrlRewardPicture(
+          "Recovered reward R(s) and the policy re-planned on it, " +
+              run.backend,
+          run.result.reward, replanned.plan.policy, replanned.agreement);
+      report.Picture("irl_reward_" + run.backend,
+                     "Recovered reward (" + run.backend + ")",
+                     DrawGridPicture(mdp, reward, report.format()));
+    }
   }
   // IRL optima are often not unique: each backend's reward is its own.
-  for (const auto& [backend, result] : solved) {
-    report.Text("The recovered reward (" + backend + "):\n\n");
-    report.StateTable(result.reward);
+  for (const StudyIrlRun& run : irl.solved) {
+    report.Text("The recovered reward (" + run.backend + "):\n\n");
+    report.StateTable(run.result.reward);
   }
-  IrlPath(mdp, expert, options, solved.front().first, report);
+  IrlPath(irl, report);
 }
 
-// The compact features of the TD study: the richest of RankCompactFeatures
-// whose design over the sampled states has full column rank and whose LSTD
-// system is regular (full rank makes it so for almost every gamma, not all:
-// the uniform nu is not pi's own). Each richer family goes into
-// `passed_over` with the reason; on success *lstd holds its LSTD run.
-std::optional<FeatureSpec> ChooseCompactFeatures(
-    const Mdp& mdp, const TransitionTable& table, std::span<const int> states,
-    const LstdOptions& options, TdResult* lstd, nlohmann::json& passed_over) {
-  for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
-    std::string reason;
-    if (candidate.rank.full()) {
-      *lstd = RunLstd(mdp, table,
-                      LinearValueFunction(BuildFeatures(candidate.spec, mdp)),
-                      options);
-      if (lstd->summary.termination != Termination::kFailed) {
-        return candidate.spec;
-      }
-      reason = lstd->summary.message;
-    } else {
-      reason = StrFormat(
-          "its %s have rank %d over %s",
-          Counted(candidate.rank.features, "feature").c_str(),
-          candidate.rank.rank,
-          Counted(static_cast<long long>(states.size()), "state").c_str());
-    }
-    passed_over.push_back(
-        {{"features", candidate.spec.ToString()}, {"reason", reason}});
-  }
-  return std::nullopt;
-}
-
-// "poly:3: why; poly:2: why" of passed_over.
-std::string PassedOverText(const nlohmann::json& passed_over) {
-  std::string text;
-  for (const nlohmann::json& entry : passed_over) {
-    if (!text.empty()) text += "; ";
-    text += entry["features"].get<std::string>() + ": " +
-            entry["reason"].get<std::string>();
-  }
-  return text;
-}
-
-void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
+void TdSection(const StudyTd& td, Report& report) {
   report.Text("## 3. TD policy evaluation\n\n");
-  if (mdp.num_terminal_states() == mdp.num_states()) {
-    const std::string why =
-        "every state is terminal, so V^π = 0 and there is no state to sample";
-    report.Text("Skipped: " + why + ".\n\n");
-    report.results()["td"] = {{"skipped", why}};
+  if (!td.skipped.empty()) {
+    report.Text("Skipped: " + td.skipped + ".\n\n");
+    report.results()["td"] = {{"skipped", td.skipped}};
     return;
   }
-  PlanningOptions course;
-  course.gamma = gamma;
-  const StochasticPolicy pi = StochasticPolicy::FromDeterministic(
-      Plan(mdp, course).policy, mdp.num_actions());
-  constexpr int64_t kSamples = 200000;
-  Rng rng(seed);
-  const ReplayBuffer buffer = CollectSamples(
-      mdp, pi, StateDistribution::kUniform, kSamples, /*horizon=*/1000, rng);
-  const TransitionTable table = TabulateTransitions(buffer.transitions());
-  const std::vector<double> nu = UniformOverNonTerminal(mdp);
-  const std::vector<int> states = SampledStates(table, mdp.num_states());
-
-  OnlineTdOptions online;
-  online.gamma = gamma;
-  online.samples = kSamples;
-  online.seed = seed;
-  LstdOptions lstd;
-  lstd.gamma = gamma;
-  FittedTdOptions fitted;
-  fitted.gamma = gamma;
   nlohmann::json passed_over = nlohmann::json::array();
-  TdResult compact_lstd;
-  const std::optional<FeatureSpec> compact = ChooseCompactFeatures(
-      mdp, table, states, lstd, &compact_lstd, passed_over);
-  nlohmann::json choice = {{"states_sampled", states.size()},
+  std::string passed_over_text;
+  for (const StudyTd::PassedOver& entry : td.passed_over) {
+    passed_over.push_back(
+        {{"features", entry.features}, {"reason", entry.reason}});
+    if (!passed_over_text.empty()) passed_over_text += "; ";
+    passed_over_text += entry.features + ": " + entry.reason;
+  }
+  nlohmann::json choice = {{"states_sampled", td.states_sampled},
                            {"passed_over", passed_over}};
   std::string features_text =
       "Tabular features (one per state) fit any model; beside them the study "
       "takes the richest polynomial of poly:3, poly:2, poly:1 whose design "
       "(its features at the " +
-      Counted(static_cast<long long>(states.size()), "state") +
+      Counted(td.states_sampled, "state") +
       " sampled) has full column rank, so that its fit is unique. ";
-  if (compact) {
-    choice["chosen"] = compact->ToString();
-    features_text += "Here that is " + compact->ToString();
-    if (!passed_over.empty()) {
-      features_text += ", after " + PassedOverText(passed_over);
+  if (td.compact) {
+    choice["chosen"] = td.compact->ToString();
+    features_text += "Here that is " + td.compact->ToString();
+    if (!passed_over_text.empty()) {
+      features_text += ", after " + passed_over_text;
     }
     features_text += ".";
   } else {
     choice["chosen"] = nullptr;
-    const std::string why =
-        mdp.grid() ? "no polynomial fits: " + PassedOverText(passed_over)
-                   : "the polynomials need a grid, and this model has none";
-    choice["reason"] = why;
-    features_text += "Here " + why + "; TD runs with tabular features alone.";
+    choice["reason"] = td.no_compact_reason;
+    features_text += "Here " + td.no_compact_reason +
+                     "; TD runs with tabular features alone.";
   }
   report.Text(
       "The optimal policy's V^π estimated from samples (s uniform over the "
@@ -490,79 +390,39 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
       "bound c/(1−γ) | bound holds |\n"
       "|---|---|---:|---:|---:|---:|---:|---|\n");
   nlohmann::json runs = nlohmann::json::array();
-  // The features here have a full-rank design, where every method is
-  // well-posed: a failure is a fault, not a property of the lake.
-  const auto add = [&](const std::string& method, const std::string& features,
-                       const TdResult& result) {
-    if (result.summary.termination == Termination::kFailed) {
-      throw InvalidInput(method + " with " + features +
-                         " features: " + result.summary.message);
-    }
-    const PredictionAssessment assessment =
-        AssessPrediction(mdp, pi, result.values, nu, gamma);
+  for (const StudyTdRun& run : td.runs) {
+    const PredictionAssessment& assessment = run.assessment;
     report.Text(StrFormat("| %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                          method.c_str(), features.c_str(),
-                          Number(result.samples).c_str(),
+                          run.method.c_str(), run.features.c_str(),
+                          Number(run.result.samples).c_str(),
                           Number(assessment.sup_error).c_str(),
                           Number(assessment.nu_weighted_error).c_str(),
                           Number(assessment.bellman_error).c_str(),
                           Number(assessment.bound).c_str(),
                           assessment.bound_holds ? "yes" : "**no**"));
-    runs.push_back({{"method", method},
-                    {"features", features},
-                    {"samples", result.samples},
+    runs.push_back({{"method", run.method},
+                    {"features", run.features},
+                    {"samples", run.result.samples},
                     {"sup_error", assessment.sup_error},
                     {"nu_weighted_error", assessment.nu_weighted_error},
                     {"bellman_error", assessment.bellman_error},
                     {"bound", assessment.bound},
                     {"bound_holds", assessment.bound_holds}});
-  };
-  const auto run_methods = [&](const FeatureSpec& spec,
-                               const TdResult& lstd_result) {
-    const AnyValueFunction f = BuildValueFunction(spec, mdp);
-    // A step moves f(s) by mu_n |phi(s)|^2 times its TD error; at most half
-    // of it, so that no update overshoots its target (with poly:3, whose
-    // |phi|^2 reaches 10 in a corner, a step of 0.5 diverges on the 4x4 lake
-    // at gamma = 0). Tabular steps stay 0.5.
-    const FeatureMatrix& phi = std::get<LinearValueFunction>(f).features();
-    double largest = 0.0;
-    for (const int s : states) largest = std::max(largest, phi.SquaredNorm(s));
-    OnlineTdOptions normalised = online;
-    normalised.step_size = 0.5 / largest;
-    add("online TD", spec.ToString(),
-        RunOnlineTdOnBuffer(mdp, buffer, f, normalised));
-    add("fitted TD (Ceres)", spec.ToString(),
-        RunFittedTd(mdp, table, f, fitted));
-    add("LSTD", spec.ToString(), lstd_result);
-  };
-  const FeatureSpec tabular_spec = ParseFeatureSpec("tabular");
-  run_methods(
-      tabular_spec,
-      RunLstd(mdp, table, LinearValueFunction(BuildFeatures(tabular_spec, mdp)),
-              lstd));
-  if (compact) run_methods(*compact, compact_lstd);
+  }
   report.Text("\n");
   report.results()["td"] = {{"features", choice}, {"runs", runs}};
 
-  // Online TD's error against the samples it has seen, tabular, from fresh
-  // uniform samples: each count is its own seeded run.
   Curve error{"online TD, tabular: sup error", {}, {}};
   Curve weighted{"online TD, tabular: ν-weighted error", {}, {}};
-  const AnyValueFunction tabular = BuildValueFunction(tabular_spec, mdp);
   nlohmann::json curve = nlohmann::json::array();
-  for (const int64_t samples : {1000, 3000, 10000, 30000, 100000, 300000}) {
-    OnlineTdOptions run = online;
-    run.samples = samples;
-    const TdResult result = RunOnlineTd(mdp, pi, tabular, run);
-    const PredictionAssessment assessment =
-        AssessPrediction(mdp, pi, result.values, nu, gamma);
-    error.x.push_back(samples);
-    error.y.push_back(assessment.sup_error);
-    weighted.x.push_back(samples);
-    weighted.y.push_back(assessment.nu_weighted_error);
-    curve.push_back({{"samples", samples},
-                     {"sup_error", assessment.sup_error},
-                     {"nu_weighted_error", assessment.nu_weighted_error}});
+  for (const StudyTdCurvePoint& point : td.error_curve) {
+    error.x.push_back(point.samples);
+    error.y.push_back(point.sup_error);
+    weighted.x.push_back(point.samples);
+    weighted.y.push_back(point.nu_weighted_error);
+    curve.push_back({{"samples", point.samples},
+                     {"sup_error", point.sup_error},
+                     {"nu_weighted_error", point.nu_weighted_error}});
   }
   report.results()["td"]["error_curve"] = curve;
   report.Text(
@@ -585,28 +445,9 @@ void TdSection(const Mdp& mdp, double gamma, uint64_t seed, Report& report) {
                  DrawCurves(picture, report.format()));
 }
 
-// The course's three estimators, the one with the least variance last.
-constexpr std::array kEstimators = {GradientEstimator::kFullReturn,
-                                    GradientEstimator::kRewardToGo,
-                                    GradientEstimator::kBaseline};
-
-void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
-                           ProgressLine& progress, Report& report) {
-  constexpr int kEpisodes = 1000;
-  PolicyGradientOptions options;
-  options.seed = seed;
-  options.iterations = iterations;
-  const StochasticPolicy uniform(mdp.num_states(), mdp.num_actions());
-  const ExactPolicyGradient exact =
-      ComputeExactPolicyGradient(mdp, uniform, options.horizon);
-  Rng rng(seed);
-  std::vector<Episode> episodes;
-  for (int k = 0; k < kEpisodes; ++k) {
-    episodes.push_back(SampleEpisode(mdp, uniform, options.horizon, rng));
-  }
-  double exact_norm = 0.0;
-  for (const double g : exact.gradient_s_a) exact_norm += g * g;
-  exact_norm = std::sqrt(exact_norm);
+void PolicyGradientSection(const Mdp& mdp, const StudyPolicyGradient& study,
+                           Report& report) {
+  const PolicyGradientOptions& options = study.options;
   report.Text(StrFormat(
       "## 4. Policy gradient\n\n"
       "A softmax policy with a parameter per (s, a), horizon H = %d, "
@@ -616,42 +457,31 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
       "and a baseline leave the mean alone and cut the variance.\n\n"
       "| estimator | ‖g − ∇J‖ | ‖g − ∇J‖ / ‖∇J‖ | total variance |\n"
       "|---|---:|---:|---:|\n",
-      options.horizon, kEpisodes, Number(exact_norm).c_str()));
+      options.horizon, study.episodes,
+      Number(study.exact_gradient_norm).c_str()));
   nlohmann::json estimators = nlohmann::json::array();
-  for (const GradientEstimator estimator : kEstimators) {
-    const Baseline baseline =
-        estimator == GradientEstimator::kBaseline
-            ? Baseline::TimeValues(exact.values_t_s, mdp.num_states())
-            : Baseline();
-    const GradientEstimate estimate =
-        EstimatePolicyGradient(mdp, uniform, episodes, estimator, baseline);
-    double distance = 0.0;
-    for (size_t i = 0; i < estimate.mean_s_a.size(); ++i) {
-      const double d = estimate.mean_s_a[i] - exact.gradient_s_a[i];
-      distance += d * d;
-    }
-    distance = std::sqrt(distance);
-    const std::string name = GradientEstimatorName(estimator);
-    const double relative = RelativeTo(distance, exact_norm);
+  for (const StudyGradientEstimate& estimate : study.estimates) {
+    const std::string name = GradientEstimatorName(estimate.estimator);
     report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
-                          Number(distance).c_str(), Number(relative).c_str(),
+                          Number(estimate.distance_to_exact).c_str(),
+                          Number(estimate.relative_distance).c_str(),
                           Number(estimate.total_variance).c_str()));
-    estimators.push_back({{"estimator", name},
-                          {"distance_to_exact", distance},
-                          {"relative_distance", NumberOrNull(relative)},
-                          {"total_variance", estimate.total_variance}});
+    estimators.push_back(
+        {{"estimator", name},
+         {"distance_to_exact", estimate.distance_to_exact},
+         {"relative_distance", NumberOrNull(estimate.relative_distance)},
+         {"total_variance", estimate.total_variance}});
   }
-  report.Text(exact_norm == 0.0
+  report.Text(study.exact_gradient_norm == 0.0
                   ? "\nThe exact gradient is 0 here (J does not depend on the "
                     "policy near the uniform one), so relative distances are "
                     "not defined.\n\n"
                   : "\n");
-  report.results()["policy_gradient"] = {{"horizon", options.horizon},
-                                         {"exact_gradient_norm", exact_norm},
-                                         {"estimators", estimators}};
+  report.results()["policy_gradient"] = {
+      {"horizon", options.horizon},
+      {"exact_gradient_norm", study.exact_gradient_norm},
+      {"estimators", estimators}};
 
-  const double optimum =
-      ComputeFiniteHorizonOptimum(mdp, options.horizon).objective;
   report.Text(StrFormat(
       "Then training by gradient ascent with each estimator, from the same "
       "seed (%s ascent, %d episodes a step, %d steps), against the "
@@ -659,51 +489,37 @@ void PolicyGradientSection(const Mdp& mdp, uint64_t seed, int iterations,
       "|J*| where J* is not 0):\n\n"
       "| estimator | learned J | J* − J | gap to J* |\n|---|---:|---:|---:|\n",
       AscentName(options.ascent), options.episodes_per_step, options.iterations,
-      Number(optimum).c_str()));
-  // Kept in place: the curves' runs point into it.
-  std::vector<PolicyGradientResult> trained;
-  trained.reserve(kEstimators.size());
+      Number(study.optimum).c_str()));
   std::vector<LearningRun> runs;
   nlohmann::json training = nlohmann::json::array();
-  for (const GradientEstimator estimator : kEstimators) {
-    const std::string name = GradientEstimatorName(estimator);
-    const std::string stage =
-        StrFormat("report: policy gradient %zu/%zu, %s", trained.size() + 1,
-                  kEstimators.size(), name.c_str());
-    PolicyGradientOptions run = options;
-    run.estimator = estimator;
-    if (progress.shown()) {
-      run.on_progress = [&progress, &run, &stage](int steps, double) {
-        progress.Update(stage, steps, run.iterations, "steps", "");
-      };
-    }
-    progress.Show(stage + "...");
-    trained.push_back(TrainPolicyGradient(mdp, run));
-    runs.push_back({name, &trained.back()});
-    const double learned = trained.back().exact_objective;
-    const double gap = RelativeTo(optimum - learned, std::abs(optimum));
-    report.Text(StrFormat(
-        "| %s | %s | %s | %s |\n", name.c_str(), Number(learned).c_str(),
-        Number(optimum - learned).c_str(), Percent(gap).c_str()));
-    training.push_back({{"estimator", name},
-                        {"learned_objective", learned},
-                        {"gap", optimum - learned},
-                        {"gap_percent", NumberOrNull(100.0 * gap)}});
+  for (const StudyTraining& run : study.training) {
+    const std::string name = GradientEstimatorName(run.estimator);
+    runs.push_back({name, &run.result});
+    report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
+                          Number(run.result.exact_objective).c_str(),
+                          Number(run.gap).c_str(),
+                          Percent(run.relative_gap).c_str()));
+    training.push_back(
+        {{"estimator", name},
+         {"learned_objective", run.result.exact_objective},
+         {"gap", run.gap},
+         {"gap_percent", NumberOrNull(100.0 * run.relative_gap)}});
   }
   report.Text(
       "\nThe estimators differ in their noise alone, so the ones with less "
       "variance climb more steadily.\n\n");
-  report.results()["policy_gradient"]["optimum"] = optimum;
+  report.results()["policy_gradient"]["optimum"] = study.optimum;
   report.results()["policy_gradient"]["training"] = training;
   report.Picture(
       "pg_learning", "Policy-gradient learning curves",
       DrawCurves(
           LearningCurvePicture("Policy gradient: the gap to the optimum during "
                                "training, by estimator",
-                               runs, optimum),
+                               runs, study.optimum),
           report.format()));
   if (report.has_grid()) {
-    const DeterministicPolicy greedy = MostLikelyActions(trained.back().policy);
+    const DeterministicPolicy greedy =
+        MostLikelyActions(study.training.back().result.policy);
     GridPicture learned_policy;
     learned_policy.title =
         "The most likely actions of the policy learned with " +
@@ -729,7 +545,7 @@ std::string MarkdownToHtml(const std::string& markdown,
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<title>" +
-      title +
+      XmlEscaped(title) +
       "</title>\n<style>\n"
       "body { font-family: 'DejaVu Sans', sans-serif; max-width: 60em; "
       "margin: 2em auto; padding: 0 1em; color: #222; }\n"
@@ -864,30 +680,61 @@ int RunReport(const std::vector<std::string>& args) {
   where.Add("-", "-");
   ProgressLine progress(quiet);
   // Each stage shows its name while it runs, then how long it took.
-  const auto stage = [&](const std::string& name, const auto& run) {
-    progress.Show("report: " + name + "...");
-    const Stopwatch stopwatch;
-    run();
+  const auto started = [&](std::string_view name) {
+    progress.Show("report: " + std::string(name) + "...");
+  };
+  const auto finished = [&](std::string_view name, double seconds) {
     progress.Finish(
-        StrFormat("report: %s (%.2f s)", name.c_str(), stopwatch.Seconds()));
+        StrFormat("report: %s (%.2f s)", std::string(name).c_str(), seconds));
   };
   std::optional<LoadedModel> model;
-  stage("building the model", [&] { model.emplace(LoadModel(source)); });
+  {
+    started("building the model");
+    const Stopwatch stopwatch;
+    model.emplace(LoadModel(source));
+    finished("building the model", stopwatch.Seconds());
+  }
   const Mdp& mdp = model->mdp;
+  StudyOptions study_options;
+  study_options.gamma = gamma;
+  study_options.seed = sample_seed;
+  study_options.pg_iterations = pg_iterations;
+  study_options.on_stage_start = started;
+  study_options.on_stage_end = finished;
+  if (progress.shown()) {
+    study_options.on_training = [&progress](int run, int runs,
+                                            std::string_view estimator,
+                                            int steps, int total) {
+      const std::string stage =
+          StrFormat("report: policy gradient %d/%d, %s", run, runs,
+                    std::string(estimator).c_str());
+      if (steps == 0) {
+        progress.Show(stage + "...");
+      } else {
+        progress.Update(stage, steps, total, "steps", "");
+      }
+    };
+  }
+  std::vector<std::unique_ptr<LpSolver>> backends;
+  std::vector<const LpSolver*> solvers;
+  for (const std::string& name : AvailableLpBackends()) {
+    backends.push_back(CreateLpSolver(name));
+    solvers.push_back(backends.back().get());
+  }
+  const StudyResult study = RunStudy(mdp, study_options, solvers);
+
   Report report(folder, mdp,
                 pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg);
   report.Text(StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
-      model->name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
-      Number(gamma).c_str()));
+      MarkdownEscaped(model->name).c_str(), mdp.num_shown_states(),
+      mdp.num_actions(), Number(gamma).c_str()));
   report.results()["model"] = ModelJson(*model);
   report.results()["gamma"] = gamma;
-  stage("planning", [&] { PlanningSection(mdp, gamma, report); });
-  stage("inverse RL", [&] { IrlSection(mdp, gamma, report); });
-  stage("TD evaluation", [&] { TdSection(mdp, gamma, sample_seed, report); });
-  stage("policy gradient", [&] {
-    PolicyGradientSection(mdp, sample_seed, pg_iterations, progress, report);
-  });
+  PlanningSection(mdp, study.planning, report);
+  IrlSection(mdp, study.irl, report);
+  TdSection(study.td, report);
+  PolicyGradientSection(mdp, study.policy_gradient, report);
   folder.Write("report.md", report.markdown());
   folder.Write("report.html", MarkdownToHtml(report.markdown(),
                                              "Bellman report: " + model->name));

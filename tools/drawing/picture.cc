@@ -207,29 +207,6 @@ std::string SvgColor(Rgb color) {
   return StrFormat("#%06x", OpaquePixel(color) & 0xFFFFFFu);
 }
 
-std::string XmlEscaped(const std::string& text) {
-  std::string escaped;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        escaped += "&amp;";
-        break;
-      case '<':
-        escaped += "&lt;";
-        break;
-      case '>':
-        escaped += "&gt;";
-        break;
-      case '"':
-        escaped += "&quot;";
-        break;
-      default:
-        escaped += c;
-    }
-  }
-  return escaped;
-}
-
 std::string Base64(const std::string& bytes) {
   using namespace boost::archive::iterators;
   using Encoder =

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/algorithms/lp/irl.h"
 #include "bellman/algorithms/planning/greedy.h"
 #include "bellman/tools/drawing/picture.h"
 
@@ -40,11 +41,6 @@ GridPicture IrlRewardPicture(const std::string& title,
                              const PolicyAgreement& agreement);
 
 // The l1 path of IRL: the LP objective and ||R||_1 against lambda.
-struct IrlPathPoint {
-  double l1 = 0.0;
-  double objective = 0.0;
-  double reward_l1_norm = 0.0;
-};
 CurvePicture IrlPathPicture(const std::string& title,
                             std::span<const IrlPathPoint> path);
 
