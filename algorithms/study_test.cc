@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,6 +110,14 @@ class StudyTest : public ::testing::TestWithParam<Lake> {
     options_.pg_iterations = kTrainingSteps;
   }
   StudyResult Run() const { return RunStudy(*mdp_, options_, solvers_); }
+  // The study at options_' defaults, run once per lake: the tests below read
+  // different parts of it.
+  const StudyResult& Shared() const {
+    static std::map<std::string, StudyResult> studies;
+    const auto [it, added] = studies.try_emplace(GetParam().name);
+    if (added) it->second = Run();
+    return it->second;
+  }
 
   std::unique_ptr<Mdp> mdp_;
   std::vector<std::unique_ptr<LpSolver>> backends_;
@@ -118,7 +127,7 @@ class StudyTest : public ::testing::TestWithParam<Lake> {
 
 TEST_P(StudyTest, PlansVStarAsAnExactSolveDoes) {
   const Mdp& mdp = *mdp_;
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   const double gamma = options_.gamma;
   ASSERT_EQ(study.planning.results.size(), study.planning.algorithms.size());
   ASSERT_GE(study.planning.results.size(), 4u);
@@ -165,7 +174,7 @@ TEST_P(StudyTest, PlansVStarAsAnExactSolveDoes) {
 
 TEST_P(StudyTest, ExpertIsOptimalUnderEachRecoveredReward) {
   const Mdp& mdp = *mdp_;
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   const StudyIrl& irl = study.irl;
   if (solvers_.empty()) GTEST_SKIP() << "no LP backend compiled in";
   ASSERT_EQ(irl.backends.size(), solvers_.size());
@@ -215,7 +224,7 @@ TEST_P(StudyTest, ExpertIsOptimalUnderEachRecoveredReward) {
 
 TEST_P(StudyTest, WalksTheL1PathToTheZeroReward) {
   if (solvers_.empty()) GTEST_SKIP() << "no LP backend compiled in";
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   const StudyIrl& irl = study.irl;
   ASSERT_EQ(irl.path_outcome, StudyPathOutcome::kWalked) << irl.path_failure;
   EXPECT_EQ(irl.path_backend, solvers_.front()->name());
@@ -234,7 +243,7 @@ TEST_P(StudyTest, WalksTheL1PathToTheZeroReward) {
 
 TEST_P(StudyTest, TdIsJudgedAgainstTheExactValuesOfTheExpert) {
   const Mdp& mdp = *mdp_;
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   const StudyTd& td = study.td;
   ASSERT_TRUE(td.skipped.empty());
   const std::vector<double> v_pi =
@@ -244,8 +253,8 @@ TEST_P(StudyTest, TdIsJudgedAgainstTheExactValuesOfTheExpert) {
   ASSERT_EQ(td.runs.size(), td.compact ? 6u : 3u);
   for (const StudyTdRun& run : td.runs) {
     EXPECT_LT(SupDistance(run.assessment.exact_values, v_pi), 1e-9);
-    EXPECT_NEAR(run.assessment.sup_error,
-                SupDistance(run.result.values, v_pi), 1e-9);
+    EXPECT_NEAR(run.assessment.sup_error, SupDistance(run.result.values, v_pi),
+                1e-9);
     EXPECT_TRUE(run.assessment.bound_holds) << run.method << run.features;
   }
   EXPECT_EQ(td.runs[0].features, "tabular");
@@ -259,7 +268,7 @@ TEST_P(StudyTest, TdIsJudgedAgainstTheExactValuesOfTheExpert) {
 
 TEST_P(StudyTest, NoTrainedPolicyBeatsTheFiniteHorizonOptimum) {
   const Mdp& mdp = *mdp_;
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   const StudyPolicyGradient& pg = study.policy_gradient;
   const int horizon = pg.options.horizon;
   // J* by backward induction over the horizon, undiscounted.
@@ -294,7 +303,7 @@ TEST_P(StudyTest, NoTrainedPolicyBeatsTheFiniteHorizonOptimum) {
 }
 
 TEST_P(StudyTest, ChecksSayWhatTheirNumbersSay) {
-  const StudyResult study = Run();
+  const StudyResult& study = Shared();
   EXPECT_EQ(study.checks.size(), study.planning.results.size() +
                                      study.irl.solved.size() +
                                      study.td.runs.size());
@@ -351,12 +360,13 @@ TEST_P(StudyTest, SameSeedSameStudyAndStagesInOrder) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Lakes, StudyTest,
-    ::testing::Values(Lake{"course", {}},
-                      Lake{"gymnasium", {.success_probability = 1.0 / 3.0,
-                                         .holes_terminal = true}}),
-    [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Lakes, StudyTest,
+                         ::testing::Values(Lake{"course", {}},
+                                           Lake{"gymnasium",
+                                                {.success_probability = 1.0 /
+                                                                        3.0,
+                                                 .holes_terminal = true}}),
+                         [](const auto& info) { return info.param.name; });
 
 TEST(StudyOptionsTest, InvalidOptionsAreRefusedBeforeAnyWork) {
   const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());

@@ -437,16 +437,16 @@ TEST_F(ReportTest, EscapesNamesInTheTitleAndTheText) {
   "state_names": ["x|y", "<i>n</i>", "*g*"]
 })");
   const fs::path out = dir_ / "report";
-  const CommandResult result = Run("report --mdp '" + model.string() +
-                                   "' --pg-iterations 10 --out " +
-                                   out.string());
+  const CommandResult result =
+      Run("report --mdp '" + model.string() + "' --pg-iterations 10 --out " +
+          out.string());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string html = ReadFile(out / "report.html");
   // Written out by hand, not by the code under test.
   const std::string folder = dir_.string();
   const std::string entities = folder + "/a&lt;b&gt;&amp;&quot;c.json";
-  EXPECT_THAT(html, HasSubstr("<title>Bellman report: " + entities +
-                              "</title>"));
+  EXPECT_THAT(html,
+              HasSubstr("<title>Bellman report: " + entities + "</title>"));
   EXPECT_EQ(html.find("<title>"), html.rfind("<title>"));
   EXPECT_THAT(html, HasSubstr("<h1>Bellman report: " + entities + "</h1>"));
   EXPECT_THAT(html, HasSubstr("<td>x|y</td>"));
