@@ -34,7 +34,7 @@ void Stage(const char* stage, const StudyOptions& options, StudyResult& study,
   const Stopwatch stopwatch;
   run();
   const double seconds = stopwatch.Seconds();
-  study.seconds.push_back({stage, seconds});
+  study.stage_seconds.push_back({stage, seconds});
   if (options.on_stage_end) options.on_stage_end(stage, seconds);
 }
 

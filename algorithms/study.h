@@ -206,7 +206,7 @@ struct StudyResult {
   // Every planner converged, each solved IRL's expert is optimal under its
   // reward, each TD run's sup error is within the course's bound.
   std::vector<StudyCheck> checks;
-  std::vector<StudyStageTime> seconds;
+  std::vector<StudyStageTime> stage_seconds;
 };
 
 // The planners of stage 1, in their registry's order.

@@ -344,8 +344,8 @@ TEST_P(StudyTest, SameSeedSameStudyAndStagesInOrder) {
                                    kStudyPolicyGradient));
   EXPECT_EQ(ended, started);
   EXPECT_THAT(training_starts, ElementsAre(1, 2, 3));
-  ASSERT_EQ(first.seconds.size(), 4u);
-  EXPECT_EQ(first.seconds[0].stage, kStudyPlanning);
+  ASSERT_EQ(first.stage_seconds.size(), 4u);
+  EXPECT_EQ(first.stage_seconds[0].stage, kStudyPlanning);
 
   options_ = StudyOptions{};
   options_.pg_iterations = kTrainingSteps;

@@ -226,7 +226,14 @@ TEST_F(CliTest, IrlMakesTheCourseExpertOptimal) {
   for (const auto& r : json["reward"])
     EXPECT_LE(std::abs(r.get<double>()), 1.0 + 1e-9);
   EXPECT_EQ(json["agreement"]["course_rerun"]["within_ties"], 1.0);
+  // The solve's summary beside the LP's own fields, and saying the same.
+  EXPECT_EQ(json["algorithm"], "irl-" + json["formulation"].get<std::string>());
+  EXPECT_EQ(json["termination"], "converged");
+  EXPECT_EQ(json["iterations"], json["lp_iterations"]);
   const std::string text = Run("irl").out;
+  EXPECT_THAT(text,
+              HasSubstr("l1 0.5: LP " + json["lp_backend"].get<std::string>() +
+                        ": optimal"));
   EXPECT_THAT(text, HasSubstr("Recovered reward R(s)"));
   EXPECT_THAT(text, HasSubstr("Under R the expert is optimal"));
 }

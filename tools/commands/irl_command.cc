@@ -115,10 +115,11 @@ nlohmann::json RunJson(const Mdp& mdp, const IrlRun& run, bool timings) {
       {"min_advantage", NumberOrNull(result.min_advantage)},
       {"expert_optimal", result.expert_optimal},
       {"agreement", AgreementJson(run.replanning)},
+      // Not the summary's message, which holds a time: JSON without
+      // --timings is the same on every run.
       {"algorithm", result.summary.algorithm},
       {"termination", TerminationName(result.summary.termination)},
       {"iterations", result.summary.iterations},
-      {"message", result.summary.message},
   };
   if (timings) json["seconds"] = result.summary.seconds;
   json.update(LpJson(result.lp_backend, result.lp, timings));
