@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bellman/worlds/frozen_lake.h"
 #include "bellman/worlds/world_registry.h"
 
 namespace bellman::testing {
@@ -23,19 +22,18 @@ double MaxAbsDifference(const std::vector<double>& a,
 std::vector<NamedModel> WorldModels() {
   std::vector<NamedModel> models;
   for (const World& world : BuiltinWorlds()) {
-    models.push_back(
-        {world.name, [&world] { return world.build(WorldSettings{}); }});
+    models.push_back({world.name, [&world] { return world.Build(); }});
   }
-  models.push_back({"frozenlake8x8_gymnasium_holes_terminal", [] {
-                      FrozenLakeDynamics gym;
-                      gym.success_probability = 1.0 / 3.0;
-                      gym.holes_terminal = true;
-                      return BuildFrozenLake(FrozenLake8x8Map(), gym);
-                    }});
-  models.push_back({"frozenlake4x4_holes_terminal", [] {
-                      FrozenLakeDynamics dynamics;
-                      dynamics.holes_terminal = true;
-                      return BuildFrozenLake(FrozenLake4x4Map(), dynamics);
+  // Through the registry, as --success-probability and --holes-terminal.
+  ParameterValues gym;
+  gym.Set("success-probability", 1.0 / 3.0);
+  gym.Set("holes-terminal", true);
+  models.push_back({"frozenlake8x8_gymnasium_holes_terminal",
+                    [gym] { return FindWorld("frozenlake8x8").Build(gym); }});
+  ParameterValues holes_terminal;
+  holes_terminal.Set("holes-terminal", true);
+  models.push_back({"frozenlake4x4_holes_terminal", [holes_terminal] {
+                      return FindWorld("frozenlake4x4").Build(holes_terminal);
                     }});
   return models;
 }

@@ -2,15 +2,12 @@
 
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
+#include "bellman/worlds/lake_sources.h"
 
 namespace bellman {
 
-World LakeWorld(std::string name, std::string description, LakeMap (*map)()) {
-  return World{std::move(name), std::move(description),
-               [map](const WorldSettings& settings) {
-                 return BuildFrozenLake(map(), settings.lake);
-               },
-               map};
+Mdp World::Build(const ParameterValues& given) const {
+  return build(CheckedValues(parameters, given, "world '" + name + "'"));
 }
 
 const std::vector<World>& BuiltinWorlds() {

@@ -495,7 +495,7 @@ class CourseOracleTest : public ::testing::TestWithParam<
 // same products in the same order of next states, so 1e-12 is generous.
 TEST_P(CourseOracleTest, MatchesDenseValueIterationFromTheDefinition) {
   const auto& [world, algorithm] = GetParam();
-  const Mdp mdp = FindWorld(world).build(WorldSettings{});
+  const Mdp mdp = FindWorld(world).Build();
   PlanningOptions options;  // the course's defaults
   options.algorithm = algorithm;
   ASSERT_EQ(options.gamma, 0.9);

@@ -1,7 +1,7 @@
 #include "bellman/tools/cli/model_source.h"
 
-#include <unistd.h>
-
+#include <algorithm>
+#include <climits>
 #include <iostream>
 #include <vector>
 
@@ -11,55 +11,14 @@
 #include "bellman/mdp/base/strings.h"
 #include "bellman/tools/cli/command_line.h"
 #include "bellman/tools/process/progress.h"
-#include "bellman/worlds/mdp_json.h"
+#include "bellman/worlds/lake_sources.h"
+#include "bellman/worlds/model_sources.h"
 #include "bellman/worlds/world_registry.h"
 
 namespace bellman {
 namespace po = boost::program_options;
 
 namespace {
-
-const char* const kSourceOptions[] = {"world", "map", "mdp", "gym",
-                                      "random-size"};
-const char* const kLakeOptions[] = {"success-probability", "reward-start",
-                                    "reward-frozen",       "reward-hole",
-                                    "reward-goal",         "holes-terminal"};
-const char* const kRandomOptions[] = {"hole-probability", "map-seed"};
-
-std::string FormatBytes(double bytes) {
-  const char* const units[] = {"B", "kB", "MB", "GB", "TB", "PB"};
-  int unit = 0;
-  while (bytes >= 1000.0 && unit + 1 < static_cast<int>(std::size(units))) {
-    bytes /= 1000.0;
-    ++unit;
-  }
-  return StrFormat("%.3g %s", bytes, units[unit]);
-}
-
-// Refuses a rows x cols lake whose model would not fit in physical memory,
-// before anything of that size is allocated. `what` names the source.
-void CheckLakeFitsInMemory(int64_t rows, int64_t cols,
-                           const std::string& what) {
-  const double needed =
-      static_cast<double>(rows) * static_cast<double>(cols) * kLakeBytesPerCell;
-  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
-                          static_cast<double>(sysconf(_SC_PAGESIZE));
-  if (physical > 0.0 && needed > physical) {
-    throw InvalidInput(StrFormat(
-        "%s: a %lld x %lld lake needs about %s of memory to build and solve, "
-        "more than this machine has (%s)",
-        what.c_str(), static_cast<long long>(rows),
-        static_cast<long long>(cols), FormatBytes(needed).c_str(),
-        FormatBytes(physical).c_str()));
-  }
-}
-
-void CheckRandomSize(int random_size) {
-  if (random_size < 2) {
-    throw InvalidInput(
-        StrFormat("--random-size must be at least 2, got %d", random_size));
-  }
-}
 
 // The warning of LoadModel's contract, or nothing.
 void WarnIfNoGoalReachable(const LoadedModel& model) {
@@ -85,168 +44,205 @@ void WarnIfNoGoalReachable(const LoadedModel& model) {
             << "; the values count only the rewards on the way\n";
 }
 
-// The lake sources: what `bellman map` takes, and the first part of a model.
-void AddLakeSources(po::options_description& group,
-                    ModelSourceOptions& options) {
-  group.add_options()(
-      "world", po::value(&options.world)->default_value(options.world),
-      ("a built-in world: " + JoinNames(BuiltinWorldNames()) +
-       " (see `bellman worlds`)")
-          .c_str())("map", po::value(&options.map_file)->value_name("FILE"),
-                    "a lake map file: rows of S F H G, '#' starts a comment")(
-      "random-size", IntegerValue(&options.random_size, 2)->value_name("N"),
-      "a random N x N lake, S top-left, G bottom-right, redrawn until "
-      "solvable")("hole-probability",
-                  po::value(&options.hole_probability)
-                      ->default_value(options.hole_probability,
-                                      FormatNumber(options.hole_probability)),
-                  "random lakes: probability that a cell is a hole")(
-      "map-seed", SeedValue(&options.seed), "random lakes: seed of the map");
+bool Declares(const std::vector<Parameter>& parameters,
+              const std::string& name) {
+  return std::any_of(parameters.begin(), parameters.end(),
+                     [&](const Parameter& p) { return p.name == name; });
+}
+
+// Adds `parameter` to `group` as --name, writing into its slot of `values`.
+void AddOption(po::options_description& group, const Parameter& parameter,
+               ParameterValues& values) {
+  ParameterValue& slot = values.Slot(parameter.name);
+  po::value_semantic* semantic = nullptr;
+  if (auto* real = std::get_if<double>(&slot)) {
+    auto* value = po::value(real);
+    if (parameter.has_default) value->default_value(*real, FormatNumber(*real));
+    if (!parameter.value_name.empty()) value->value_name(parameter.value_name);
+    semantic = value;
+  } else if (auto* integer = std::get_if<int>(&slot)) {
+    const auto bound = [](double limit) {
+      return static_cast<int>(std::clamp<double>(limit, INT_MIN, INT_MAX));
+    };
+    auto* value =
+        IntegerValue(integer, bound(parameter.min), bound(parameter.max));
+    if (parameter.has_default) value->default_value(*integer);
+    if (!parameter.value_name.empty()) value->value_name(parameter.value_name);
+    semantic = value;
+  } else if (auto* seed = std::get_if<uint64_t>(&slot)) {
+    semantic = SeedValue(seed);
+  } else if (auto* flag = std::get_if<bool>(&slot)) {
+    semantic = po::bool_switch(flag);
+  } else {
+    auto* text = std::get_if<std::string>(&slot);
+    auto* value = po::value(text);
+    if (parameter.has_default) value->default_value(*text);
+    if (!parameter.value_name.empty()) value->value_name(parameter.value_name);
+    semantic = value;
+  }
+  group.add_options()(parameter.name.c_str(), semantic, parameter.help.c_str());
+}
+
+// Each source's choice, then its own options.
+void AddSources(po::options_description& group, ModelSourceOptions& options,
+                bool lakes_only) {
+  for (const ModelSource& source : ModelSources()) {
+    if (lakes_only && !source.lake_map) continue;
+    AddOption(group, source.choice, options.values);
+    for (const Parameter& parameter : source.parameters) {
+      AddOption(group, parameter, options.values);
+    }
+  }
+}
+
+std::vector<std::string> SourceOptions(SourceKind kind) {
+  std::vector<std::string> names;
+  for (const ModelSource& source : ModelSources()) {
+    if (source.kind == kind) names.push_back(source.Option());
+  }
+  return names;
+}
+
+// Completes "--option " when `chosen` does not take `name`: where it applies.
+std::string WhereItApplies(const std::string& name, const ModelSource& chosen,
+                           const std::string& world) {
+  if (Declares(FileParameters(), name)) {
+    return "applies only to " +
+           JoinWith(SourceOptions(SourceKind::kFile), "and") + " files";
+  }
+  for (const ModelSource& source : ModelSources()) {
+    if (Declares(source.parameters, name)) {
+      return "applies only with " + source.Option();
+    }
+  }
+  const std::string not_to = chosen.kind == SourceKind::kWorld
+                                 ? "world '" + world + "'"
+                                 : chosen.Option();
+  if (Declares(LakeDynamicsParameters(), name)) {
+    return "applies to lakes, not to " +
+           (chosen.kind == SourceKind::kFile
+                ? JoinWith(SourceOptions(SourceKind::kFile), "or") + " files"
+                : not_to);
+  }
+  std::vector<std::string> worlds;
+  for (const World& candidate : BuiltinWorlds()) {
+    if (Declares(candidate.parameters, name)) {
+      worlds.push_back("'" + candidate.name + "'");
+    }
+  }
+  return std::string("applies only to world") +
+         (worlds.size() > 1 ? "s " : " ") + JoinWith(worlds, "and") +
+         ", not to " + not_to;
 }
 
 }  // namespace
 
+ModelSourceOptions::ModelSourceOptions() {
+  for (const ModelSource& source : ModelSources()) {
+    values.Set(source.choice.name, source.choice.value);
+    for (const Parameter& parameter : source.AllOptions()) {
+      values.Set(parameter.name, parameter.value);
+    }
+  }
+}
+
+std::vector<std::pair<std::string, std::string>>
+ModelSourceOptions::InputFiles() const {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const ModelSource& source : ModelSources()) {
+    const std::string& path = values.Text(source.choice.name);
+    if (source.reads_file && !path.empty()) {
+      files.emplace_back(source.Option(), path);
+    }
+  }
+  return files;
+}
+
 po::options_description LakeSourceDescription(ModelSourceOptions& options) {
   po::options_description lake = OptionGroup("Lake (choose one source)");
-  AddLakeSources(lake, options);
+  AddSources(lake, options, /*lakes_only=*/true);
   return lake;
 }
 
 po::options_description ModelSourceDescription(ModelSourceOptions& options) {
   po::options_description model = OptionGroup("Model (choose one source)");
-  AddLakeSources(model, options);
-  model.add_options()(
-      "mdp", po::value(&options.mdp_file)->value_name("FILE.json"),
-      "any finite MDP in Bellman's JSON format (README: 'MDP files')")(
-      "gym", po::value(&options.gym_file)->value_name("FILE.json"),
-      "a Gymnasium P table dumped to JSON: {\"s\": {\"a\": [[p, s', r, done], "
-      "...]}}")("row-sum-tolerance",
-                po::value(&options.row_sum_tolerance)
-                    ->default_value(options.row_sum_tolerance,
-                                    FormatNumber(options.row_sum_tolerance)),
-                "MDP and Gym files: accepted |sum of a row - 1|");
+  AddSources(model, options, /*lakes_only=*/false);
+  for (const Parameter& parameter : FileParameters()) {
+    AddOption(model, parameter, options.values);
+  }
   po::options_description lake =
       OptionGroup("Lake dynamics (built-in lakes, maps, random lakes)");
-  lake.add_options()(
-      "success-probability",
-      po::value(&options.lake.success_probability)
-          ->default_value(options.lake.success_probability,
-                          FormatNumber(options.lake.success_probability)),
-      "probability of moving as intended; each perpendicular side gets (1 - "
-      "p)/2 "
-      "(Gymnasium's slippery lake: 0.333333333333)")(
-      "reward-start",
-      po::value(&options.lake.reward_start)
-          ->default_value(options.lake.reward_start,
-                          FormatNumber(options.lake.reward_start)),
-      "reward for entering S")(
-      "reward-frozen",
-      po::value(&options.lake.reward_frozen)
-          ->default_value(options.lake.reward_frozen,
-                          FormatNumber(options.lake.reward_frozen)),
-      "reward for entering F")(
-      "reward-hole",
-      po::value(&options.lake.reward_hole)
-          ->default_value(options.lake.reward_hole,
-                          FormatNumber(options.lake.reward_hole)),
-      "reward for entering H (a wall bump inside a hole pays it again)")(
-      "reward-goal",
-      po::value(&options.lake.reward_goal)
-          ->default_value(options.lake.reward_goal,
-                          FormatNumber(options.lake.reward_goal)),
-      "reward for entering G")("holes-terminal",
-                               po::bool_switch(&options.lake.holes_terminal),
-                               "make holes terminal like goals (Gymnasium's "
-                               "rule; the course's holes are not)");
+  for (const Parameter& parameter : LakeDynamicsParameters()) {
+    AddOption(lake, parameter, options.values);
+  }
   model.add(lake);
+  // Every other world option, under the first world that declares it.
+  std::vector<Parameter> offered = LakeDynamicsParameters();
+  for (const World& world : BuiltinWorlds()) {
+    po::options_description own = OptionGroup("World " + world.name);
+    for (const Parameter& parameter : world.parameters) {
+      if (Declares(offered, parameter.name)) continue;
+      AddOption(own, parameter, options.values);
+      offered.push_back(parameter);
+    }
+    if (!own.options().empty()) model.add(own);
+  }
   return model;
 }
 
 void CheckModelSource(const po::variables_map& variables) {
-  const auto given = [&](const char* name) {
+  const auto given = [&](const std::string& name) {
     return GivenOnCommandLine(variables, name);
   };
-  std::vector<std::string> chosen;
-  for (const char* name : kSourceOptions) {
-    if (given(name)) chosen.push_back(std::string("--") + name);
+  std::vector<const ModelSource*> chosen;
+  for (const ModelSource& source : ModelSources()) {
+    if (given(source.choice.name)) chosen.push_back(&source);
   }
   if (chosen.size() > 1) {
-    throw InvalidInput("choose one model source, not " + chosen[0] + " and " +
-                       chosen[1]);
+    throw InvalidInput("choose one model source, not " + chosen[0]->Option() +
+                       " and " + chosen[1]->Option());
   }
-  const bool file_model = given("mdp") || given("gym");
-  OptionScopes scopes;
-  scopes.Restrict({std::begin(kLakeOptions), std::end(kLakeOptions)},
-                  "applies to lakes, not to --mdp or --gym files",
-                  [&] { return !file_model; });
-  scopes.Restrict({std::begin(kRandomOptions), std::end(kRandomOptions)},
-                  "applies only with --random-size",
-                  [&] { return given("random-size"); });
-  scopes.Restrict({"row-sum-tolerance"},
-                  "applies only to --mdp and --gym files",
-                  [&] { return file_model; });
-  scopes.Check(variables);
+  const ModelSource& source =
+      chosen.empty() ? ModelSources().front() : *chosen.front();
+  // Only --world's options depend on its value.
+  ParameterValues choice;
+  std::string world;
+  if (source.kind == SourceKind::kWorld) {
+    world = variables[source.choice.name].as<std::string>();
+    choice.Set(source.choice.name, world);
+  }
+  const std::vector<Parameter> taken = source.Options(choice);
+  for (const ModelSource& any : ModelSources()) {
+    for (const Parameter& parameter : any.AllOptions()) {
+      if (given(parameter.name) && !Declares(taken, parameter.name)) {
+        throw InvalidInput("--" + parameter.name + " " +
+                           WhereItApplies(parameter.name, source, world));
+      }
+    }
+  }
 }
 
 LakeMap LoadLakeMap(const ModelSourceOptions& options) {
-  if (!options.mdp_file.empty() || !options.gym_file.empty()) {
-    throw InvalidInput(
-        "this command needs a lake (--world, --map or --random-size)");
+  const ModelSource& source = ChosenSource(options.values);
+  if (!source.lake_map) {
+    std::vector<std::string> lakes;
+    for (const ModelSource& candidate : ModelSources()) {
+      if (candidate.lake_map) lakes.push_back(candidate.Option());
+    }
+    throw InvalidInput("this command needs a lake (" + JoinWith(lakes, "or") +
+                       ")");
   }
-  if (!options.map_file.empty()) return LakeMap::FromFile(options.map_file);
-  if (options.random_size != 0) {
-    CheckRandomSize(options.random_size);
-    return RandomLakeMap(options.random_size, options.random_size,
-                         options.hole_probability, options.seed);
-  }
-  const World& world = FindWorld(options.world);
-  if (!world.lake_map) {
-    throw InvalidInput("world '" + world.name +
-                       "' is not a lake and has no map");
-  }
-  return world.lake_map();
+  return source.lake_map(options.values);
 }
 
 LoadedModel LoadModel(const ModelSourceOptions& options) {
   const Stopwatch stopwatch;
-  auto loaded = [&](Mdp mdp, std::string name) {
-    LoadedModel model{std::move(mdp), std::move(name), stopwatch.Seconds()};
-    WarnIfNoGoalReachable(model);
-    return model;
-  };
-  // The files' sums are checked against --row-sum-tolerance, which the
-  // message then names: the model layer knows no options.
-  const auto read = [&](auto read_file, const std::string& path) {
-    try {
-      return read_file(path, options.row_sum_tolerance);
-    } catch (const ProbabilitySumError& error) {
-      throw InvalidInput(std::string(error.what()) +
-                         "; --row-sum-tolerance sets the tolerance");
-    }
-  };
-  if (!options.mdp_file.empty()) {
-    return loaded(read(ReadMdpJson, options.mdp_file), options.mdp_file);
-  }
-  if (!options.gym_file.empty()) {
-    return loaded(read(ReadGymJson, options.gym_file), options.gym_file);
-  }
-  if (!options.map_file.empty()) {
-    const LakeMap map = LakeMap::FromFile(options.map_file);
-    CheckLakeFitsInMemory(map.rows, map.cols, options.map_file);
-    return loaded(BuildFrozenLake(map, options.lake), options.map_file);
-  }
-  if (options.random_size != 0) {
-    CheckRandomSize(options.random_size);
-    CheckLakeFitsInMemory(options.random_size, options.random_size,
-                          StrFormat("--random-size %d", options.random_size));
-    return loaded(BuildFrozenLake(LoadLakeMap(options), options.lake),
-                  StrFormat("random-lake-%dx%d-p%s-seed%llu",
-                            options.random_size, options.random_size,
-                            FormatNumber(options.hole_probability).c_str(),
-                            static_cast<unsigned long long>(options.seed)));
-  }
-  const World& world = FindWorld(options.world);
-  return loaded(world.build(WorldSettings{options.lake}), world.name);
+  const ModelSource& source = ChosenSource(options.values);
+  Mdp mdp = source.build(options.values);
+  LoadedModel model{std::move(mdp), source.model_name(options.values),
+                    stopwatch.Seconds()};
+  WarnIfNoGoalReachable(model);
+  return model;
 }
 
 }  // namespace bellman

@@ -2,39 +2,42 @@
 #define BELLMAN_TOOLS_CLI_MODEL_SOURCE_H_
 
 #include <boost/program_options.hpp>
-#include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bellman/mdp/mdp.h"
 #include "bellman/worlds/frozen_lake.h"
+#include "bellman/worlds/parameters.h"
 
 namespace bellman {
 
-// Where a command's MDP comes from: exactly one of a named world, a map file, a
-// JSON MDP, a Gymnasium P table, or a random lake; and, for lakes, their
-// dynamics.
+// Where a command's MDP comes from: exactly one of the model sources
+// (worlds/model_sources.h: a named world, a map file, a random lake, a JSON
+// MDP, a Gymnasium P table), and the options of that source and its model.
 struct ModelSourceOptions {
-  std::string world = "frozenlake8x8";
-  std::string map_file;
-  std::string mdp_file;
-  std::string gym_file;
-  int random_size = 0;
-  double hole_probability = 0.2;
-  uint64_t seed = 1;
-  FrozenLakeDynamics lake;
-  double row_sum_tolerance = 1e-9;
+  ModelSourceOptions();
+  // Every source's choice and every option any source takes, at its default
+  // until the command line sets it.
+  ParameterValues values;
+  // The input files named, as (option, path): "--map", "lake.txt".
+  std::vector<std::pair<std::string, std::string>> InputFiles() const;
 };
 
-// The options above as a Boost.Program_options group, writing into `options`.
+// The options above as Boost.Program_options groups built from the sources'
+// table, writing into `options`.
 boost::program_options::options_description ModelSourceDescription(
     ModelSourceOptions& options);
-// Only the options that choose a lake's map (--world, --map, --random-size and
-// its two), for commands that read the map and not the dynamics.
+// Only the sources that give a lake map, with their own options (--world,
+// --map, --random-size and its two), for commands that read the map and not
+// the dynamics.
 boost::program_options::options_description LakeSourceDescription(
     ModelSourceOptions& options);
 
-// Checks the choices made on the command line (one source only; lake options
-// only for lakes). Throws InvalidInput naming the conflicting options.
+// Checks the choices made on the command line: one source only, and every
+// option given one that the chosen source (for --world, the chosen world)
+// takes. Throws InvalidInput naming the conflicting options and, for a
+// world's options, the world.
 void CheckModelSource(const boost::program_options::variables_map& variables);
 
 struct LoadedModel {
@@ -44,11 +47,11 @@ struct LoadedModel {
 };
 
 // Builds the chosen MDP. Throws InvalidInput on bad files or options, and,
-// before allocating it, on a lake whose model would not fit in this machine's
-// physical memory (kLakeBytesPerCell; the message says how much it would
-// need). Warns on stderr, without failing, when the model has goals (terminal
-// states; on a lake, its G cells) but none can be reached from the start: the
-// values then only count the rewards on the way, and V = 0 when those are 0.
+// before allocating it, on a model that would not fit in this machine's
+// physical memory (the message says how much it would need). Warns on
+// stderr, without failing, when the model has goals (terminal states; on a
+// lake, its G cells) but none can be reached from the start: the values then
+// only count the rewards on the way, and V = 0 when those are 0.
 LoadedModel LoadModel(const ModelSourceOptions& options);
 
 // The lake map the options describe (world, map file or random); for `bellman

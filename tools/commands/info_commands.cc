@@ -15,9 +15,11 @@ int RunWorlds(const std::vector<std::string>& args) {
   po::options_description options = OptionGroup("");
   options.add(ListingOutputDescription(output));
   po::variables_map variables;
-  if (!ParseSubcommand(args, options, "Usage: bellman worlds [options]",
-                       "Lists the built-in worlds that --world accepts.",
-                       variables)) {
+  if (!ParseSubcommand(
+          args, options, "Usage: bellman worlds [options]",
+          "Lists the built-in worlds that --world accepts, and the options "
+          "of each.",
+          variables)) {
     return kExitOk;
   }
   CheckOutputFormat(output);
@@ -25,14 +27,28 @@ int RunWorlds(const std::vector<std::string>& args) {
   if (output.format == "json") {
     nlohmann::json worlds = nlohmann::json::array();
     for (const World& world : BuiltinWorlds()) {
-      worlds.push_back(
-          {{"name", world.name}, {"description", world.description}});
+      nlohmann::json parameters = nlohmann::json::array();
+      for (const Parameter& parameter : world.parameters) {
+        parameters.push_back({{"name", parameter.name},
+                              {"type", parameter.TypeName()},
+                              {"default", parameter.DefaultText()},
+                              {"help", parameter.help}});
+      }
+      worlds.push_back({{"name", world.name},
+                        {"description", world.description},
+                        {"options", parameters}});
     }
     text = nlohmann::json({{"worlds", worlds}}).dump(2) + "\n";
   } else {
     for (const World& world : BuiltinWorlds()) {
       text += StrFormat("%-16s %s\n", world.name.c_str(),
                         world.description.c_str());
+      for (const Parameter& parameter : world.parameters) {
+        text +=
+            StrFormat("  --%s %s (default %s): %s\n", parameter.name.c_str(),
+                      parameter.TypeName().c_str(),
+                      parameter.DefaultText().c_str(), parameter.help.c_str());
+      }
     }
   }
   WriteOutput("--output", output.output, text);

@@ -786,16 +786,13 @@ void CheckInputsOutside(const ModelSourceOptions& source,
   std::error_code error;
   const fs::path folder = fs::canonical(target, error);
   if (error) return;  // no folder yet: nothing in it
-  for (const auto& [option, file] : {std::pair{"--map", &source.map_file},
-                                     {"--mdp", &source.mdp_file},
-                                     {"--gym", &source.gym_file}}) {
-    if (file->empty()) continue;
-    const fs::path input = fs::canonical(*file, error);
+  for (const auto& [option, file] : source.InputFiles()) {
+    const fs::path input = fs::canonical(file, error);
     if (error) continue;  // reading it will say what is wrong
     const fs::path inside = input.lexically_relative(folder);
     if (!inside.empty() && *inside.begin() != "..") {
-      throw InvalidInput(std::string(option) + " " + *file +
-                         " is inside --out " + target.string() +
+      throw InvalidInput(option + " " + file + " is inside --out " +
+                         target.string() +
                          ", which the report replaces; move it or choose "
                          "another --out");
     }
