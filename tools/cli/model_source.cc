@@ -150,10 +150,9 @@ std::vector<std::pair<std::string, std::string>>
 ModelSourceOptions::InputFiles() const {
   std::vector<std::pair<std::string, std::string>> files;
   for (const ModelSource& source : ModelSources()) {
+    if (!source.reads_file) continue;
     const std::string& path = values.Text(source.choice.name);
-    if (source.reads_file && !path.empty()) {
-      files.emplace_back(source.Option(), path);
-    }
+    if (!path.empty()) files.emplace_back(source.Option(), path);
   }
   return files;
 }
