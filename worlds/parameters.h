@@ -23,11 +23,12 @@ struct Parameter {
   std::string name{};      // the option's name without "--", e.g. "slip"
   ParameterValue value{};  // its type, and its default
   std::string help{};
-  std::string value_name{};  // what --help calls the value ("FILE"); or Boost's
+  std::string value_name{};  // --help's name of the value ("FILE"), or "arg"
   bool has_default = true;   // false: the value stays empty (0) until given
   // The accepted values of a number: integers are refused outside them as
-  // they are parsed, reals when a world is built (both messages name the
-  // option). A parameter left at (-inf, inf) is checked by what reads it.
+  // the command line is parsed, reals by CheckedValues (World::Build); both
+  // messages name the option. A real left at (-inf, inf) is checked by what
+  // reads it (the lake's by BuildFrozenLake, with its own messages).
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
 
