@@ -8,20 +8,9 @@
 #include <vector>
 
 #include "bellman/mdp/base/random.h"
+#include "bellman/mdp/grid_layout.h"
 
 namespace bellman {
-
-// The drawing of a grid world: state = row * cols + col, row 0 at the top.
-// Cells are the map's characters: 'S' start, 'F' frozen (free), 'H' hole, 'G'
-// goal.
-struct GridLayout {
-  int rows = 0;
-  int cols = 0;
-  std::vector<char> cells;  // rows * cols, row-major
-
-  char cell(int row, int col) const { return cells[row * cols + col]; }
-  char cell_of_state(int state) const { return cells[state]; }
-};
 
 // What one sampled step returns.
 struct Outcome {
@@ -58,19 +47,29 @@ class DenseTransitions {
 // start distribution rho. Built once by MdpBuilder, then read-only and cheap to
 // share by const reference. Algorithms read the arrays below directly.
 //
-// Storage. The transitions are one row-major CSR matrix with A*S rows,
-// action-major: row a*S + s holds P(.|s,a). Its entries are sorted by next
-// state, duplicates merged, zero probabilities dropped. For S = 3, A = 2, with
-// state 2 terminal:
+// Storage. The transitions are one row-major CSR matrix of A*S rows and S
+// columns, action-major: row a*S + s holds P(.|s,a). Its entries are sorted by
+// next state, duplicates merged, zero probabilities dropped; a parallel array
+// holds the reward r(s,a,s') of each entry. For S = 2, A = 2, state 1
+// terminal, action 0 from state 0 staying with probability 0.25 (reward 0) and
+// moving to 1 with 0.75 (reward 1), action 1 moving to 1 surely (reward -1):
 //
-//   row  (s,a)   entries (next: p, r)        row_offsets = [0, 2, 3, 3, 4, 5,
-//   5]
-//    0   (0,0)   1: 0.5 0   2: 0.5 1         next_states = [1, 2, 2, 0, 0]
-//    1   (1,0)   2: 1.0 1                    probabilities = [.5, .5, 1, 1, 1]
-//    2   (2,0)   (terminal: empty)           rewards       = [0, 1, 1, 0, 0]
-//    3   (0,1)   0: 1.0 0                    expected_rewards = r(s,a) by row:
-//    4   (1,1)   0: 1.0 0                                     [.5, 1, 0, 0, 0,
-//    0] 5   (2,1)   (terminal: empty)
+// clang-format off
+//                          P(s'|s,a)          r(s,a,s')
+//   row  (s,a)        s'=0  s'=1        s'=0  s'=1
+//    0   (0,0)     [  0.25  0.75 ]   [     0     1 ]
+//    1   (1,0)     [             ]   [             ]   terminal: empty
+//    2   (0,1)     [           1 ]   [          -1 ]
+//    3   (1,1)     [             ]   [             ]   terminal: empty
+//
+//                      --row 0--  row 2
+//   next_states      = [ 0,    1,    1 ]
+//   probabilities    = [ 0.25, 0.75, 1 ]
+//   rewards          = [ 0,    1,   -1 ]
+//   row_offsets      = [ 0, 2, 2, 3, 3 ]   row r holds entries offsets[r] to
+//                                            offsets[r + 1] - 1
+//   expected_rewards = [ 0.75, 0, -1, 0 ]  r(s,a) = sum of P r, one per row
+// clang-format on
 //
 // A terminal state's rows are empty, so every backup gives it value 0 with no
 // special case, and its "absorbing self-loop" exists only in the dense and

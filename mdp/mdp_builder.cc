@@ -292,11 +292,9 @@ Mdp MdpBuilder::Build() && {
                    num_actions_));
   }
   const int shown = num_shown_states_;
-  if (grid_ && (grid_->rows <= 0 || grid_->cols <= 0 ||
-                static_cast<int64_t>(grid_->rows) * grid_->cols != shown ||
-                static_cast<int64_t>(grid_->cells.size()) != shown)) {
-    Fail(StrFormat("grid layout %dx%d does not match %d states", grid_->rows,
-                   grid_->cols, shown));
+  std::string grid_error;
+  if (grid_ && !grid_->IsValid(shown, num_actions_, &grid_error)) {
+    Fail(grid_error);
   }
   for (int s = shown; s < S; ++s) {
     if (!terminal_[s] || start_[s] != 0.0) {

@@ -53,6 +53,8 @@ class MdpBuilder {
 
   void SetStateNames(std::vector<std::string> names);
   void SetActionNames(std::vector<std::string> names);
+  // Build() checks it with GridLayout::IsValid against the shown states and
+  // the actions.
   void SetGrid(GridLayout grid);
 
   // Largest accepted |sum_s' P(s'|s,a) - 1|. Default 1e-9: tight enough to

@@ -548,7 +548,13 @@ TEST(MdpBuilderShownStatesTest, AHiddenTerminalStateIsKeptAsAnyTerminal) {
   MdpBuilder builder(5, 2);
   AddValidRows(builder);
   builder.SetNumShownStates(4);
-  builder.SetGrid(GridLayout{2, 2, {'S', 'F', 'F', 'G'}});
+  builder.SetGrid(GridLayout{2,
+                             2,
+                             {'S', 'F', 'F', 'G'},
+                             {{.symbol = 'F', .name = "free"},
+                              {.symbol = 'S', .name = "start"},
+                              {.symbol = 'G', .name = "goal"}},
+                             {{"←", '<', -1, 0}, {"→", '>', 1, 0}}});
   const Mdp mdp = std::move(builder).Build();
   EXPECT_EQ(mdp.num_states(), 5);
   EXPECT_EQ(mdp.num_shown_states(), 4);

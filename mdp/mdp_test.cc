@@ -231,6 +231,25 @@ TEST(MdpSamplingTest, SameSeedGivesTheSameSequenceAndAnotherSeedDoesNot) {
 // ---------------------------------------------------------------------------------
 // Other views.
 
+// The worked example of the storage in mdp.h, array for array.
+TEST(MdpTest, StoresTheHeadersExampleAsItsDiagramDraws) {
+  MdpBuilder builder(2, 2);
+  builder.AddTransition(0, 0, 1, 0.75, 1.0);
+  builder.AddTransition(0, 0, 0, 0.25, 0.0);
+  builder.AddTransition(0, 1, 1, 1.0, -1.0);
+  builder.SetTerminal(1);
+  const Mdp mdp = std::move(builder).Build();
+  const auto list = [](auto span) {
+    return std::vector<double>(span.begin(), span.end());
+  };
+  EXPECT_EQ(list(mdp.next_states()), (std::vector<double>{0, 1, 1}));
+  EXPECT_EQ(list(mdp.probabilities()), (std::vector<double>{0.25, 0.75, 1}));
+  EXPECT_EQ(list(mdp.rewards()), (std::vector<double>{0, 1, -1}));
+  EXPECT_EQ(list(mdp.row_offsets()), (std::vector<double>{0, 2, 2, 3, 3}));
+  EXPECT_EQ(list(mdp.expected_rewards()),
+            (std::vector<double>{0.75, 0, -1, 0}));
+}
+
 TEST(MdpTest, DenseExportRefusesModelsAboveTwoGibibytes) {
   // 2^15 states x 1 action x 2^15 doubles = 8 GiB > 2 GiB.
   const Mdp mdp = testing::Corridor(1 << 15);
@@ -253,7 +272,14 @@ TEST(MdpTest, NamesDefaultToIndicesOrGridCoordinates) {
   EXPECT_EQ(plain_mdp.state_name(4), "s4");
   EXPECT_EQ(plain_mdp.action_name(1), "a1");
 
-  gridded.SetGrid(GridLayout{2, 3, {'S', 'F', 'F', 'F', 'H', 'G'}});
+  gridded.SetGrid(GridLayout{2,
+                             3,
+                             {'S', 'F', 'F', 'F', 'H', 'G'},
+                             {{.symbol = 'F', .name = "free"},
+                              {.symbol = 'S', .name = "start"},
+                              {.symbol = 'H', .name = "hole"},
+                              {.symbol = 'G', .name = "goal"}},
+                             {{"←", '<', -1, 0}, {"→", '>', 1, 0}}});
   const Mdp grid_mdp = std::move(gridded).Build();
   EXPECT_EQ(grid_mdp.state_name(5), "(1,2)");  // state = row * cols + col
   EXPECT_EQ(grid_mdp.grid()->cell(1, 1), 'H');

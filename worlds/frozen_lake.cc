@@ -22,6 +22,33 @@ constexpr int64_t kMaxCells = int64_t{1} << 27;
 
 bool IsCell(char c) { return c == 'S' || c == 'F' || c == 'H' || c == 'G'; }
 
+// How the lake draws: its four kinds of cell, frozen first as the ground, and
+// an arrow along each action's step.
+GridLayout LakeGridLayout(const LakeMap& map) {
+  constexpr Rgb kIce{0.86, 0.92, 0.97};
+  std::vector<CellKind> kinds = {
+      {.symbol = 'F', .name = "frozen", .fill = kIce},
+      {.symbol = 'S', .name = "start", .fill = kIce, .mark = CellMark::kFlag},
+      {.symbol = 'H',
+       .name = "hole",
+       .fill = {0.16, 0.23, 0.36},
+       .mark = CellMark::kDot,
+       .always_visible = true},
+      {.symbol = 'G',
+       .name = "goal",
+       .legend = "goal (terminal)",
+       .fill = {0.99, 0.80, 0.22},
+       .mark = CellMark::kBorder}};
+  static const char* const kGlyphs[kNumLakeActions] = {"←", "↓", "→", "↑"};
+  static constexpr char kAscii[kNumLakeActions] = {'<', 'v', '>', '^'};
+  std::vector<ActionArrow> arrows;
+  for (int a = 0; a < kNumLakeActions; ++a) {
+    arrows.push_back({kGlyphs[a], kAscii[a], static_cast<double>(kColStep[a]),
+                      static_cast<double>(kRowStep[a])});
+  }
+  return {map.rows, map.cols, map.cells, std::move(kinds), std::move(arrows)};
+}
+
 }  // namespace
 
 int LakeMap::start_state() const {
@@ -270,7 +297,7 @@ Mdp BuildFrozenLake(const LakeMap& map, const FrozenLakeDynamics& dynamics) {
   }
   builder.SetStartState(map.start_state());
   builder.SetActionNames({"left", "down", "right", "up"});
-  builder.SetGrid(GridLayout{map.rows, map.cols, map.cells});
+  builder.SetGrid(LakeGridLayout(map));
   return std::move(builder).Build();
 }
 

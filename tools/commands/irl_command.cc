@@ -193,7 +193,7 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
         WithoutRoundOff(result.reward, setting.options);
     text +=
         "Recovered reward R(s)\n" + RenderValueGrid(*mdp.grid(), shown) + "\n";
-    text += "Expert policy (S start, H hole, G goal)\n" +
+    text += "Expert policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, setting.expert, ascii) + "\n";
   } else if (mdp.grid()) {
     text += StrFormat(

@@ -120,7 +120,8 @@ std::string TrainText(const LoadedModel& model,
   text += "\n";
   const DeterministicPolicy actions = MostLikelyActions(result.policy);
   if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
-    text += "Learned policy, most likely action (S start, H hole, G goal)\n" +
+    text += "Learned policy, most likely action (" +
+            PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, actions, ascii) + "\n";
   }
   const double relative_gap =

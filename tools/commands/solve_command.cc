@@ -80,7 +80,7 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
       FormatNumber(options.gamma).c_str(), result.summary.algorithm.c_str());
   if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
     text += "Values\n" + RenderValueGrid(*mdp.grid(), result.values) + "\n";
-    text += "Policy (S start, H hole, G goal)\n" +
+    text += "Policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, result.policy, ascii) + "\n";
   } else if (mdp.grid()) {
     text += StrFormat(

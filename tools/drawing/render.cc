@@ -16,13 +16,6 @@ bool NeedsExponents(std::span<const double> values) {
   });
 }
 
-const char* ActionArrow(int action, bool ascii) {
-  static const char* const kArrows[] = {"←", "↓", "→", "↑"};
-  static const char* const kAscii[] = {"<", "v", ">", "^"};
-  if (action < 0 || action > 3) return "?";
-  return ascii ? kAscii[action] : kArrows[action];
-}
-
 std::string RenderValueGrid(const GridLayout& grid,
                             std::span<const double> values) {
   const char* format = NeedsExponents(values) ? "%9.2e" : "%6.3f";
@@ -40,23 +33,42 @@ std::string RenderValueGrid(const GridLayout& grid,
 std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
                              bool ascii) {
   const GridLayout& grid = *mdp.grid();
+  const char ground = grid.ground().symbol;
   std::string text;
   for (int row = 0; row < grid.rows; ++row) {
     for (int col = 0; col < grid.cols; ++col) {
       const int s = row * grid.cols + col;
-      const char kind = grid.cell_of_state(s);
+      const char symbol = grid.cell_of_state(s);
       if (col > 0) text += "  ";
       if (mdp.is_terminal(s)) {
-        text += kind;
+        text += symbol;
         text += ' ';
         continue;
       }
-      text += kind == 'F' ? ' ' : kind;
-      text += ActionArrow(policy[s], ascii);
+      text += symbol == ground ? ' ' : symbol;
+      // One arrow per action: the builder checked the layout, the caller
+      // the policy.
+      const ActionArrow& arrow = grid.arrows[policy[s]];
+      if (ascii) {
+        text += arrow.ascii;
+      } else {
+        text += arrow.glyph;
+      }
     }
     text += '\n';
   }
   return text;
+}
+
+std::string PolicyGridKey(const GridLayout& grid) {
+  std::string key;
+  for (const CellKind& kind : std::span(grid.kinds).subspan(1)) {
+    if (!key.empty()) key += ", ";
+    key += kind.symbol;
+    key += ' ';
+    key += kind.name;
+  }
+  return key;
 }
 
 std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,

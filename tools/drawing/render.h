@@ -23,19 +23,20 @@ bool NeedsExponents(std::span<const double> values);
 std::string RenderValueGrid(const GridLayout& grid,
                             std::span<const double> values);
 
-// The policy as arrows (or "< v > ^" with `ascii`), each cell prefixed by its
-// mark: 'S' start, 'H' hole, ' ' frozen; goals and other terminal cells show
-// their letter alone, as no action is taken there.
+// The policy as the grid's arrows (their ASCII forms with `ascii`), each cell
+// prefixed by its kind's symbol, blank for the ground (on the lake "S←", " ↓",
+// "H→"); terminal cells show their symbol alone, as no action is taken there.
 std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
                              bool ascii);
+
+// What the symbols of a policy grid mean, every kind but the ground: "S start,
+// H hole, G goal" on the lake.
+std::string PolicyGridKey(const GridLayout& grid);
 
 // For MDPs without a grid: one line per shown state (Mdp::num_shown_states)
 // with its name, value (4 decimals, or an exponent as above) and action.
 std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
                              const DeterministicPolicy& policy);
-
-// The arrow of a lake action (0 left, 1 down, 2 right, 3 up).
-const char* ActionArrow(int action, bool ascii);
 
 }  // namespace bellman
 

@@ -7,7 +7,8 @@
 
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/planning/greedy.h"
-#include "bellman/tools/drawing/picture.h"
+#include "bellman/tools/drawing/grid_picture.h"
+#include "bellman/tools/drawing/line_chart.h"
 
 namespace bellman {
 

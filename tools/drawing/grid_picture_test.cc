@@ -1,76 +1,32 @@
-#include "bellman/tools/drawing/picture.h"
+#include "bellman/tools/drawing/grid_picture.h"
 
-#include <cairo.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <pugixml.hpp>
-#include <random>
 #include <span>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "bellman/algorithms/planning/planning.h"
 #include "bellman/mdp/base/error.h"
-#include "bellman/mdp/base/random.h"
 #include "bellman/mdp/base/strings.h"
+#include "bellman/tests/compass_world.h"
+#include "bellman/tests/decoded_png.h"
 #include "bellman/tests/random_mdp.h"
 #include "bellman/tests/svg_points.h"
-#include "bellman/tools/drawing/study_pictures.h"
 #include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
 namespace {
 
+using ::bellman::testing::DecodedPng;
+using ::bellman::testing::Luminance;
 using ::bellman::testing::SvgPoints;
-
-struct ReadState {
-  const std::string* bytes;
-  size_t offset = 0;
-};
-
-cairo_status_t ReadFromString(void* closure, unsigned char* data,
-                              unsigned int length) {
-  auto* state = static_cast<ReadState*>(closure);
-  if (state->offset + length > state->bytes->size()) {
-    return CAIRO_STATUS_READ_ERROR;
-  }
-  std::copy_n(state->bytes->data() + state->offset, length, data);
-  state->offset += length;
-  return CAIRO_STATUS_SUCCESS;
-}
-
-// A decoded PNG, read back with cairo's own decoder.
-class DecodedPng {
- public:
-  explicit DecodedPng(const std::string& bytes) {
-    ReadState state{&bytes};
-    surface_ =
-        cairo_image_surface_create_from_png_stream(&ReadFromString, &state);
-  }
-  ~DecodedPng() { cairo_surface_destroy(surface_); }
-  bool ok() const {
-    return cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS;
-  }
-  int width() const { return cairo_image_surface_get_width(surface_); }
-  int height() const { return cairo_image_surface_get_height(surface_); }
-  Rgb Pixel(double x, double y) const {
-    const unsigned char* data = cairo_image_surface_get_data(surface_);
-    const int stride = cairo_image_surface_get_stride(surface_);
-    const uint32_t pixel = *reinterpret_cast<const uint32_t*>(
-        data + static_cast<int>(y) * stride + static_cast<int>(x) * 4);
-    return {(pixel >> 16 & 0xFF) / 255.0, (pixel >> 8 & 0xFF) / 255.0,
-            (pixel & 0xFF) / 255.0};
-  }
-
- private:
-  cairo_surface_t* surface_;
-};
-
-double Luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 // The layout the drawing uses for an 8x8 lake with a title: 16 px margin, a
 // 28 px title band, 72 px cells (576 / 8 is capped at 72), a 32 px key under
@@ -85,48 +41,6 @@ struct Course {
   Mdp mdp = BuildFrozenLake(FrozenLake8x8Map());
   PlanningResult planned = Plan(mdp, PlanningOptions{});
 };
-
-TEST(ViridisColor, LightnessRisesWithTheValue) {
-  double previous = -1.0;
-  for (int k = 0; k <= 100; ++k) {
-    const double luminance = Luminance(ViridisColor(k / 100.0));
-    EXPECT_GT(luminance, previous) << k;
-    previous = luminance;
-  }
-  EXPECT_EQ(Luminance(ViridisColor(-3.0)), Luminance(ViridisColor(0.0)));
-  EXPECT_EQ(Luminance(ViridisColor(7.0)), Luminance(ViridisColor(1.0)));
-}
-
-// ColorBrewer's published RdBu, 11 classes, as the oracle: its classes sit at
-// t = k / 10, the middle one (#f7f7f7) at 0.5.
-TEST(DivergingColor, IsColorBrewersRdBuLightestInTheMiddle) {
-  const std::vector<std::string> rdbu = {
-      "#67001f", "#b2182b", "#d6604d", "#f4a582", "#fddbc7", "#f7f7f7",
-      "#d1e5f0", "#92c5de", "#4393c3", "#2166ac", "#053061"};
-  for (int k = 0; k <= 10; ++k) {
-    const Rgb c = DivergingColor(k / 10.0);
-    EXPECT_EQ(
-        StrFormat("#%02x%02x%02x", static_cast<int>(std::lround(c.r * 255)),
-                  static_cast<int>(std::lround(c.g * 255)),
-                  static_cast<int>(std::lround(c.b * 255))),
-        rdbu[k])
-        << k;
-  }
-  // Lightness falls from the middle outwards on both sides; red below the
-  // middle, blue above it.
-  for (int k = 1; k <= 50; ++k) {
-    const double out = k / 100.0;
-    const double in = (k - 1) / 100.0;
-    EXPECT_LT(Luminance(DivergingColor(0.5 + out)),
-              Luminance(DivergingColor(0.5 + in)))
-        << k;
-    EXPECT_LT(Luminance(DivergingColor(0.5 - out)),
-              Luminance(DivergingColor(0.5 - in)))
-        << k;
-    EXPECT_GT(DivergingColor(0.5 - out).r, DivergingColor(0.5 - out).b);
-    EXPECT_GT(DivergingColor(0.5 + out).b, DivergingColor(0.5 + out).r);
-  }
-}
 
 // The fill of each <rect class="cell">, by state, of the SVG picture of
 // `values` on `scale` over `mdp`.
@@ -457,209 +371,187 @@ TEST(GridPicture, LargeGridsBecomeAHeatMap) {
   EXPECT_EQ(document.select_nodes("/svg/rect[@class='cell']").size(), 0u);
 }
 
-// On a log axis each decade takes the same height and larger is higher;
-// NaN is left out, and 0 and negative values are triangles on the bottom
-// edge, at their x, that the legend explains.
-TEST(Curves, LogAxisSpacesDecadesEvenly) {
-  CurvePicture picture;
-  picture.log_y = true;
-  picture.curves.push_back({"halving", {1, 2, 3, 4}, {1.0, 0.1, 0.01, 0.001}});
-  picture.curves.push_back(
-      {"with gaps", {1, 2, 3, 4}, {0.5, 0.0, -1.0, std::nan("")}});
-  pugi::xml_document document;
-  ASSERT_TRUE(
-      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-  const pugi::xpath_node_set curves =
-      document.select_nodes("/svg/polyline[@class='curve']");
-  ASSERT_EQ(curves.size(), 2u);
-  const auto decades = SvgPoints(curves[0].node());
-  ASSERT_EQ(decades.size(), 4u);
-  for (size_t i = 1; i < decades.size(); ++i) {
-    EXPECT_GT(decades[i].first, decades[i - 1].first);
-    EXPECT_GT(decades[i].second, decades[i - 1].second);  // lower on screen
-    // The SVG writes 6 significant digits: 1e-3 of a pixel at this size,
-    // so differences of two coordinates agree within 2e-3.
-    EXPECT_NEAR(decades[i].second - decades[i - 1].second,
-                decades[1].second - decades[0].second, 2e-3);
-  }
-  const auto with_gaps = SvgPoints(curves[1].node());
-  ASSERT_EQ(with_gaps.size(), 1u);
-  const pugi::xpath_node_set below =
-      document.select_nodes("/svg/polygon[@class='at-or-below-zero']");
-  ASSERT_EQ(below.size(), 2u);
-  const pugi::xml_node frame =
-      document.select_node("/svg/rect[not(@class)][@fill='none']").node();
-  // The frame's stroke is 1 px wide, drawn inside the plot's edge.
-  const double bottom = frame.attribute("y").as_double() +
-                        frame.attribute("height").as_double() + 0.5;
-  // x = 2 and 3, as far right of the point at x = 1 as the decades' points.
-  for (size_t k = 0; k < below.size(); ++k) {
-    const auto tip = SvgPoints(below[k].node()).back();
-    EXPECT_NEAR(tip.first, decades[k + 1].first, 1e-3);
-    EXPECT_NEAR(tip.second, bottom, 1e-3);
-  }
-  EXPECT_NE(document.select_node("/svg/text[.='≤ 0, below the log axis']"),
-            pugi::xpath_node());
-  // Without such values, no triangle and no legend line for them.
-  picture.curves.pop_back();
-  pugi::xml_document positive;
-  ASSERT_TRUE(
-      positive.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-  EXPECT_TRUE(positive.select_nodes("/svg/polygon").empty());
-  EXPECT_FALSE(positive.select_node("/svg/text[.='≤ 0, below the log axis']"));
-  const DecodedPng png(DrawCurves(picture, PictureFormat::kPng));
-  EXPECT_TRUE(png.ok());
+// A world of its own (tests/compass_world.h): six kinds of cell, nine
+// actions. Its 3x4 grid draws in 72 px cells.
+
+// The colour an SVG writes for `c`, computed here: each component rounded to
+// the nearest of 256 steps.
+std::string Hex(Rgb c) {
+  return StrFormat("#%02x%02x%02x", static_cast<int>(std::lround(c.r * 255)),
+                   static_cast<int>(std::lround(c.g * 255)),
+                   static_cast<int>(std::lround(c.b * 255)));
 }
 
-// The legend goes to the corner where it hides the least of the curves: top
-// right over a curve that falls to the right; bottom right when one curve
-// runs along the top and another along the bottom on the left.
-TEST(Curves, TheLegendAvoidsTheCurves) {
-  const auto legend_is_high = [](const CurvePicture& picture) {
+std::vector<std::string> Texts(const pugi::xml_document& document,
+                               const char* query) {
+  std::vector<std::string> texts;
+  for (const pugi::xpath_node& node : document.select_nodes(query)) {
+    texts.push_back(node.node().child_value());
+  }
+  return texts;
+}
+
+// On the map alone every cell has its kind's fill, every marked kind's mark
+// carries its name as class (once per cell and once in the key), and the key
+// lists every kind but the meadow, in the world's order and words, each icon
+// in its kind's fill: the beacon, unmarked, by its fill alone.
+TEST(GridPicture, AWorldsOwnKindsGiveTheFillsMarksAndKey) {
+  const Mdp mdp = testing::CompassWorld();
+  const GridLayout& grid = *mdp.grid();
+  pugi::xml_document document;
+  const std::vector<std::string> fills =
+      CellFills(mdp, {}, ValueScale::kSequential, document);
+  for (int s = 0; s < 12; ++s) {
+    EXPECT_EQ(fills[s], Hex(grid.kind_of_state(s).fill)) << s;
+  }
+  EXPECT_EQ(Texts(document, "/svg/text[@text-anchor='start']"),
+            (std::vector<std::string>{"wall", "coin", "beacon",
+                                      "exit (terminal)", "swamp"}));
+  std::vector<std::string> icons;
+  for (const pugi::xpath_node& rect :
+       document.select_nodes("/svg/rect[not(@class)][@width='20']")) {
+    icons.push_back(rect.node().attribute("fill").as_string());
+  }
+  EXPECT_EQ(icons, (std::vector<std::string>{
+                       Hex(grid.kinds[1].fill), Hex(grid.kinds[2].fill),
+                       Hex(grid.kinds[3].fill), Hex(grid.kinds[4].fill),
+                       Hex(grid.kinds[5].fill)}));
+  // Cells of each kind in the 3x4 pattern "..W*~.BX..~.".
+  for (const auto& [query, count] :
+       {std::pair{"/svg/polygon[@class='wall']", 1 + 1},
+        std::pair{"/svg/circle[@class='coin']", 1 + 1},
+        std::pair{"/svg/rect[@class='exit']", 1 + 1},
+        std::pair{"/svg/polygon[@class='swamp']", 2 + 1},
+        std::pair{"//*[@class='beacon']", 0},
+        std::pair{"//*[@class='meadow']", 0}}) {
+    EXPECT_EQ(document.select_nodes(query).size(), static_cast<size_t>(count))
+        << query;
+  }
+  // The exit is terminal: its symbol in its cell, in bold.
+  EXPECT_EQ(Texts(document, "/svg/text[@font-weight='bold']"),
+            (std::vector<std::string>{"X"}));
+}
+
+// The PNG shows the same fills: sampled at (0.75, 0.75) of each cell, clear
+// of marks, symbols and arrows. Cairo keeps 16 bits a channel before writing
+// 8, so a channel may differ from the declared fill by one 8-bit step.
+TEST(GridPicture, AWorldsOwnFillsInPng) {
+  const Mdp mdp = testing::CompassWorld();
+  const DecodedPng png(
+      DrawGridPicture(mdp, GridPicture{}, PictureFormat::kPng));
+  ASSERT_TRUE(png.ok());
+  for (int s = 0; s < 12; ++s) {
+    const Rgb pixel = png.Pixel(kMargin + (s % 4 + 0.75) * kCell,
+                                kMargin + (s / 4 + 0.75) * kCell);
+    const Rgb fill = mdp.grid()->kind_of_state(s).fill;
+    EXPECT_NEAR(pixel.r, fill.r, 1.0 / 255) << s;
+    EXPECT_NEAR(pixel.g, fill.g, 1.0 / 255) << s;
+    EXPECT_NEAR(pixel.b, fill.b, 1.0 / 255) << s;
+  }
+}
+
+// With values the fills are the values', so only marks tell the kinds apart:
+// the unmarked beacon leaves the key, and the icons sit on the meadow's fill.
+// In cells under kMinVisibleMarkCellPixels (40x40: 14 px) the swamp, the
+// always-visible kind, is filled black on viridis, and no other cell is.
+TEST(GridPicture, AWorldsAlwaysVisibleKindOnValues) {
+  for (const int side : {3, 40}) {
+    SCOPED_TRACE(side);
+    const Mdp mdp = testing::CompassWorld(side, side + 1);
+    std::vector<double> values(mdp.num_states());
+    for (int s = 0; s < mdp.num_states(); ++s) values[s] = (s % 5) / 4.0;
     pugi::xml_document document;
-    EXPECT_TRUE(
-        document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-    const pugi::xpath_node legend =
-        document.select_node("/svg/rect[@class='legend']");
-    EXPECT_TRUE(legend);
-    const pugi::xpath_node_set curves =
-        document.select_nodes("/svg/polyline[@class='curve']");
-    double low = 1e300;
-    double high = -1e300;
-    for (const pugi::xpath_node& curve : curves) {
-      for (const auto& [x, y] : SvgPoints(curve.node())) {
-        low = std::min(low, y);
-        high = std::max(high, y);
-      }
+    const std::vector<std::string> fills =
+        CellFills(mdp, values, ValueScale::kSequential, document);
+    const GridLayout& grid = *mdp.grid();
+    const bool filled = side == 40;
+    EXPECT_EQ(
+        Texts(document, "/svg/text[@text-anchor='start'][not(@font-weight)]"),
+        (std::vector<std::string>{
+            "wall", "coin", "exit (terminal)",
+            filled ? "swamp (its value not shown)" : "swamp", "0", "0.25",
+            "0.5", "0.75", "1"}));
+    std::vector<std::string> icons;
+    for (const pugi::xpath_node& rect :
+         document.select_nodes("/svg/rect[not(@class)][@width='20']")) {
+      icons.push_back(rect.node().attribute("fill").as_string());
     }
-    return legend.node().attribute("y").as_double() < (low + high) / 2;
+    const std::string meadow = Hex(grid.ground().fill);
+    EXPECT_EQ(icons, (std::vector<std::string>{meadow, meadow, meadow,
+                                               filled ? "#000000" : meadow}));
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      const bool swamp = grid.kind_of_state(s).name == "swamp";
+      EXPECT_EQ(fills[s] == "#000000", filled && swamp) << s;
+    }
+  }
+}
+
+// Every non-terminal cell gets the arrow its action declares: a polygon whose
+// tip lies from its tail in the declared direction, diagonals as long as the
+// rest (0.56 of a cell), centred on the cell; staying put is a dot in the
+// middle. The SVG's 6 significant digits put coordinates within 5e-4 px.
+TEST(GridPicture, AWorldsOwnArrowsPointWhereItsActionsGo) {
+  const Mdp mdp = testing::CompassWorld();
+  const GridLayout& grid = *mdp.grid();
+  DeterministicPolicy policy(12);
+  for (int s = 0; s < 12; ++s) policy[s] = s % testing::kCompassActions;
+  GridPicture picture;
+  picture.policy = &policy;
+  pugi::xml_document document;
+  ASSERT_TRUE(document.load_string(
+      DrawGridPicture(mdp, picture, PictureFormat::kSvg).c_str()));
+  const auto state_at = [](double x, double y) {
+    return static_cast<int>((y - kMargin) / kCell) * 4 +
+           static_cast<int>((x - kMargin) / kCell);
   };
-  CurvePicture falls;
-  // Short of the axis' ends (0 and 3), where the inset box would not reach.
-  falls.curves.push_back({"falls", {0, 1, 2, 3}, {2.9, 2.9, 0.1, 0.1}});
-  EXPECT_TRUE(legend_is_high(falls));
-  CurvePicture ceiling;
-  ceiling.curves.push_back({"ceiling", {0, 3}, {2.9, 2.9}});
-  ceiling.curves.push_back({"floor on the left", {0, 1}, {0.1, 0.1}});
-  EXPECT_FALSE(legend_is_high(ceiling));
-}
-
-// A legend hides no curve drawn as a single dot either: with a floor along
-// the bottom and a dot in the top right, it takes the top left.
-TEST(Curves, TheLegendAvoidsASinglePoint) {
-  CurvePicture picture;
-  picture.curves.push_back({"floor", {0, 3}, {0.1, 0.1}});
-  picture.curves.push_back({"dot", {2.9}, {2.9}});
-  pugi::xml_document document;
-  ASSERT_TRUE(
-      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-  const pugi::xml_node legend =
-      document.select_node("/svg/rect[@class='legend']").node();
-  const pugi::xml_node frame =
-      document.select_node("/svg/rect[not(@class)][@fill='none']").node();
-  ASSERT_TRUE(legend && frame);
-  const double middle_x = frame.attribute("x").as_double() +
-                          frame.attribute("width").as_double() / 2;
-  const double middle_y = frame.attribute("y").as_double() +
-                          frame.attribute("height").as_double() / 2;
-  EXPECT_LT(legend.attribute("x").as_double(), middle_x);
-  EXPECT_LT(legend.attribute("y").as_double(), middle_y);
-}
-
-// The value axis of a curve, over ranges of every size and place: its labels
-// (the end-anchored texts) are evenly spaced by 1, 2 or 5 times a power of
-// ten, the first at or below the data and the last at or above it, within a
-// step of it, four to eight of them (the step is the first of those at least
-// a sixth of the range, so 2.4 to 6 steps span the data, and rounding its ends
-// out to whole steps adds less than two).
-TEST(Curves, ValueTicksAreRoundAndCoverTheData) {
-  Rng rng(1215);
-  std::uniform_real_distribution<double> exponent(-4.0, 4.0);
-  std::uniform_real_distribution<double> place(-5.0, 5.0);
-  for (int trial = 0; trial < 200; ++trial) {
-    const double width = std::pow(10.0, exponent(rng));
-    const double low = place(rng) * width;
-    const double high = low + width;
-    SCOPED_TRACE(StrFormat("[%.17g, %.17g]", low, high));
-    CurvePicture picture;
-    picture.curves.push_back({"c", {0, 1}, {low, high}});
-    pugi::xml_document document;
-    ASSERT_TRUE(
-        document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-    std::vector<double> ticks;
-    for (const pugi::xpath_node& label :
-         document.select_nodes("/svg/text[@text-anchor='end']")) {
-      ticks.push_back(std::stod(label.node().child_value()));
-    }
-    ASSERT_GE(ticks.size(), 4u);
-    ASSERT_LE(ticks.size(), 8u);
-    const double step = ticks[1] - ticks[0];
-    // Nudged up, so that a step a rounding short of 10^k counts as 10^k.
-    const double mantissa =
-        step / std::pow(10.0, std::floor(std::log10(step * (1.0 + 1e-9))));
-    EXPECT_TRUE(std::abs(mantissa - 1.0) < 1e-6 ||
-                std::abs(mantissa - 2.0) < 1e-6 ||
-                std::abs(mantissa - 5.0) < 1e-6)
-        << step;
-    // Labels carry 6 significant digits.
-    const double rounding = 1e-5 * std::max(std::abs(low), std::abs(high));
-    for (size_t i = 1; i < ticks.size(); ++i) {
-      EXPECT_NEAR(ticks[i] - ticks[i - 1], step, rounding + 1e-9 * step);
-    }
-    EXPECT_LE(ticks.front(), low + rounding);
-    EXPECT_GT(ticks.front(), low - step);
-    EXPECT_GE(ticks.back(), high - rounding);
-    EXPECT_LT(ticks.back(), high + step);
+  const auto centre_of = [](int s) {
+    return std::pair{kMargin + (s % 4 + 0.5) * kCell,
+                     kMargin + (s / 4 + 0.5) * kCell};
+  };
+  std::vector<int> arrows(12, 0);
+  for (const pugi::xpath_node& arrow :
+       document.select_nodes("/svg/polygon[@class='arrow']")) {
+    const auto points = SvgPoints(arrow.node());
+    ASSERT_EQ(points.size(), 7u);
+    const double tail_x = (points[0].first + points[6].first) / 2;
+    const double tail_y = (points[0].second + points[6].second) / 2;
+    const auto [tip_x, tip_y] = points[3];
+    const int s = state_at((tail_x + tip_x) / 2, (tail_y + tip_y) / 2);
+    ASSERT_TRUE(s >= 0 && s < 12);
+    ++arrows[s];
+    const ActionArrow& declared = grid.arrows[policy[s]];
+    EXPECT_NEAR(std::atan2(tip_y - tail_y, tip_x - tail_x),
+                std::atan2(declared.dy, declared.dx), 1e-4)
+        << s;
+    EXPECT_NEAR(std::hypot(tip_x - tail_x, tip_y - tail_y), 0.56 * kCell, 2e-3)
+        << s;
+    EXPECT_NEAR((tail_x + tip_x) / 2, centre_of(s).first, 2e-3) << s;
+    EXPECT_NEAR((tail_y + tip_y) / 2, centre_of(s).second, 2e-3) << s;
   }
-}
-
-// The learning curve is the gap J* - J on a log axis, one point per recorded
-// exact J (NaN: not recorded, no point); a J at the optimum or above it by
-// round-off has a gap <= 0, drawn as a triangle on the bottom edge.
-TEST(LearningCurvePicture, PlotsTheGapToTheOptimum) {
-  constexpr double kOptimum = 0.8;
-  PolicyGradientResult result;
-  const std::vector<double> exact = {-10.6, 0.5,      std::nan(""),
-                                     0.79,  kOptimum, kOptimum + 1e-15};
-  for (size_t i = 0; i < exact.size(); ++i) {
-    result.learning_curve.push_back({static_cast<int>(100 * i), 0.0, exact[i]});
+  for (const pugi::xpath_node& dot :
+       document.select_nodes("/svg/circle[@class='arrow']")) {
+    const double x = dot.node().attribute("cx").as_double();
+    const double y = dot.node().attribute("cy").as_double();
+    const int s = state_at(x, y);
+    ASSERT_TRUE(s >= 0 && s < 12);
+    ++arrows[s];
+    EXPECT_EQ(grid.arrows[policy[s]].glyph, "·") << s;
+    EXPECT_NEAR(x, centre_of(s).first, 1e-3);
+    EXPECT_NEAR(y, centre_of(s).second, 1e-3);
+    EXPECT_GT(dot.node().attribute("r").as_double(), 0.0);
   }
-  const LearningRun run{"run", &result};
-  const CurvePicture picture = LearningCurvePicture("t", {&run, 1}, kOptimum);
-  EXPECT_TRUE(picture.log_y);
-  ASSERT_EQ(picture.curves.size(), 1u);
-  EXPECT_EQ(picture.curves[0].x, (std::vector<double>{0, 100, 300, 400, 500}));
-  const std::vector<double>& gap = picture.curves[0].y;
-  ASSERT_EQ(gap.size(), 5u);
-  EXPECT_DOUBLE_EQ(gap[0], 11.4);
-  EXPECT_DOUBLE_EQ(gap[1], kOptimum - 0.5);
-  EXPECT_DOUBLE_EQ(gap[2], kOptimum - 0.79);
-  EXPECT_EQ(gap[3], 0.0);
-  EXPECT_LT(gap[4], 0.0);
-  pugi::xml_document document;
-  ASSERT_TRUE(
-      document.load_string(DrawCurves(picture, PictureFormat::kSvg).c_str()));
-  EXPECT_EQ(
-      SvgPoints(document.select_node("/svg/polyline[@class='curve']").node())
-          .size(),
-      3u);
-  EXPECT_EQ(
-      document.select_nodes("/svg/polygon[@class='at-or-below-zero']").size(),
-      2u);
-}
-
-TEST(Curves, MismatchedLengthsAreRefused) {
-  CurvePicture picture;
-  EXPECT_THROW(DrawCurves(picture, PictureFormat::kPng), InvalidInput);
-  picture.curves.push_back({"short", {1, 2, 3}, {1, 2}});
-  EXPECT_THROW(DrawCurves(picture, PictureFormat::kPng), InvalidInput);
+  for (int s = 0; s < 12; ++s) {
+    EXPECT_EQ(arrows[s], mdp.is_terminal(s) ? 0 : 1) << s;
+  }
+  // Nine actions have nine arrows: a tenth is refused.
+  policy[0] = testing::kCompassActions;
+  EXPECT_THAT([&] { DrawGridPicture(mdp, picture, PictureFormat::kSvg); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  "action 9 has no arrow: this grid draws actions 0 to 8"));
 }
 
 TEST(GridPicture, BadRequestsAreRefused) {
   const Course course;
-  EXPECT_THROW(PictureFormatOfPath("values.jpg"), InvalidInput);
-  EXPECT_THROW(PictureFormatOfPath("values"), InvalidInput);
-  EXPECT_EQ(PictureFormatOfPath("a/b.SVG"), PictureFormat::kSvg);
   GridPicture picture;
   const std::vector<double> short_values(3, 0.0);
   picture.values = short_values;
