@@ -68,6 +68,19 @@ bool KindsAreValid(const std::vector<CellKind>& kinds, std::string* error) {
                ": its fill's components must be in [0, 1]";
       return false;
     }
+    if (static_cast<int>(kind.mark) < static_cast<int>(CellMark::kNone) ||
+        static_cast<int>(kind.mark) > static_cast<int>(CellMark::kCross)) {
+      *error = StrFormat("grid cell kind %s: mark %d is none of CellMark's",
+                         symbol.c_str(), static_cast<int>(kind.mark));
+      return false;
+    }
+    if (&kind == &kinds.front() &&
+        (kind.mark != CellMark::kNone || kind.always_visible)) {
+      *error = "grid cell kind " + symbol +
+               " is the ground (the first kind): it has no mark and is not "
+               "always visible";
+      return false;
+    }
     if (kind.always_visible && always_visible != nullptr) {
       *error = StrFormat(
           "grid cell kinds %s and %s are both always visible; at most one "

@@ -71,9 +71,9 @@ struct GridLayout {
   int cols = 0;
   std::vector<char> cells = {};  // rows * cols kind symbols, row-major
   // Every kind of cell, each symbol once. The first is the ground, the
-  // ordinary cell most of the map is (the lake's frozen F): unmarked, left
-  // out of the keys, blank before its arrows in text grids, and the backdrop
-  // of the key's icons on pictures of values.
+  // ordinary cell most of the map is (the lake's frozen F): without a mark,
+  // not always visible, left out of the keys, blank before its arrows in text
+  // grids, and the backdrop of the key's icons on pictures of values.
   std::vector<CellKind> kinds = {};
   std::vector<ActionArrow> arrows = {};  // one per action
 

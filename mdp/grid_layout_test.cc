@@ -78,6 +78,18 @@ INSTANTIATE_TEST_SUITE_P(
             "FillNaN", [](GridLayout& g) { g.kinds[2].fill.b = kNaN; },
             "grid cell kind '*': its fill's components must be in [0, 1]"},
         LayoutErrorCase{
+            "UnknownMark",
+            [](GridLayout& g) { g.kinds[1].mark = static_cast<CellMark>(17); },
+            "grid cell kind 'W': mark 17 is none of CellMark's"},
+        LayoutErrorCase{"MarkedGround",
+                        [](GridLayout& g) { g.kinds[0].mark = CellMark::kDot; },
+                        "grid cell kind '.' is the ground (the first kind): "
+                        "it has no mark and is not always visible"},
+        LayoutErrorCase{"AlwaysVisibleGround",
+                        [](GridLayout& g) { g.kinds[0].always_visible = true; },
+                        "grid cell kind '.' is the ground (the first kind): "
+                        "it has no mark and is not always visible"},
+        LayoutErrorCase{
             "TwoAlwaysVisible",
             [](GridLayout& g) { g.kinds[2].always_visible = true; },
             "grid cell kinds '*' and '~' are both always visible; at most "
