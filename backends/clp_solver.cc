@@ -156,6 +156,13 @@ class ClpSolver final : public LpSolver {
   // hands it a largest entry in [2^-4, 2^30)).
   LpLimits limits() const override { return {1e-20}; }
 
+  // initialSolve hands the limits only to the crossover after the barrier.
+  LpMethodCapabilities capabilities(LpMethod method) const override {
+    LpMethodCapabilities can;
+    if (method == LpMethod::kBarrier) can.honours_limits = false;
+    return can;
+  }
+
   LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,
                 const LpOptions& options, const Stopwatch& stopwatch,
                 LpResult& result) const override {

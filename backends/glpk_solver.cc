@@ -322,6 +322,18 @@ class GlpkSolver final : public LpSolver {
   // largest are as many orders below the 1e-7 tolerances as CLP's drop.
   LpLimits limits() const override { return {1e-20}; }
 
+  // glp_interior takes no limits, has no crossover and does not count its
+  // iterations.
+  LpMethodCapabilities capabilities(LpMethod method) const override {
+    LpMethodCapabilities can;
+    if (method == LpMethod::kBarrier) {
+      can.honours_limits = false;
+      can.returns_vertex = false;
+      can.counts_iterations = false;
+    }
+    return can;
+  }
+
   LpOutcome Run(const LpProblem& problem, const LpColumnMatrix& matrix,
                 const LpOptions& options, const Stopwatch& stopwatch,
                 LpResult& result) const override {

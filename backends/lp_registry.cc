@@ -1,56 +1,55 @@
 #include "bellman/backends/lp_registry.h"
 
-#include "bellman/mdp/base/error.h"
-
-#ifdef BELLMAN_HAVE_GLPK
-#include "bellman/backends/glpk_solver.h"
-#endif
-#ifdef BELLMAN_HAVE_CLP
 #include "bellman/backends/clp_solver.h"
-#endif
+#include "bellman/backends/glpk_solver.h"
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 namespace {
 
-struct Backend {
-  const char* name;
-  std::unique_ptr<LpSolver> (*create)();
-};
+using LpSolverFactory = std::unique_ptr<LpSolver> (*)();
 
-// A plain table rather than self-registering objects: static initialisers in a
-// static library are dropped by the linker when nothing references their file.
-const std::vector<Backend>& Backends() {
-  static const std::vector<Backend> backends = {
+// The one list of backends, one line each, in the order AvailableLpBackends
+// gives (the first is the default); each solver says its own name and
+// capabilities. A backend whose library is optional is compiled only when its
+// CMake option defines BELLMAN_HAVE_<NAME>. A plain table rather than
+// self-registering objects: static initialisers in a static library are
+// dropped by the linker when nothing references their file.
+const std::vector<LpSolverFactory>& Factories() {
+  static const std::vector<LpSolverFactory> factories = {
 #ifdef BELLMAN_HAVE_GLPK
-      {"glpk", &NewGlpkSolver},
+      &NewGlpkSolver,
 #endif
 #ifdef BELLMAN_HAVE_CLP
-      {"clp", &NewClpSolver},
+      &NewClpSolver,
 #endif
   };
-  return backends;
+  return factories;
 }
 
 }  // namespace
 
 std::vector<std::string> AvailableLpBackends() {
   std::vector<std::string> names;
-  for (const Backend& backend : Backends()) names.emplace_back(backend.name);
+  for (const LpSolverFactory factory : Factories()) {
+    names.push_back(factory()->name());
+  }
   return names;
 }
 
+std::string AvailableLpBackendList() {
+  const std::string list = JoinNames(AvailableLpBackends());
+  return list.empty() ? "none (no LP backend compiled in)" : list;
+}
+
 std::unique_ptr<LpSolver> CreateLpSolver(const std::string& name) {
-  for (const Backend& backend : Backends()) {
-    if (name == backend.name) return backend.create();
+  for (const LpSolverFactory factory : Factories()) {
+    std::unique_ptr<LpSolver> solver = factory();
+    if (solver->name() == name) return solver;
   }
-  std::string available;
-  for (const Backend& backend : Backends()) {
-    if (!available.empty()) available += ", ";
-    available += backend.name;
-  }
-  if (available.empty()) available = "none (built without GLPK and CLP)";
   throw InvalidInput("unknown LP backend '" + name +
-                     "'; available: " + available);
+                     "'; available: " + AvailableLpBackendList());
 }
 
 }  // namespace bellman

@@ -9,9 +9,14 @@
 
 namespace bellman {
 
-// The names of the LP backends compiled into this build, in a fixed order:
-// "glpk" first, then "clp". Empty when the library was built with neither.
+// The names of the LP backends compiled into this build, in the registry's
+// order (lp_registry.cc); the first is the default. Empty when the library was
+// built with none.
 std::vector<std::string> AvailableLpBackends();
+
+// Those names joined by ", " as messages list them ("glpk, clp"), or
+// "none (no LP backend compiled in)".
+std::string AvailableLpBackendList();
 
 // A new solver for the backend called name. Throws InvalidInput for a name that
 // is unknown or not compiled in, listing the available ones:

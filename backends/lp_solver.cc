@@ -12,18 +12,35 @@
 
 namespace bellman {
 
+namespace {
+
+// One table for both directions, so that a name cannot parse to another method
+// than the one it names.
+struct LpMethodEntry {
+  LpMethod method;
+  const char* name;
+};
+constexpr LpMethodEntry kLpMethodNames[] = {
+    {LpMethod::kAutomatic, "automatic"},
+    {LpMethod::kPrimalSimplex, "primal-simplex"},
+    {LpMethod::kDualSimplex, "dual-simplex"},
+    {LpMethod::kBarrier, "barrier"},
+};
+
+}  // namespace
+
 const char* LpMethodName(LpMethod method) {
-  switch (method) {
-    case LpMethod::kAutomatic:
-      return "automatic";
-    case LpMethod::kPrimalSimplex:
-      return "primal_simplex";
-    case LpMethod::kDualSimplex:
-      return "dual_simplex";
-    case LpMethod::kBarrier:
-      return "barrier";
+  for (const LpMethodEntry& entry : kLpMethodNames) {
+    if (entry.method == method) return entry.name;
   }
   return "unknown";
+}
+
+std::optional<LpMethod> ParseLpMethod(std::string_view name) {
+  for (const LpMethodEntry& entry : kLpMethodNames) {
+    if (name == entry.name) return entry.method;
+  }
+  return std::nullopt;
 }
 
 const char* LpStatusName(LpStatus status) {
@@ -259,15 +276,19 @@ LpResult LpSolver::Solve(const LpProblem& problem,
       LeaveOutNegligible(limits().smallest_coefficient, matrix);
   LpResult result;
   LpOutcome outcome;
-  if (options.method == LpMethod::kBarrier &&
-      (!std::isinf(options.time_limit_seconds) ||
-       options.iteration_limit != std::numeric_limits<int>::max())) {
-    // glp_interior takes neither limit, and CLP's initialSolve hands them only
-    // to the crossover after the barrier: a limit would be silently exceeded.
-    outcome =
-        LpOutcome::Error(name() +
-                         ": the barrier method supports neither a time limit "
-                         "nor an iteration limit");
+  const LpMethodCapabilities can = capabilities(options.method);
+  const bool limited =
+      !std::isinf(options.time_limit_seconds) ||
+      options.iteration_limit != std::numeric_limits<int>::max();
+  if (!can.available) {
+    outcome = LpOutcome::Error(StrFormat("%s: has no %s method", name().c_str(),
+                                         LpMethodName(options.method)));
+  } else if (limited && !can.honours_limits) {
+    // A limit the method cannot take would be silently exceeded.
+    outcome = LpOutcome::Error(
+        StrFormat("%s: the %s method supports neither a time limit nor an "
+                  "iteration limit",
+                  name().c_str(), LpMethodName(options.method)));
   } else {
     outcome = Run(scaled, matrix, options, stopwatch, result);
   }

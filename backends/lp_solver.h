@@ -2,7 +2,9 @@
 #define BELLMAN_BACKENDS_LP_SOLVER_H_
 
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bellman/backends/lp_problem.h"
@@ -12,11 +14,21 @@ namespace bellman {
 
 // The algorithm a backend runs. kAutomatic lets the backend choose: GLPK runs
 // its dual simplex, CLP picks one from the problem's shape. Each backend's
-// header says what it does for each method.
+// header says what it does for each method, and its capabilities() what it
+// promises.
 enum class LpMethod { kAutomatic, kPrimalSimplex, kDualSimplex, kBarrier };
 
-// "automatic", "primal_simplex", "dual_simplex", "barrier".
+// Every method, in the order of the enum (the order --help lists them).
+inline constexpr LpMethod kLpMethods[] = {
+    LpMethod::kAutomatic, LpMethod::kPrimalSimplex, LpMethod::kDualSimplex,
+    LpMethod::kBarrier};
+
+// "automatic", "primal-simplex", "dual-simplex", "barrier": the names
+// --lp-method takes.
 const char* LpMethodName(LpMethod method);
+
+// The method called name, or nullopt for a name LpMethodName never returns.
+std::optional<LpMethod> ParseLpMethod(std::string_view name);
 
 struct LpOptions {
   // Largest violation of a bound that still counts as feasible, and largest
@@ -52,7 +64,7 @@ enum class LpStatus {
   // improves without limit.
   kUnbounded,
   // The backend proved that the dual has no feasible solution, so the problem
-  // is infeasible or unbounded, but could not tell which. Both backends rerun
+  // is infeasible or unbounded, but could not tell which. GLPK and CLP rerun
   // the primal simplex before settling for this answer, so it is rare.
   kInfeasibleOrUnbounded,
   // Stopped by LpOptions::iteration_limit (or the backend's own limit).
@@ -177,6 +189,30 @@ int LpScalingExponent(double largest);
 // stop within a few tolerances, so such a point is a failure, not rounding.
 inline constexpr double kOptimumViolationFactor = 1000.0;
 
+// What a backend promises for one method. LpSolver::Solve acts on it (a method
+// that is not available, or a limit the method does not honour, is refused
+// with kError before the backend runs), and the shared test suite of
+// backends/lp_solver_test.cc checks each backend against its own promises, so
+// that a backend states them once, beside its code.
+struct LpMethodCapabilities {
+  // The backend has the method; Solve refuses it otherwise.
+  bool available = true;
+  // Stops at LpOptions::iteration_limit and time_limit_seconds. Without it a
+  // finite limit is refused rather than silently exceeded.
+  bool honours_limits = true;
+  // An optimum is a basic solution (a simplex, or a barrier with crossover),
+  // exact up to rounding; otherwise a point within the method's own gap
+  // (about 1e-8 relative), which the suite checks to 1e-6.
+  bool returns_vertex = true;
+  // An optimum comes with the row duals and the reduced costs; otherwise those
+  // vectors are empty.
+  bool returns_duals = true;
+  // LpResult::iterations is counted (>= 0); otherwise it is -1 for an optimum.
+  bool counts_iterations = true;
+  // Reports kInfeasible or kUnbounded rather than kInfeasibleOrUnbounded.
+  bool distinguishes_infeasible_from_unbounded = true;
+};
+
 // A linear-programming backend. Implementations are stateless: Solve may be
 // called any number of times, on any problems. Whether two calls may run at
 // once on different threads depends on the backend; assume not.
@@ -184,22 +220,25 @@ class LpSolver {
  public:
   virtual ~LpSolver() = default;
 
-  // The registry name: "glpk", "clp".
+  // The registry name, lower case: what --lp-backend takes.
   virtual std::string name() const = 0;
 
   // The matrix entries the backend represents (see LpLimits).
   virtual LpLimits limits() const = 0;
 
+  // What the backend promises when it runs `method`.
+  virtual LpMethodCapabilities capabilities(LpMethod method) const = 0;
+
   // Solves problem with options. Throws InvalidInput if problem.Validate()
   // throws or options.IsValid() fails; every other outcome, failures of the
-  // backend included, is reported in the result. The barrier method with a time
-  // or iteration limit is an error: no backend's barrier honours them. So is
-  // an optimum that breaks a bound of the problem the backend was given by more
-  // than kOptimumViolationFactor allows (after scaling, so relative to the
-  // problem's own magnitudes). Costs, bounds and matrices of any finite
-  // magnitude are solved, scaled as LpLimits and kLpUnscaledLowest say; the
-  // result is in the problem's own units, and its message says how many
-  // entries were left out.
+  // backend included, is reported in the result. A method the backend's
+  // capabilities() do not make available is an error, and so is a time or
+  // iteration limit for a method that does not honour limits. So is an optimum
+  // that breaks a bound of the problem the backend was given by more than
+  // kOptimumViolationFactor allows (after scaling, so relative to the problem's
+  // own magnitudes). Costs, bounds and matrices of any finite magnitude are
+  // solved, scaled as LpLimits and kLpUnscaledLowest say; the result is in the
+  // problem's own units, and its message says how many entries were left out.
   //
   // No finite input reaches a backend's assertion. A problem whose entries
   // span many orders may still be solved less accurately than the tolerances

@@ -18,8 +18,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -39,39 +42,22 @@ using ::testing::StartsWith;
 
 constexpr double kInf = LpProblem::kInfinity;
 
-// One backend and method, with what the pair can promise; a test asks for less
-// where a capability is missing, instead of naming backends.
+// One backend and method, with what the backend declares for it; a test asks
+// for less where a capability is missing, instead of naming backends.
 struct LpCase {
   std::string backend;
   LpMethod method;
-  // Reports kInfeasible or kUnbounded rather than kInfeasibleOrUnbounded.
-  bool distinguishes_infeasible_from_unbounded = true;
-  // Stops at LpOptions::iteration_limit and time_limit_seconds; without it a
-  // finite limit is refused with kError.
-  bool honours_limits = true;
-  // The primal solution is a vertex (simplex, or barrier with crossover), so it
-  // is exact up to rounding rather than within the barrier's gap.
-  bool returns_vertex = true;
+  LpMethodCapabilities can;
 };
 
-LpCase MakeCase(const std::string& backend, LpMethod method) {
-  LpCase c{backend, method};
-  if (method == LpMethod::kBarrier) {
-    // Neither glp_interior nor CLP's barrier can be stopped by our limits.
-    c.honours_limits = false;
-    // glp_interior has no crossover.
-    c.returns_vertex = backend != "glpk";
-  }
-  return c;
-}
-
+// Every available method of every registered backend.
 std::vector<LpCase> AllCases() {
   std::vector<LpCase> cases;
   for (const std::string& backend : AvailableLpBackends()) {
-    for (const LpMethod method :
-         {LpMethod::kAutomatic, LpMethod::kPrimalSimplex,
-          LpMethod::kDualSimplex, LpMethod::kBarrier}) {
-      cases.push_back(MakeCase(backend, method));
+    const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+    for (const LpMethod method : kLpMethods) {
+      const LpMethodCapabilities can = solver->capabilities(method);
+      if (can.available) cases.push_back({backend, method, can});
     }
   }
   return cases;
@@ -81,8 +67,13 @@ void PrintTo(const LpCase& c, std::ostream* os) {
   *os << c.backend << " " << LpMethodName(c.method);
 }
 
+// gtest names hold letters, digits and underscores only.
 std::string CaseName(const ::testing::TestParamInfo<LpCase>& info) {
-  return info.param.backend + "_" + LpMethodName(info.param.method);
+  std::string name = info.param.backend + "_" + LpMethodName(info.param.method);
+  std::replace_if(
+      name.begin(), name.end(),
+      [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+  return name;
 }
 
 // How far (x, y) is from satisfying the optimality conditions, with d = c - A'y
@@ -133,7 +124,9 @@ class LpSolverTest : public ::testing::TestWithParam<LpCase> {
     options_.method = GetParam().method;
   }
 
-  double tolerance() const { return GetParam().returns_vertex ? 1e-7 : 1e-6; }
+  double tolerance() const {
+    return GetParam().can.returns_vertex ? 1e-7 : 1e-6;
+  }
 
   LpResult Solve(const LpProblem& lp) const {
     return solver_->Solve(lp, options_);
@@ -150,6 +143,15 @@ class LpSolverTest : public ::testing::TestWithParam<LpCase> {
     EXPECT_NEAR(result.objective, lp.ObjectiveValue(result.primal),
                 tolerance());
     EXPECT_EQ(result.primal.size(), static_cast<size_t>(lp.num_cols()));
+    if (GetParam().can.counts_iterations) {
+      EXPECT_GE(result.iterations, 0);
+    }
+    if (!GetParam().can.returns_duals) {
+      EXPECT_TRUE(result.dual.empty());
+      EXPECT_TRUE(result.reduced_costs.empty());
+      EXPECT_LE(lp.MaxBoundViolation(result.primal), tolerance());
+      return result;
+    }
     EXPECT_EQ(result.dual.size(), static_cast<size_t>(lp.num_rows()));
     EXPECT_EQ(result.reduced_costs.size(), static_cast<size_t>(lp.num_cols()));
     const OptimalityCheck check = CheckOptimality(lp, result);
@@ -157,6 +159,13 @@ class LpSolverTest : public ::testing::TestWithParam<LpCase> {
     EXPECT_LE(check.dual_violation, tolerance());
     EXPECT_LE(check.duality_gap, tolerance());
     return result;
+  }
+
+  // Row duals or reduced costs, where the backend returns them (SolveOptimal
+  // has checked that they are empty where it does not).
+  void ExpectDualsNear(const std::vector<double>& actual,
+                       const std::vector<double>& expected) const {
+    if (GetParam().can.returns_duals) ExpectNear(actual, expected);
   }
 
   void ExpectNear(const std::vector<double>& actual,
@@ -168,7 +177,7 @@ class LpSolverTest : public ::testing::TestWithParam<LpCase> {
   }
 
   LpStatus ExpectedStatus(LpStatus proven) const {
-    return GetParam().distinguishes_infeasible_from_unbounded
+    return GetParam().can.distinguishes_infeasible_from_unbounded
                ? proven
                : LpStatus::kInfeasibleOrUnbounded;
   }
@@ -202,8 +211,8 @@ LpProblem Wyndor() {
 TEST_P(LpSolverTest, TwoVariableMaximum) {
   const LpResult result = SolveOptimal(Wyndor(), 36);
   ExpectNear(result.primal, {2, 6});
-  ExpectNear(result.dual, {0, 1.5, 1});
-  ExpectNear(result.reduced_costs, {0, 0});
+  ExpectDualsNear(result.dual, {0, 1.5, 1});
+  ExpectDualsNear(result.reduced_costs, {0, 0});
   EXPECT_GE(result.seconds, 0.0);
   EXPECT_THAT(result.BriefReport(), StartsWith("optimal, objective "));
 }
@@ -221,8 +230,8 @@ TEST_P(LpSolverTest, MinimumWithEqualityRows) {
   lp.AddRow(1, 1, {{y, 1}, {z, -1}});
   const LpResult result = SolveOptimal(lp, 7);
   ExpectNear(result.primal, {5, 1, 0});
-  ExpectNear(result.dual, {1, 1});
-  ExpectNear(result.reduced_costs, {0, 0, 3});
+  ExpectDualsNear(result.dual, {1, 1});
+  ExpectDualsNear(result.reduced_costs, {0, 0, 3});
 }
 
 // -1 <= x - y <= 1, 2 <= x + 3y <= 12, x, y >= 0.
@@ -260,7 +269,7 @@ TEST_P(LpSolverTest, FreeVariables) {
   lp.AddRow(-7, kInf, {{x, 3}, {y, 1}});
   const LpResult result = SolveOptimal(lp, -3);
   ExpectNear(result.primal, {-2, -1});
-  ExpectNear(result.dual, {0.4, 0.2});
+  ExpectDualsNear(result.dual, {0.4, 0.2});
 }
 
 // The offset adds to the objective in both senses (CLP subtracts its own).
@@ -294,8 +303,8 @@ TEST_P(LpSolverTest, ObjectiveOffsetWhenMinimising) {
 TEST_P(LpSolverTest, DualsOfMinimisation) {
   const LpResult result = SolveOptimal(CoveringMin(), 9);
   ExpectNear(result.primal, {3, 1});
-  ExpectNear(result.dual, {1.5, 0.5});
-  ExpectNear(result.reduced_costs, {0, 0});
+  ExpectDualsNear(result.dual, {1.5, 0.5});
+  ExpectDualsNear(result.reduced_costs, {0, 0});
 }
 
 // max 3x + 2y, x + y <= 4, x + 3y <= 6, x, y >= 0: vertices (4, 0) -> 12,
@@ -310,8 +319,8 @@ TEST_P(LpSolverTest, DualsOfMaximisation) {
   lp.AddRow(-kInf, 6, {{x, 1}, {y, 3}});
   const LpResult result = SolveOptimal(lp, 12);
   ExpectNear(result.primal, {4, 0});
-  ExpectNear(result.dual, {3, 0});
-  ExpectNear(result.reduced_costs, {0, -1});
+  ExpectDualsNear(result.dual, {3, 0});
+  ExpectDualsNear(result.reduced_costs, {0, -1});
 }
 
 // max 3x + 2y, 0 <= x <= 3, x + y <= 4, y >= 0: x at its upper bound 3, y = 1
@@ -324,8 +333,8 @@ TEST_P(LpSolverTest, ReducedCostOfColumnAtUpperBound) {
   lp.AddRow(-kInf, 4, {{x, 1}, {y, 1}});
   const LpResult result = SolveOptimal(lp, 11);
   ExpectNear(result.primal, {3, 1});
-  ExpectNear(result.dual, {2});
-  ExpectNear(result.reduced_costs, {1, 0});
+  ExpectDualsNear(result.dual, {2});
+  ExpectDualsNear(result.reduced_costs, {1, 0});
 }
 
 // x + y <= 1 and x + y >= 3 cannot both hold.
@@ -400,7 +409,7 @@ TEST_P(LpSolverTest, DegenerateBeale) {
   lp.AddRow(-kInf, 1, {{x3, 1}});
   const LpResult result = SolveOptimal(lp, -0.05);
   ExpectNear(result.primal, {0.04, 0, 1, 0});
-  ExpectNear(result.dual, {0, -1.5, -0.05});
+  ExpectDualsNear(result.dual, {0, -1.5, -0.05});
 }
 
 // max 2x + y, x <= 1, y <= 1, x + y <= 2, x, y >= 0: three rows are active at
@@ -481,11 +490,12 @@ TEST_P(LpSolverTest, CostsAndBoundsOfAnyMagnitude) {
       SCOPED_TRACE(StrFormat("cost x %g, bound x %g", cost, bound));
       const LpResult result = Solve(ScaledWyndor(cost, bound));
       ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
-      const double relative = GetParam().returns_vertex ? 1e-9 : 1e-6;
+      const double relative = GetParam().can.returns_vertex ? 1e-9 : 1e-6;
       EXPECT_NEAR(result.objective / (cost * bound), 36, 36 * relative);
       ASSERT_EQ(result.primal.size(), 2u);
       EXPECT_NEAR(result.primal[0] / bound, 2, 2 * relative);
       EXPECT_NEAR(result.primal[1] / bound, 6, 6 * relative);
+      if (!GetParam().can.returns_duals) continue;
       ASSERT_EQ(result.dual.size(), 3u);
       EXPECT_NEAR(result.dual[1] / cost, 1.5, 1.5 * relative);
       EXPECT_NEAR(result.dual[2] / cost, 1, relative);
@@ -540,7 +550,9 @@ TEST_P(LpSolverTest, MatrixOfAnyMagnitude) {
     ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
     EXPECT_NEAR(result.objective, 1, tolerance()) << m;
     EXPECT_NEAR(result.primal[0], 1, tolerance()) << m;
-    EXPECT_NEAR(result.dual[0] * m, 1, tolerance()) << m;
+    if (GetParam().can.returns_duals) {
+      EXPECT_NEAR(result.dual[0] * m, 1, tolerance()) << m;
+    }
   }
 }
 
@@ -573,7 +585,7 @@ TEST_P(LpSolverTest, IterationLimit) {
   const LpProblem lp = RandomBoxedLp(rng, 60, 40, 1.0);
   options_.iteration_limit = 1;
   const LpResult result = Solve(lp);
-  if (GetParam().honours_limits) {
+  if (GetParam().can.honours_limits) {
     EXPECT_EQ(result.status, LpStatus::kIterationLimit) << result.message;
     EXPECT_EQ(result.call_status, LpCallStatus::kWarning);
     EXPECT_LE(result.iterations, 1);
@@ -589,7 +601,7 @@ TEST_P(LpSolverTest, TimeLimit) {
   const LpProblem lp = RandomBoxedLp(rng, 60, 40, 1.0);
   options_.time_limit_seconds = 0;
   const LpResult result = Solve(lp);
-  if (GetParam().honours_limits) {
+  if (GetParam().can.honours_limits) {
     EXPECT_EQ(result.status, LpStatus::kTimeLimit) << result.message;
     EXPECT_EQ(result.call_status, LpCallStatus::kWarning);
   } else {
@@ -686,10 +698,12 @@ TEST(LpBackendsAgreeTest, RandomFeasibleBoundedLps) {
       SCOPED_TRACE(StrFormat("trial %d, %s %s", trial, c.backend.c_str(),
                              LpMethodName(c.method)));
       ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
-      const OptimalityCheck check = CheckOptimality(lp, result);
-      EXPECT_LE(check.primal_violation, 1e-6);
-      EXPECT_LE(check.dual_violation, 1e-6);
-      EXPECT_LE(check.duality_gap, 1e-6 * (1 + std::abs(result.objective)));
+      EXPECT_LE(lp.MaxBoundViolation(result.primal), 1e-6);
+      if (c.can.returns_duals) {
+        const OptimalityCheck check = CheckOptimality(lp, result);
+        EXPECT_LE(check.dual_violation, 1e-6);
+        EXPECT_LE(check.duality_gap, 1e-6 * (1 + std::abs(result.objective)));
+      }
       if (std::isnan(reference)) reference = result.objective;
       EXPECT_NEAR(result.objective, reference,
                   1e-6 * (1 + std::abs(reference)));
@@ -701,11 +715,11 @@ TEST(LpBackendsAgreeTest, RandomFeasibleBoundedLps) {
 // 1e-150 to 1e150, 1e-100 to 1e100 and 1e-4 to 1e4 (every third trial 1e-200
 // to 1e200), so that the row bounds span 1e-300 to 1e300: each is solved, with
 // the objective of the unscaled LP times cost x bound (the matrix scale m
-// cancels: A m x = b m), to 1e-6 relative (1e-5 for GLPK's barrier). No input
-// may reach a backend's abort: this test would not finish. (A matrix of 1e8
-// beside bounds of order 1 is within what Solve hands over unscaled, and GLPK,
-// which does not scale, returned an infeasible "optimum" for one; Solve's check
-// caught it.)
+// cancels: A m x = b m), to 1e-6 relative (1e-5 for a method that returns no
+// vertex, such as GLPK's barrier). No input may reach a backend's abort: this
+// test would not finish. (A matrix of 1e8 beside bounds of order 1 is within
+// what Solve hands over unscaled, and GLPK, which does not scale, returned an
+// infeasible "optimum" for one; Solve's check caught it.)
 TEST(LpBackendsAgreeTest, RandomLpsOfEveryMagnitude) {
   const std::vector<LpCase> cases = AllCases();
   if (cases.empty()) GTEST_SKIP() << "no LP backend compiled in";
@@ -743,7 +757,7 @@ TEST(LpBackendsAgreeTest, RandomLpsOfEveryMagnitude) {
       const LpResult result = solver->Solve(lp, options);
       ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
       // GLPK's barrier stops at a relative gap, not at a vertex: 1e-5.
-      const double relative = c.returns_vertex ? 1e-6 : 1e-5;
+      const double relative = c.can.returns_vertex ? 1e-6 : 1e-5;
       EXPECT_NEAR(result.objective / (cost * bound), reference.objective,
                   relative * (1 + std::abs(reference.objective)));
     }
@@ -753,6 +767,8 @@ TEST(LpBackendsAgreeTest, RandomLpsOfEveryMagnitude) {
 INSTANTIATE_TEST_SUITE_P(AllBackends, LpSolverTest,
                          ::testing::ValuesIn(AllCases()), CaseName);
 
+// The default backend is the first line of the registry; GLPK stays the
+// default while it is compiled in.
 TEST(LpRegistryTest, ListsGlpkBeforeClp) {
   const std::vector<std::string> names = AvailableLpBackends();
   const auto glpk = std::find(names.begin(), names.end(), "glpk");
@@ -760,24 +776,72 @@ TEST(LpRegistryTest, ListsGlpkBeforeClp) {
   if (glpk != names.end() && clp != names.end()) {
     EXPECT_LT(glpk, clp);
   }
-  for (const std::string& name : names) {
-    EXPECT_EQ(CreateLpSolver(name)->name(), name);
+}
+
+// Names are what --lp-backend takes: distinct, lower-case words, and each
+// creates the solver of that name.
+TEST(LpRegistryTest, NamesAreDistinctAndCreateTheirSolver) {
+  const std::vector<std::string> names = AvailableLpBackends();
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_FALSE(names[i].empty());
+    for (const char c : names[i]) {
+      EXPECT_TRUE(std::islower(static_cast<unsigned char>(c)) ||
+                  std::isdigit(static_cast<unsigned char>(c)) || c == '-')
+          << names[i];
+    }
+    EXPECT_EQ(std::count(names.begin(), names.end(), names[i]), 1) << names[i];
+    EXPECT_EQ(CreateLpSolver(names[i])->name(), names[i]);
   }
 }
 
 TEST(LpRegistryTest, UnknownNameListsTheAvailableOnes) {
+  const std::vector<std::string> names = AvailableLpBackends();
   std::string available;
-  for (const std::string& name : AvailableLpBackends()) {
+  for (const std::string& name : names) {
     available += (available.empty() ? "" : ", ") + name;
   }
-  if (available.empty()) available = "none (built without GLPK and CLP)";
+  EXPECT_EQ(AvailableLpBackendList(),
+            names.empty() ? "none (no LP backend compiled in)" : available);
   try {
     CreateLpSolver("foo");
     FAIL() << "no exception";
   } catch (const InvalidInput& error) {
-    EXPECT_EQ(std::string(error.what()),
-              "unknown LP backend 'foo'; available: " + available);
+    EXPECT_EQ(
+        std::string(error.what()),
+        "unknown LP backend 'foo'; available: " + AvailableLpBackendList());
   }
+}
+
+// A method a backend does not declare is refused with kError naming it, and a
+// limit one does not honour is refused rather than exceeded: Solve acts on the
+// declared capabilities before the backend runs.
+TEST(LpCapabilitiesTest, SolveRefusesWhatTheBackendDoesNotDeclare) {
+  int refusals = 0;
+  for (const std::string& backend : AvailableLpBackends()) {
+    const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+    for (const LpMethod method : kLpMethods) {
+      const LpMethodCapabilities can = solver->capabilities(method);
+      LpOptions options;
+      options.method = method;
+      options.iteration_limit = 1000;
+      std::string expected;
+      if (!can.available) {
+        expected = backend + ": has no " + LpMethodName(method) + " method";
+      } else if (!can.honours_limits) {
+        expected = backend + ": the " + LpMethodName(method) +
+                   " method supports neither a time limit nor an iteration "
+                   "limit";
+      } else {
+        continue;
+      }
+      ++refusals;
+      const LpResult result = solver->Solve(Wyndor(), options);
+      EXPECT_EQ(result.status, LpStatus::kError) << backend;
+      EXPECT_EQ(result.call_status, LpCallStatus::kError) << backend;
+      EXPECT_EQ(result.message, expected);
+    }
+  }
+  if (refusals == 0) GTEST_SKIP() << "every backend honours every request";
 }
 
 TEST(LpProblemTest, ColumnMatrixSortsAndSums) {
@@ -871,12 +935,26 @@ TEST(LpOptionsTest, IsValidNamesTheField) {
   EXPECT_THAT(error, HasSubstr("iteration_limit"));
 }
 
+// Method names are kebab-case like every other value of the command line, and
+// each parses back to its method.
+TEST(LpMethodTest, NamesAreKebabCaseAndParseBack) {
+  EXPECT_STREQ(LpMethodName(LpMethod::kAutomatic), "automatic");
+  EXPECT_STREQ(LpMethodName(LpMethod::kPrimalSimplex), "primal-simplex");
+  EXPECT_STREQ(LpMethodName(LpMethod::kDualSimplex), "dual-simplex");
+  EXPECT_STREQ(LpMethodName(LpMethod::kBarrier), "barrier");
+  for (const LpMethod method : kLpMethods) {
+    EXPECT_EQ(ParseLpMethod(LpMethodName(method)), method);
+  }
+  EXPECT_EQ(ParseLpMethod("primal_simplex"), std::nullopt);
+  EXPECT_EQ(ParseLpMethod(""), std::nullopt);
+  EXPECT_EQ(ParseLpMethod("Barrier"), std::nullopt);
+}
+
 TEST(LpStatusTest, Names) {
   EXPECT_STREQ(LpStatusName(LpStatus::kInfeasibleOrUnbounded),
                "infeasible_or_unbounded");
   EXPECT_STREQ(LpStatusName(LpStatus::kNotSolved), "not_solved");
   EXPECT_STREQ(LpCallStatusName(LpCallStatus::kWarning), "warning");
-  EXPECT_STREQ(LpMethodName(LpMethod::kDualSimplex), "dual_simplex");
   const LpResult unsolved;
   EXPECT_EQ(unsolved.status, LpStatus::kNotSolved);
   EXPECT_EQ(unsolved.iterations, -1);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <string>
@@ -112,22 +113,25 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     lp.AddRow(lower, upper, terms);
   }
   LpOptions options;
-  // The simplex methods, with a limit that keeps every input short. Not the
-  // barrier methods, which take no limit: CLP's calls abort() itself when its
-  // iterates diverge ("primal off to infinity" in
-  // ClpPredictorCorrector::updateSolution), with no hook to return through,
-  // and after GLPK's fails inside, the simplex that settles the answer can run
-  // without end on such inputs.
-  constexpr LpMethod kMethods[] = {
-      LpMethod::kAutomatic, LpMethod::kPrimalSimplex, LpMethod::kDualSimplex};
-  options.method = kMethods[(flags >> 2) % 3];
+  // A method drawn from all of them, with a limit that keeps every input
+  // short. Each backend runs it only where it honours limits: the barrier
+  // methods take none, CLP's calls abort() itself when its iterates diverge
+  // ("primal off to infinity" in ClpPredictorCorrector::updateSolution), with
+  // no hook to return through, and after GLPK's fails inside, the simplex that
+  // settles the answer can run without end on such inputs.
+  options.method = kLpMethods[(flags >> 2) % std::size(kLpMethods)];
   options.iteration_limit = 10000;
   for (const std::string& backend : AvailableLpBackends()) {
+    const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
+    const LpMethodCapabilities can = solver->capabilities(options.method);
+    if (!can.available || !can.honours_limits) continue;
     try {
-      const LpResult result = CreateLpSolver(backend)->Solve(lp, options);
+      const LpResult result = solver->Solve(lp, options);
+      const size_t num_duals =
+          static_cast<size_t>(can.returns_duals ? num_rows : 0);
       if (result.optimal() &&
           (result.primal.size() != static_cast<size_t>(num_cols) ||
-           result.dual.size() != static_cast<size_t>(num_rows))) {
+           result.dual.size() != num_duals)) {
         std::abort();
       }
     } catch (const InvalidInput&) {

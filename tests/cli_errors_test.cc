@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bellman/backends/lp_registry.h"
 #include "bellman/tests/cli_fixture.h"
 
 namespace bellman {
@@ -22,13 +23,27 @@ namespace fs = std::filesystem;
 
 // Stands for text that depends on the machine (its memory, say) in a message.
 constexpr std::string_view kWildcard = "{*}";
+// Stands for the LP backends compiled in, as messages list them, so that a row
+// holds in a build with any of them left out.
+constexpr std::string_view kBackends = "{backends}";
+
+// `message` with every kBackends replaced by the registry's list.
+std::string WithBackends(std::string message) {
+  const std::string backends = AvailableLpBackendList();
+  for (size_t at = message.find(kBackends); at != std::string::npos;
+       at = message.find(kBackends, at + backends.size())) {
+    message.replace(at, kBackends.size(), backends);
+  }
+  return message;
+}
 
 struct CatalogueRow {
   int line = 0;         // in docs/errors.md
   std::string input;    // what the user gave, in words
   std::string command;  // after "bellman ", shell words
   int exit_code = -1;
-  std::string message;  // the whole line on stderr, kWildcard for any text
+  // The whole line on stderr, kWildcard for any text, kBackends filled in.
+  std::string message;
 };
 
 // gtest names the rows: "line_42_missing_map_file".
@@ -95,7 +110,11 @@ std::vector<CatalogueRow> ReadCatalogue() {
     row.input = cells[0];
     row.command = command.substr(std::string("bellman ").size());
     row.exit_code = std::atoi(cells[2].c_str());
-    if (!CodeSpan(cells[3], &row.message)) row.message = "(not a code span)";
+    if (CodeSpan(cells[3], &row.message)) {
+      row.message = WithBackends(row.message);
+    } else {
+      row.message = "(not a code span)";
+    }
     rows.push_back(row);
   }
   return rows;
@@ -171,6 +190,13 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, CatalogueTest,
 // would otherwise pass by testing nothing.
 TEST(CatalogueDocumentTest, HasEveryRow) {
   EXPECT_GE(ReadCatalogue().size(), 85u);
+}
+
+TEST(CatalogueMatchTest, BackendsStandForTheRegistrysList) {
+  const std::string backends = AvailableLpBackendList();
+  EXPECT_EQ(WithBackends("available: {backends}"), "available: " + backends);
+  EXPECT_EQ(WithBackends("{backends}; {backends}"), backends + "; " + backends);
+  EXPECT_EQ(WithBackends("no placeholder"), "no placeholder");
 }
 
 TEST(CatalogueMatchTest, WildcardStandsForAnyText) {

@@ -9,12 +9,10 @@ namespace bellman {
 namespace po = boost::program_options;
 namespace {
 
-constexpr LpMethod kMethods[] = {LpMethod::kAutomatic, LpMethod::kPrimalSimplex,
-                                 LpMethod::kDualSimplex, LpMethod::kBarrier};
-
 std::vector<std::string> MethodNames() {
   std::vector<std::string> names;
-  for (const LpMethod method : kMethods) names.push_back(LpMethodName(method));
+  for (const LpMethod method : kLpMethods)
+    names.push_back(LpMethodName(method));
   return names;
 }
 
@@ -28,11 +26,11 @@ std::string DefaultBackend() {
 po::options_description LpDescription(LpCommandOptions& options) {
   options.backend = DefaultBackend();
   po::options_description lp = OptionGroup("Linear programming");
-  lp.add_options()(
-      "lp-backend", po::value(&options.backend)->default_value(options.backend),
-      ("the LP solver, one of the backends compiled in: " +
-       JoinNames(AvailableLpBackends()) + " (see `bellman backends`)")
-          .c_str())(
+  lp.add_options()("lp-backend",
+                   po::value(&options.backend)->default_value(options.backend),
+                   ("the LP solver, one of the backends compiled in: " +
+                    AvailableLpBackendList() + " (see `bellman backends`)")
+                       .c_str())(
       "lp-method", po::value(&options.method)->default_value(options.method),
       ("one of: " + JoinNames(MethodNames()) +
        "; automatic lets the backend choose")
@@ -56,17 +54,12 @@ std::unique_ptr<LpSolver> CreateSolver(const LpCommandOptions& options) {
 
 LpOptions ToLpOptions(const LpCommandOptions& options) {
   LpOptions lp;
-  bool known = false;
-  for (const LpMethod method : kMethods) {
-    if (options.method == LpMethodName(method)) {
-      lp.method = method;
-      known = true;
-    }
-  }
-  if (!known) {
+  const std::optional<LpMethod> method = ParseLpMethod(options.method);
+  if (!method) {
     throw InvalidInput("unknown LP method '" + options.method +
                        "'; available: " + JoinNames(MethodNames()));
   }
+  lp.method = *method;
   if (options.iteration_limit) lp.iteration_limit = *options.iteration_limit;
   if (options.time_limit) {
     if (!(*options.time_limit >= 0.0)) {
@@ -112,8 +105,8 @@ int RunBackends(const std::vector<std::string>& args) {
            "\n";
   } else if (backends.empty()) {
     text =
-        "(no LP backend compiled in: configure with BELLMAN_WITH_GLPK or "
-        "BELLMAN_WITH_CLP)\n";
+        "(no LP backend compiled in: configure with one of the "
+        "BELLMAN_WITH_<backend> options ON)\n";
   } else {
     for (const std::string& name : backends) {
       text += name + (name == backends.front() ? "  (default)\n" : "\n");
