@@ -220,7 +220,8 @@ class LpSolver {
  public:
   virtual ~LpSolver() = default;
 
-  // The registry name, lower case: what --lp-backend takes.
+  // The registry name, what --lp-backend takes: lower-case letters and digits
+  // only, since test suites name their cases by it.
   virtual std::string name() const = 0;
 
   // The matrix entries the backend represents (see LpLimits).

@@ -778,15 +778,16 @@ TEST(LpRegistryTest, ListsGlpkBeforeClp) {
   }
 }
 
-// Names are what --lp-backend takes: distinct, lower-case words, and each
-// creates the solver of that name.
+// Names are what --lp-backend takes: distinct words of lower-case letters and
+// digits (the suites name their tests by them, and gtest takes no other
+// characters), and each creates the solver of that name.
 TEST(LpRegistryTest, NamesAreDistinctAndCreateTheirSolver) {
   const std::vector<std::string> names = AvailableLpBackends();
   for (size_t i = 0; i < names.size(); ++i) {
     EXPECT_FALSE(names[i].empty());
     for (const char c : names[i]) {
       EXPECT_TRUE(std::islower(static_cast<unsigned char>(c)) ||
-                  std::isdigit(static_cast<unsigned char>(c)) || c == '-')
+                  std::isdigit(static_cast<unsigned char>(c)))
           << names[i];
     }
     EXPECT_EQ(std::count(names.begin(), names.end(), names[i]), 1) << names[i];
