@@ -263,6 +263,8 @@ int LeaveOutNegligible(double smallest, LpColumnMatrix& matrix) {
 
 }  // namespace
 
+LpMethodCapabilities LpSolver::capabilities(LpMethod) const { return {}; }
+
 LpResult LpSolver::Solve(const LpProblem& problem,
                          const LpOptions& options) const {
   const Stopwatch stopwatch;

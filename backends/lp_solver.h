@@ -227,8 +227,10 @@ class LpSolver {
   // The matrix entries the backend represents (see LpLimits).
   virtual LpLimits limits() const = 0;
 
-  // What the backend promises when it runs `method`.
-  virtual LpMethodCapabilities capabilities(LpMethod method) const = 0;
+  // What the backend promises when it runs `method`. The default promises
+  // everything; the shared suite holds every registered backend to what it
+  // declares, so a backend that cannot keep a promise must say so here.
+  virtual LpMethodCapabilities capabilities(LpMethod method) const;
 
   // Solves problem with options. Throws InvalidInput if problem.Validate()
   // throws or options.IsValid() fails; every other outcome, failures of the
