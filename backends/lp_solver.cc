@@ -12,32 +12,15 @@
 
 namespace bellman {
 
-namespace {
-
-// One table for both directions, so that a name cannot parse to another method
-// than the one it names.
-struct LpMethodEntry {
-  LpMethod method;
-  const char* name;
-};
-constexpr LpMethodEntry kLpMethodNames[] = {
-    {LpMethod::kAutomatic, "automatic"},
-    {LpMethod::kPrimalSimplex, "primal-simplex"},
-    {LpMethod::kDualSimplex, "dual-simplex"},
-    {LpMethod::kBarrier, "barrier"},
-};
-
-}  // namespace
-
 const char* LpMethodName(LpMethod method) {
-  for (const LpMethodEntry& entry : kLpMethodNames) {
+  for (const LpMethodEntry& entry : kLpMethods) {
     if (entry.method == method) return entry.name;
   }
   return "unknown";
 }
 
 std::optional<LpMethod> ParseLpMethod(std::string_view name) {
-  for (const LpMethodEntry& entry : kLpMethodNames) {
+  for (const LpMethodEntry& entry : kLpMethods) {
     if (name == entry.name) return entry.method;
   }
   return std::nullopt;

@@ -18,16 +18,25 @@ namespace bellman {
 // promises.
 enum class LpMethod { kAutomatic, kPrimalSimplex, kDualSimplex, kBarrier };
 
-// Every method, in the order of the enum (the order --help lists them).
-inline constexpr LpMethod kLpMethods[] = {
-    LpMethod::kAutomatic, LpMethod::kPrimalSimplex, LpMethod::kDualSimplex,
-    LpMethod::kBarrier};
+// A method and its name on the command line.
+struct LpMethodEntry {
+  LpMethod method;
+  const char* name;
+};
 
-// "automatic", "primal-simplex", "dual-simplex", "barrier": the names
-// --lp-method takes.
+// The one list of methods, in the order --help lists them, with the names
+// --lp-method takes (kebab-case, like every value of the command line).
+inline constexpr LpMethodEntry kLpMethods[] = {
+    {LpMethod::kAutomatic, "automatic"},
+    {LpMethod::kPrimalSimplex, "primal-simplex"},
+    {LpMethod::kDualSimplex, "dual-simplex"},
+    {LpMethod::kBarrier, "barrier"},
+};
+
+// The method's name in kLpMethods.
 const char* LpMethodName(LpMethod method);
 
-// The method called name, or nullopt for a name LpMethodName never returns.
+// The method called name in kLpMethods, or nullopt.
 std::optional<LpMethod> ParseLpMethod(std::string_view name);
 
 struct LpOptions {
@@ -207,7 +216,7 @@ struct LpMethodCapabilities {
   // An optimum comes with the row duals and the reduced costs; otherwise those
   // vectors are empty.
   bool returns_duals = true;
-  // LpResult::iterations is counted (>= 0); otherwise it is -1 for an optimum.
+  // LpResult::iterations is counted (>= 0); otherwise it may be -1.
   bool counts_iterations = true;
   // Reports kInfeasible or kUnbounded rather than kInfeasibleOrUnbounded.
   bool distinguishes_infeasible_from_unbounded = true;

@@ -55,7 +55,8 @@ std::vector<LpCase> AllCases() {
   std::vector<LpCase> cases;
   for (const std::string& backend : AvailableLpBackends()) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-    for (const LpMethod method : kLpMethods) {
+    for (const LpMethodEntry& entry : kLpMethods) {
+      const LpMethod method = entry.method;
       const LpMethodCapabilities can = solver->capabilities(method);
       if (can.available) cases.push_back({backend, method, can});
     }
@@ -820,16 +821,16 @@ TEST(LpCapabilitiesTest, SolveRefusesWhatTheBackendDoesNotDeclare) {
   int refusals = 0;
   for (const std::string& backend : AvailableLpBackends()) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-    for (const LpMethod method : kLpMethods) {
+    for (const auto& [method, method_name] : kLpMethods) {
       const LpMethodCapabilities can = solver->capabilities(method);
       LpOptions options;
       options.method = method;
       options.iteration_limit = 1000;
       std::string expected;
       if (!can.available) {
-        expected = backend + ": has no " + LpMethodName(method) + " method";
+        expected = backend + ": has no " + method_name + " method";
       } else if (!can.honours_limits) {
-        expected = backend + ": the " + LpMethodName(method) +
+        expected = backend + ": the " + method_name +
                    " method supports neither a time limit nor an iteration "
                    "limit";
       } else {
@@ -943,8 +944,9 @@ TEST(LpMethodTest, NamesAreKebabCaseAndParseBack) {
   EXPECT_STREQ(LpMethodName(LpMethod::kPrimalSimplex), "primal-simplex");
   EXPECT_STREQ(LpMethodName(LpMethod::kDualSimplex), "dual-simplex");
   EXPECT_STREQ(LpMethodName(LpMethod::kBarrier), "barrier");
-  for (const LpMethod method : kLpMethods) {
-    EXPECT_EQ(ParseLpMethod(LpMethodName(method)), method);
+  for (const auto& [method, name] : kLpMethods) {
+    EXPECT_STREQ(LpMethodName(method), name);
+    EXPECT_EQ(ParseLpMethod(name), method);
   }
   EXPECT_EQ(ParseLpMethod("primal_simplex"), std::nullopt);
   EXPECT_EQ(ParseLpMethod(""), std::nullopt);

@@ -11,8 +11,7 @@ namespace {
 
 std::vector<std::string> MethodNames() {
   std::vector<std::string> names;
-  for (const LpMethod method : kLpMethods)
-    names.push_back(LpMethodName(method));
+  for (const LpMethodEntry& entry : kLpMethods) names.push_back(entry.name);
   return names;
 }
 
