@@ -9,6 +9,7 @@
 // Installed but left out here, being helpers of the library's own code rather
 // than its interface: bellman/mdp/base/strings.h and
 // bellman/mdp/base/read_file.h (message formatting, reading files),
+// bellman/mdp/base/name_table.h (the names of enum values),
 // bellman/algorithms/planning/backup.h (the inner loop of a Bellman backup) and
 // bellman/algorithms/planning/iteration_settings.h (the checks the Options
 // structs share).
@@ -20,13 +21,17 @@
 
 // The model.
 #include "bellman/mdp/analysis.h"
+#include "bellman/mdp/grid_layout.h"
 #include "bellman/mdp/mdp.h"
 #include "bellman/mdp/mdp_builder.h"
 #include "bellman/mdp/policy.h"
 
 // Worlds and model files.
 #include "bellman/worlds/frozen_lake.h"
+#include "bellman/worlds/lake_sources.h"
 #include "bellman/worlds/mdp_json.h"
+#include "bellman/worlds/model_sources.h"
+#include "bellman/worlds/parameters.h"
 #include "bellman/worlds/world_registry.h"
 
 // Linear programs and their solvers (a backend's own header only when the
@@ -56,5 +61,10 @@
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/learning/td.h"
 #include "bellman/algorithms/learning/value_function.h"
+
+// The registries of planners and evaluation methods, and the course study.
+#include "bellman/algorithms/evaluation_methods.h"
+#include "bellman/algorithms/planners.h"
+#include "bellman/algorithms/study.h"
 
 #endif  // BELLMAN_BELLMAN_H_

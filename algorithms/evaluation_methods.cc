@@ -38,7 +38,8 @@ std::string FeaturesThatFit(const Mdp& mdp, const TransitionTable& table,
                             const FeatureSpec& failed) {
   const std::vector<int> states = SampledStates(table, mdp.num_states());
   const std::string where =
-      "over the " + Counted(static_cast<long long>(states.size()), "state") +
+      "over the " +
+      internal::Counted(static_cast<long long>(states.size()), "state") +
       " of these transitions";
   for (const RankedFeatures& candidate : RankCompactFeatures(mdp, states)) {
     if (candidate.rank.full() &&

@@ -40,12 +40,11 @@ void Stage(const char* stage, const StudyOptions& options, StudyResult& study,
 
 StudyPlanning Planning(const Mdp& mdp, double gamma) {
   StudyPlanning planning;
-  planning.algorithms = StudyPlanners();
-  for (const PlanningAlgorithm algorithm : planning.algorithms) {
+  planning.planners = StudyPlanners();
+  for (const Planner* planner : planning.planners) {
     PlanningOptions options;
-    options.algorithm = algorithm;
     options.gamma = gamma;
-    planning.results.push_back(Plan(mdp, options));
+    planning.results.push_back(RunPlanner(*planner, mdp, options));
   }
   const PlanningResult& vi = planning.Of(PlanningAlgorithm::kValueIteration);
   const PlanningResult& pi = planning.Of(PlanningAlgorithm::kPolicyIteration);
@@ -132,11 +131,12 @@ void ChooseCompactFeatures(const Mdp& mdp, const TransitionTable& table,
       }
       reason = lstd->summary.message;
     } else {
-      reason = StrFormat(
+      reason = internal::StrFormat(
           "its %s have rank %d over %s",
-          Counted(candidate.rank.features, "feature").c_str(),
+          internal::Counted(candidate.rank.features, "feature").c_str(),
           candidate.rank.rank,
-          Counted(static_cast<long long>(states.size()), "state").c_str());
+          internal::Counted(static_cast<long long>(states.size()), "state")
+              .c_str());
     }
     td.passed_over.push_back({candidate.spec.ToString(), reason});
   }
@@ -325,38 +325,33 @@ void AddChecks(StudyResult& study) {
 
 bool StudyOptions::IsValid(std::string* error) const {
   if (!(gamma >= 0.0 && gamma < 1.0)) {
-    *error = "gamma must be in [0, 1), got " + FormatNumber(gamma);
+    *error = "gamma must be in [0, 1), got " + internal::FormatNumber(gamma);
     return false;
   }
   if (pg_iterations < 1) {
-    *error =
-        StrFormat("pg_iterations must be at least 1, got %d", pg_iterations);
+    *error = internal::StrFormat("pg_iterations must be at least 1, got %d",
+                                 pg_iterations);
     return false;
   }
   if (max_path_states < 0) {
-    *error = StrFormat("max_path_states must be >= 0, got %d", max_path_states);
+    *error = internal::StrFormat("max_path_states must be >= 0, got %d",
+                                 max_path_states);
     return false;
   }
   return true;
 }
 
-const PlanningResult& StudyPlanning::Of(PlanningAlgorithm algorithm) const {
-  const auto found = std::find(algorithms.begin(), algorithms.end(), algorithm);
-  if (found == algorithms.end()) {
-    throw std::logic_error(std::string("the study did not run ") +
-                           PlanningAlgorithmName(algorithm));
+const PlanningResult& StudyPlanning::Of(std::string_view name) const {
+  for (size_t i = 0; i < planners.size(); ++i) {
+    if (planners[i]->name == name) return results[i];
   }
-  return results[found - algorithms.begin()];
+  throw std::logic_error("the study did not run " + std::string(name));
 }
 
-std::vector<PlanningAlgorithm> StudyPlanners() {
-  std::vector<PlanningAlgorithm> planners;
-  for (const std::string& name : PlanningAlgorithmNames()) {
-    const PlanningAlgorithm algorithm = ParsePlanningAlgorithm(name);
-    // The LP planner needs a solver, which Plan() has not.
-    if (algorithm != PlanningAlgorithm::kLinearProgram) {
-      planners.push_back(algorithm);
-    }
+std::vector<const Planner*> StudyPlanners() {
+  std::vector<const Planner*> planners;
+  for (const Planner& planner : Planners()) {
+    if (!planner.needs_lp_solver) planners.push_back(&planner);
   }
   return planners;
 }

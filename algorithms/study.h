@@ -14,6 +14,7 @@
 #include "bellman/algorithms/learning/td.h"
 #include "bellman/algorithms/learning/value_function.h"
 #include "bellman/algorithms/lp/irl.h"
+#include "bellman/algorithms/planners.h"
 #include "bellman/algorithms/planning/greedy.h"
 #include "bellman/algorithms/planning/planning.h"
 #include "bellman/backends/lp_solver.h"
@@ -84,12 +85,16 @@ struct StudyCheck {
 
 struct StudyPlanning {
   // In the order of the planners (StudyPlanners()).
-  std::vector<PlanningAlgorithm> algorithms;
+  std::vector<const Planner*> planners;
   std::vector<PlanningResult> results;
   // Value iteration's policy against policy iteration's, under PI's values.
   PolicyAgreement vi_vs_pi;
 
-  const PlanningResult& Of(PlanningAlgorithm algorithm) const;
+  // The result of the planner named `name`, or of one of Plan()'s.
+  const PlanningResult& Of(std::string_view name) const;
+  const PlanningResult& Of(PlanningAlgorithm algorithm) const {
+    return Of(PlanningAlgorithmName(algorithm));
+  }
 };
 
 struct StudyIrlRun {
@@ -209,8 +214,9 @@ struct StudyResult {
   std::vector<StudyStageTime> stage_seconds;
 };
 
-// The planners of stage 1, in their registry's order.
-std::vector<PlanningAlgorithm> StudyPlanners();
+// The planners of stage 1: every registered planner that needs no LP solver,
+// in the registry's order.
+std::vector<const Planner*> StudyPlanners();
 
 // Runs the study. `solvers` are the LP backends of the IRL stage, in the
 // order they are reported. Throws InvalidInput for invalid options (IsValid's

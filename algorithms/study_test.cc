@@ -129,7 +129,7 @@ TEST_P(StudyTest, PlansVStarAsAnExactSolveDoes) {
   const Mdp& mdp = *mdp_;
   const StudyResult& study = Shared();
   const double gamma = options_.gamma;
-  ASSERT_EQ(study.planning.results.size(), study.planning.algorithms.size());
+  ASSERT_EQ(study.planning.results.size(), study.planning.planners.size());
   ASSERT_GE(study.planning.results.size(), 4u);
   const PlanningResult& pi =
       study.planning.Of(PlanningAlgorithm::kPolicyIteration);

@@ -79,8 +79,8 @@ LpOutcome MapStatus(const ClpSimplex& model, const LpProblem& problem,
   const int status = model.status();
   const int secondary = model.secondaryStatus();
   const std::string words =
-      StrFormat("CLP status %d, secondary status %d (%s)", status, secondary,
-                SecondaryStatusName(secondary));
+      internal::StrFormat("CLP status %d, secondary status %d (%s)", status,
+                          secondary, SecondaryStatusName(secondary));
   switch (status) {
     case 0:
       // Dual infeasibilities left after unscaling mean the point is not optimal
@@ -205,9 +205,9 @@ class ClpSolver final : public LpSolver {
             unsettled + "; then primal simplex: " + outcome.message;
       }
     } catch (const CoinError& error) {
-      return LpOutcome::Error(
-          StrFormat("CLP threw in %s::%s: %s", error.className().c_str(),
-                    error.methodName().c_str(), error.message().c_str()));
+      return LpOutcome::Error(internal::StrFormat(
+          "CLP threw in %s::%s: %s", error.className().c_str(),
+          error.methodName().c_str(), error.message().c_str()));
     }
 
     result.iterations = iterations;

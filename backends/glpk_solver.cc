@@ -68,7 +68,7 @@ std::optional<int> CallGuarded(const Call& call) {
 // After CallGuarded failed: the freed object is not deleted again.
 LpOutcome InternalFailure(const char* function, GlpProb& lp) {
   static_cast<void>(lp.release());
-  return LpOutcome::Error(StrFormat(
+  return LpOutcome::Error(internal::StrFormat(
       "%s failed inside GLPK (an internal check did not hold)", function));
 }
 
@@ -209,7 +209,7 @@ LpOutcome SimplexOutcome(int code, glp_prob* lp) {
       return LpOutcome::Error("glp_simplex: GLP_EFAIL (solver failure)");
     default:
       return LpOutcome::Error(
-          StrFormat("glp_simplex: unexpected return code %d", code));
+          internal::StrFormat("glp_simplex: unexpected return code %d", code));
   }
   const int status = glp_get_status(lp);
   const std::string message =
@@ -294,8 +294,8 @@ LpOutcome RunInterior(GlpProb& problem, const LpOptions& options) {
           "glp_interior: GLP_EINSTAB (numerical instability on "
           "solving the Newtonian system)");
     default:
-      return LpOutcome::Error(
-          StrFormat("glp_interior: unexpected return code %d", *code));
+      return LpOutcome::Error(internal::StrFormat(
+          "glp_interior: unexpected return code %d", *code));
   }
   const int status = glp_ipt_status(lp);
   const std::string message =

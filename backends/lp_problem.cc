@@ -11,7 +11,7 @@ namespace bellman {
 namespace {
 
 std::string Label(const char* kind, int index, const std::string& name) {
-  std::string label = StrFormat("%s %d", kind, index);
+  std::string label = internal::StrFormat("%s %d", kind, index);
   if (!name.empty()) label += " ('" + name + "')";
   return label;
 }
@@ -22,14 +22,16 @@ void CheckBounds(const std::string& what, double lower, double upper) {
     throw InvalidInput("LP " + what + ": bound is NaN");
   }
   if (lower == LpProblem::kInfinity || upper == -LpProblem::kInfinity) {
-    throw InvalidInput(StrFormat("LP %s: bounds [%s, %s] admit no finite value",
-                                 what.c_str(), FormatNumber(lower).c_str(),
-                                 FormatNumber(upper).c_str()));
+    throw InvalidInput(
+        internal::StrFormat("LP %s: bounds [%s, %s] admit no finite value",
+                            what.c_str(), internal::FormatNumber(lower).c_str(),
+                            internal::FormatNumber(upper).c_str()));
   }
   if (lower > upper) {
-    throw InvalidInput(StrFormat("LP %s: lower bound %s exceeds upper bound %s",
-                                 what.c_str(), FormatNumber(lower).c_str(),
-                                 FormatNumber(upper).c_str()));
+    throw InvalidInput(
+        internal::StrFormat("LP %s: lower bound %s exceeds upper bound %s",
+                            what.c_str(), internal::FormatNumber(lower).c_str(),
+                            internal::FormatNumber(upper).c_str()));
   }
 }
 
@@ -74,15 +76,15 @@ void LpProblem::AddEntry(int row, int col, double value) {
 void LpProblem::CheckCol(int col, const char* what) const {
   if (col < 0 || col >= num_cols()) {
     throw InvalidInput(
-        StrFormat("LpProblem::%s: column %d out of range [0, %d)", what, col,
-                  num_cols()));
+        internal::StrFormat("LpProblem::%s: column %d out of range [0, %d)",
+                            what, col, num_cols()));
   }
 }
 
 void LpProblem::CheckRow(int row, const char* what) const {
   if (row < 0 || row >= num_rows()) {
-    throw InvalidInput(StrFormat("LpProblem::%s: row %d out of range [0, %d)",
-                                 what, row, num_rows()));
+    throw InvalidInput(internal::StrFormat(
+        "LpProblem::%s: row %d out of range [0, %d)", what, row, num_rows()));
   }
 }
 
@@ -114,12 +116,13 @@ std::string LpProblem::RowLabel(int row) const {
 void LpProblem::Validate() const {
   if (!std::isfinite(objective_offset_)) {
     throw InvalidInput("LP objective offset is " +
-                       FormatNumber(objective_offset_));
+                       internal::FormatNumber(objective_offset_));
   }
   for (int col = 0; col < num_cols(); ++col) {
     if (!std::isfinite(cost_[col])) {
-      throw InvalidInput(StrFormat("LP %s: cost is %s", ColLabel(col).c_str(),
-                                   FormatNumber(cost_[col]).c_str()));
+      throw InvalidInput(
+          internal::StrFormat("LP %s: cost is %s", ColLabel(col).c_str(),
+                              internal::FormatNumber(cost_[col]).c_str()));
     }
     CheckBounds(ColLabel(col), col_lower_[col], col_upper_[col]);
   }
@@ -130,19 +133,20 @@ void LpProblem::Validate() const {
     const int row = entry_row_[k];
     const int col = entry_col_[k];
     if (row < 0 || row >= num_rows()) {
-      throw InvalidInput(
-          StrFormat("LP entry %d (row %d, column %d): row out of range [0, %d)",
-                    k, row, col, num_rows()));
+      throw InvalidInput(internal::StrFormat(
+          "LP entry %d (row %d, column %d): row out of range [0, %d)", k, row,
+          col, num_rows()));
     }
     if (col < 0 || col >= num_cols()) {
-      throw InvalidInput(
-          StrFormat("LP entry %d in %s: column %d out of range [0, %d)", k,
-                    RowLabel(row).c_str(), col, num_cols()));
+      throw InvalidInput(internal::StrFormat(
+          "LP entry %d in %s: column %d out of range [0, %d)", k,
+          RowLabel(row).c_str(), col, num_cols()));
     }
     if (!std::isfinite(entry_value_[k])) {
-      throw InvalidInput(StrFormat(
-          "LP entry %d in %s, %s: coefficient is %s", k, RowLabel(row).c_str(),
-          ColLabel(col).c_str(), FormatNumber(entry_value_[k]).c_str()));
+      throw InvalidInput(
+          internal::StrFormat("LP entry %d in %s, %s: coefficient is %s", k,
+                              RowLabel(row).c_str(), ColLabel(col).c_str(),
+                              internal::FormatNumber(entry_value_[k]).c_str()));
     }
   }
 }
@@ -154,7 +158,7 @@ LpColumnMatrix LpProblem::ColumnMatrix() const {
   for (int k = 0; k < nnz; ++k) {
     if (entry_row_[k] < 0 || entry_row_[k] >= m || entry_col_[k] < 0 ||
         entry_col_[k] >= n) {
-      throw InvalidInput(StrFormat(
+      throw InvalidInput(internal::StrFormat(
           "LP entry %d (row %d, column %d) out of range for a %d x %d matrix",
           k, entry_row_[k], entry_col_[k], m, n));
     }

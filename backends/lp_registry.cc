@@ -39,7 +39,7 @@ std::vector<std::string> AvailableLpBackends() {
 }
 
 std::string AvailableLpBackendList() {
-  const std::string list = JoinNames(AvailableLpBackends());
+  const std::string list = internal::JoinNames(AvailableLpBackends());
   return list.empty() ? "none (no LP backend compiled in)" : list;
 }
 

@@ -12,52 +12,35 @@
 
 namespace bellman {
 
-const char* LpMethodName(LpMethod method) {
-  for (const LpMethodEntry& entry : kLpMethods) {
-    if (entry.method == method) return entry.name;
-  }
-  return "unknown";
-}
+namespace {
 
-std::optional<LpMethod> ParseLpMethod(std::string_view name) {
-  for (const LpMethodEntry& entry : kLpMethods) {
-    if (name == entry.name) return entry.method;
-  }
-  return std::nullopt;
-}
+constexpr auto kLpStatusNames = MakeNameTable<LpStatus>(
+    "LP status", {{LpStatus::kNotSolved, "not-solved"},
+                  {LpStatus::kOptimal, "optimal"},
+                  {LpStatus::kInfeasible, "infeasible"},
+                  {LpStatus::kUnbounded, "unbounded"},
+                  {LpStatus::kInfeasibleOrUnbounded, "infeasible-or-unbounded"},
+                  {LpStatus::kIterationLimit, "iteration-limit"},
+                  {LpStatus::kTimeLimit, "time-limit"},
+                  {LpStatus::kError, "error"}});
+
+constexpr auto kLpCallStatusNames = MakeNameTable<LpCallStatus>(
+    "LP call status", {{LpCallStatus::kOk, "ok"},
+                       {LpCallStatus::kWarning, "warning"},
+                       {LpCallStatus::kError, "error"}});
+
+}  // namespace
+
+const char* LpMethodName(LpMethod method) { return kLpMethods.Name(method); }
+
+LpMethod ParseLpMethod(std::string_view name) { return kLpMethods.Parse(name); }
 
 const char* LpStatusName(LpStatus status) {
-  switch (status) {
-    case LpStatus::kNotSolved:
-      return "not_solved";
-    case LpStatus::kOptimal:
-      return "optimal";
-    case LpStatus::kInfeasible:
-      return "infeasible";
-    case LpStatus::kUnbounded:
-      return "unbounded";
-    case LpStatus::kInfeasibleOrUnbounded:
-      return "infeasible_or_unbounded";
-    case LpStatus::kIterationLimit:
-      return "iteration_limit";
-    case LpStatus::kTimeLimit:
-      return "time_limit";
-    case LpStatus::kError:
-      return "error";
-  }
-  return "unknown";
+  return kLpStatusNames.Name(status);
 }
 
 const char* LpCallStatusName(LpCallStatus status) {
-  switch (status) {
-    case LpCallStatus::kOk:
-      return "ok";
-    case LpCallStatus::kWarning:
-      return "warning";
-    case LpCallStatus::kError:
-      return "error";
-  }
-  return "unknown";
+  return kLpCallStatusNames.Name(status);
 }
 
 bool LpOptions::IsValid(std::string* error) const {
@@ -69,19 +52,19 @@ bool LpOptions::IsValid(std::string* error) const {
   if (!(primal_feasibility_tolerance > 0 && primal_feasibility_tolerance < 1)) {
     return fail(
         "LpOptions.primal_feasibility_tolerance must be in (0, 1), is " +
-        FormatNumber(primal_feasibility_tolerance));
+        internal::FormatNumber(primal_feasibility_tolerance));
   }
   if (!(dual_feasibility_tolerance > 0 && dual_feasibility_tolerance < 1)) {
     return fail("LpOptions.dual_feasibility_tolerance must be in (0, 1), is " +
-                FormatNumber(dual_feasibility_tolerance));
+                internal::FormatNumber(dual_feasibility_tolerance));
   }
   if (!(time_limit_seconds >= 0)) {
     return fail("LpOptions.time_limit_seconds must be >= 0, is " +
-                FormatNumber(time_limit_seconds));
+                internal::FormatNumber(time_limit_seconds));
   }
   if (iteration_limit < 0) {
-    return fail(StrFormat("LpOptions.iteration_limit must be >= 0, is %d",
-                          iteration_limit));
+    return fail(internal::StrFormat(
+        "LpOptions.iteration_limit must be >= 0, is %d", iteration_limit));
   }
   return true;
 }
@@ -89,9 +72,9 @@ bool LpOptions::IsValid(std::string* error) const {
 std::string LpResult::BriefReport() const {
   std::string report = LpStatusName(status);
   if (status == LpStatus::kOptimal) {
-    report += ", objective " + FormatNumber(objective);
+    report += ", objective " + internal::FormatNumber(objective);
   }
-  report += StrFormat(", %d iterations, %.3g s", iterations, seconds);
+  report += internal::StrFormat(", %d iterations, %.3g s", iterations, seconds);
   if (call_status != LpCallStatus::kOk) report += ": " + message;
   return report;
 }
@@ -266,22 +249,22 @@ LpResult LpSolver::Solve(const LpProblem& problem,
       !std::isinf(options.time_limit_seconds) ||
       options.iteration_limit != std::numeric_limits<int>::max();
   if (!can.available) {
-    outcome = LpOutcome::Error(StrFormat("%s: has no %s method", name().c_str(),
-                                         LpMethodName(options.method)));
+    outcome = LpOutcome::Error(internal::StrFormat(
+        "%s: has no %s method", name().c_str(), LpMethodName(options.method)));
   } else if (limited && !can.honours_limits) {
     // A limit the method cannot take would be silently exceeded.
-    outcome = LpOutcome::Error(
-        StrFormat("%s: the %s method supports neither a time limit nor an "
-                  "iteration limit",
-                  name().c_str(), LpMethodName(options.method)));
+    outcome = LpOutcome::Error(internal::StrFormat(
+        "%s: the %s method supports neither a time limit nor an "
+        "iteration limit",
+        name().c_str(), LpMethodName(options.method)));
   } else {
     outcome = Run(scaled, matrix, options, stopwatch, result);
   }
   if (left_out > 0) {
-    outcome.message +=
-        StrFormat(" (%d matrix %s below %s of the largest left out)", left_out,
-                  left_out == 1 ? "entry" : "entries",
-                  FormatNumber(limits().smallest_coefficient).c_str());
+    outcome.message += internal::StrFormat(
+        " (%d matrix %s below %s of the largest left out)", left_out,
+        left_out == 1 ? "entry" : "entries",
+        internal::FormatNumber(limits().smallest_coefficient).c_str());
   }
   if (outcome.status == LpStatus::kOptimal) {
     // A backend's "optimal" is checked, not trusted: a point that breaks a
@@ -293,10 +276,10 @@ LpResult LpSolver::Solve(const LpProblem& problem,
     const double allowed =
         kOptimumViolationFactor * options.primal_feasibility_tolerance * scale;
     if (!(violation <= allowed)) {
-      outcome = LpOutcome::Error(StrFormat(
+      outcome = LpOutcome::Error(internal::StrFormat(
           "%s reported an optimum that violates a bound by %s (allowed %s): %s",
-          name().c_str(), FormatNumber(violation).c_str(),
-          FormatNumber(allowed).c_str(), outcome.message.c_str()));
+          name().c_str(), internal::FormatNumber(violation).c_str(),
+          internal::FormatNumber(allowed).c_str(), outcome.message.c_str()));
       result.primal.clear();
       result.dual.clear();
       result.reduced_costs.clear();

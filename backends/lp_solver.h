@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bellman/backends/lp_problem.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 
 namespace bellman {
@@ -18,26 +19,19 @@ namespace bellman {
 // promises.
 enum class LpMethod { kAutomatic, kPrimalSimplex, kDualSimplex, kBarrier };
 
-// A method and its name on the command line.
-struct LpMethodEntry {
-  LpMethod method;
-  const char* name;
-};
-
 // The one list of methods, in the order --help lists them, with the names
 // --lp-method takes (kebab-case, like every value of the command line).
-inline constexpr LpMethodEntry kLpMethods[] = {
-    {LpMethod::kAutomatic, "automatic"},
-    {LpMethod::kPrimalSimplex, "primal-simplex"},
-    {LpMethod::kDualSimplex, "dual-simplex"},
-    {LpMethod::kBarrier, "barrier"},
-};
+inline constexpr auto kLpMethods = MakeNameTable<LpMethod>(
+    "LP method", {{LpMethod::kAutomatic, "automatic"},
+                  {LpMethod::kPrimalSimplex, "primal-simplex"},
+                  {LpMethod::kDualSimplex, "dual-simplex"},
+                  {LpMethod::kBarrier, "barrier"}});
 
 // The method's name in kLpMethods.
 const char* LpMethodName(LpMethod method);
 
-// The method called name in kLpMethods, or nullopt.
-std::optional<LpMethod> ParseLpMethod(std::string_view name);
+// The method called name in kLpMethods; throws InvalidInput listing them.
+LpMethod ParseLpMethod(std::string_view name);
 
 struct LpOptions {
   // Largest violation of a bound that still counts as feasible, and largest
@@ -85,8 +79,8 @@ enum class LpStatus {
   kError,
 };
 
-// "not_solved", "optimal", "infeasible", "unbounded",
-// "infeasible_or_unbounded", "iteration_limit", "time_limit", "error".
+// "not-solved", "optimal", "infeasible", "unbounded",
+// "infeasible-or-unbounded", "iteration-limit", "time-limit", "error".
 const char* LpStatusName(LpStatus status);
 
 // Whether the call worked, kept apart from what the answer is (as HiGHS does).
@@ -128,8 +122,9 @@ struct LpResult {
   std::vector<double> reduced_costs;
   // Simplex or barrier iterations as the backend counts them; -1 if unknown.
   int iterations = -1;
-  // Wall-clock seconds spent in Solve, loading the problem included.
-  double seconds = 0.0;
+  // Wall-clock seconds spent in Solve, loading the problem included; -1
+  // until Solve has run.
+  double seconds = -1.0;
 
   bool optimal() const { return status == LpStatus::kOptimal; }
 

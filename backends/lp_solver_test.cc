@@ -55,8 +55,7 @@ std::vector<LpCase> AllCases() {
   std::vector<LpCase> cases;
   for (const std::string& backend : AvailableLpBackends()) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-    for (const LpMethodEntry& entry : kLpMethods) {
-      const LpMethod method = entry.method;
+    for (const LpMethod method : kLpMethods.Values()) {
       const LpMethodCapabilities can = solver->capabilities(method);
       if (can.available) cases.push_back({backend, method, can});
     }
@@ -488,7 +487,7 @@ TEST_P(LpSolverTest, CostsAndBoundsOfAnyMagnitude) {
   for (const double cost : magnitudes) {
     for (const double bound : magnitudes) {
       if (std::abs(std::log10(cost) + std::log10(bound)) > 300) continue;
-      SCOPED_TRACE(StrFormat("cost x %g, bound x %g", cost, bound));
+      SCOPED_TRACE(internal::StrFormat("cost x %g, bound x %g", cost, bound));
       const LpResult result = Solve(ScaledWyndor(cost, bound));
       ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
       const double relative = GetParam().can.returns_vertex ? 1e-9 : 1e-6;
@@ -530,9 +529,9 @@ TEST_P(LpSolverTest, LeavesOutNegligibleCoefficients) {
     const int y = lp.AddColumn(0, 1, 1);
     lp.AddRow(m, kInf, {{x, m * smallest / 10}, {y, m}});
     const LpResult result = SolveOptimal(lp, 1);
-    EXPECT_THAT(result.message,
-                HasSubstr(" (1 matrix entry below " + FormatNumber(smallest) +
-                          " of the largest left out)"))
+    EXPECT_THAT(result.message, HasSubstr(" (1 matrix entry below " +
+                                          internal::FormatNumber(smallest) +
+                                          " of the largest left out)"))
         << m;
     ExpectNear(result.primal, {0, 1});
   }
@@ -696,8 +695,8 @@ TEST(LpBackendsAgreeTest, RandomFeasibleBoundedLps) {
       LpOptions options;
       options.method = c.method;
       const LpResult result = CreateLpSolver(c.backend)->Solve(lp, options);
-      SCOPED_TRACE(StrFormat("trial %d, %s %s", trial, c.backend.c_str(),
-                             LpMethodName(c.method)));
+      SCOPED_TRACE(internal::StrFormat(
+          "trial %d, %s %s", trial, c.backend.c_str(), LpMethodName(c.method)));
       ASSERT_EQ(result.status, LpStatus::kOptimal) << result.message;
       EXPECT_LE(lp.MaxBoundViolation(result.primal), 1e-6);
       if (c.can.returns_duals) {
@@ -750,7 +749,7 @@ TEST(LpBackendsAgreeTest, RandomLpsOfEveryMagnitude) {
       LpOptions options;
       options.method = c.method;
       const std::unique_ptr<LpSolver> solver = CreateLpSolver(c.backend);
-      SCOPED_TRACE(StrFormat(
+      SCOPED_TRACE(internal::StrFormat(
           "trial %d, %s %s, cost x %g, bound x %g, matrix x %g", trial,
           c.backend.c_str(), LpMethodName(c.method), cost, bound, matrix));
       const LpResult reference = solver->Solve(base, options);
@@ -821,7 +820,7 @@ TEST(LpCapabilitiesTest, SolveRefusesWhatTheBackendDoesNotDeclare) {
   int refusals = 0;
   for (const std::string& backend : AvailableLpBackends()) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);
-    for (const auto& [method, method_name] : kLpMethods) {
+    for (const auto& [method, method_name] : kLpMethods.entries) {
       const LpMethodCapabilities can = solver->capabilities(method);
       LpOptions options;
       options.method = method;
@@ -944,19 +943,23 @@ TEST(LpMethodTest, NamesAreKebabCaseAndParseBack) {
   EXPECT_STREQ(LpMethodName(LpMethod::kPrimalSimplex), "primal-simplex");
   EXPECT_STREQ(LpMethodName(LpMethod::kDualSimplex), "dual-simplex");
   EXPECT_STREQ(LpMethodName(LpMethod::kBarrier), "barrier");
-  for (const auto& [method, name] : kLpMethods) {
+  for (const auto& [method, name] : kLpMethods.entries) {
     EXPECT_STREQ(LpMethodName(method), name);
     EXPECT_EQ(ParseLpMethod(name), method);
   }
-  EXPECT_EQ(ParseLpMethod("primal_simplex"), std::nullopt);
-  EXPECT_EQ(ParseLpMethod(""), std::nullopt);
-  EXPECT_EQ(ParseLpMethod("Barrier"), std::nullopt);
+  for (const std::string refused : {"primal_simplex", "", "Barrier"}) {
+    EXPECT_THAT([&] { ParseLpMethod(refused); },
+                testing::ThrowsMessage<InvalidInput>(testing::StrEq(
+                    "unknown LP method '" + refused +
+                    "'; available: automatic, primal-simplex, dual-simplex, "
+                    "barrier")));
+  }
 }
 
 TEST(LpStatusTest, Names) {
   EXPECT_STREQ(LpStatusName(LpStatus::kInfeasibleOrUnbounded),
-               "infeasible_or_unbounded");
-  EXPECT_STREQ(LpStatusName(LpStatus::kNotSolved), "not_solved");
+               "infeasible-or-unbounded");
+  EXPECT_STREQ(LpStatusName(LpStatus::kNotSolved), "not-solved");
   EXPECT_STREQ(LpCallStatusName(LpCallStatus::kWarning), "warning");
   const LpResult unsolved;
   EXPECT_EQ(unsolved.status, LpStatus::kNotSolved);

@@ -90,7 +90,7 @@ const PlainCsr& CachedStateMajorCsr(int n) {
   std::unique_ptr<PlainCsr>& csr = (*cache)[n];
   if (!csr) {
     const Mdp& mdp = CachedLake(n);
-    const CsrView model(mdp);
+    const internal::CsrView model(mdp);
     csr = std::make_unique<PlainCsr>();
     csr->num_states = mdp.num_states();
     csr->row_offsets.reserve(model.num_states * model.num_actions + 1);
@@ -176,7 +176,7 @@ void SetSweepCounters(benchmark::State& state, const Mdp& mdp, double sweeps) {
 // allocation of three S-vectors; BM_PlanOneSweep below shows that overhead.
 void BM_ValueIterationSweep(benchmark::State& state) {
   const Mdp& mdp = CachedLake(static_cast<int>(state.range(0)));
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const double gamma = 0.9;
   std::vector<double> v(S, 0.0), next(S, 0.0);
@@ -241,14 +241,14 @@ void BM_StateMajorCsrSweep(benchmark::State& state) {
   });
 }
 
-// The library's own arrays and CsrView, but looped action by action: each
-// action's rows are one contiguous CSR block, so a pass streams one block and
-// the running max lives in `next`. Same result as the state-by-state sweep (max
-// is exact), for synchronous value iteration only: Gauss-Seidel needs every
-// state finished in turn.
+// The library's own arrays and internal::CsrView, but looped action by action:
+// each action's rows are one contiguous CSR block, so a pass streams one block
+// and the running max lives in `next`. Same result as the state-by-state sweep
+// (max is exact), for synchronous value iteration only: Gauss-Seidel needs
+// every state finished in turn.
 void BM_ActionBlockedSweep(benchmark::State& state) {
   const Mdp& mdp = CachedLake(static_cast<int>(state.range(0)));
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const double gamma = 0.9;
   std::vector<double> v(S, 0.0), next(S, 0.0);

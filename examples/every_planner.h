@@ -12,20 +12,15 @@ namespace examples {
 struct PlannerRun {
   std::string name;  // "value-iteration", ..., "lp glpk", "lp clp"
   bellman::PlanningResult result;
-  // A bound on ||V - V*||_inf that its stopping rule guarantees, for a
-  // converged run. Value iteration and Gauss-Seidel stop after a sweep that
-  // changed V by less than the tolerance t; both are gamma-contractions, so
-  // ||V - V*|| <= gamma t / (1 - gamma). Modified policy iteration stops at a
-  // Bellman residual ||T V - V|| < t, so ||V - V*|| <= t / (1 - gamma).
-  // Policy iteration and the LP have no tolerance: their bound is the
-  // residual's, ||T V - V|| / (1 - gamma) (Summary::value_error_bound).
+  // The bound on ||V - V*||_inf the planner claims for what it returned
+  // (Summary::value_error_bound, eps / (1 - gamma) from the Bellman residual
+  // eps = ||T V - V||_inf). The example holds the claims to each other: two
+  // runs may differ by at most the sum of theirs.
   double error_bound = 0.0;
 };
 
-// Runs every planning algorithm the library lists on `mdp` with `options`
-// (its algorithm field aside), the LP one once per LP backend built in. The
-// one place that walks the library's lists of planners and backends and knows
-// their stopping rules.
+// Runs every registered planner on `mdp` with `options` (its algorithm field
+// aside), one that solves an LP once per LP backend built in.
 std::vector<PlannerRun> RunEveryPlanner(
     const bellman::Mdp& mdp, const bellman::PlanningOptions& options);
 

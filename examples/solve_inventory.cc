@@ -53,7 +53,9 @@ int Run() {
               "|TV - V|", "bound", "max |V - V'|");
   for (const examples::PlannerRun& run : runs) {
     double farthest = 0.0;
-    bool within = true;
+    // A NaN bound would let every comparison below pass.
+    bool within = std::isfinite(run.error_bound);
+    if (!within) std::printf("%s claims no finite bound\n", run.name.c_str());
     for (const examples::PlannerRun& other : runs) {
       const double distance =
           SupDistance(run.result.values, other.result.values);

@@ -119,7 +119,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // ("primal off to infinity" in ClpPredictorCorrector::updateSolution), with
   // no hook to return through, and after GLPK's fails inside, the simplex that
   // settles the answer can run without end on such inputs.
-  options.method = kLpMethods[(flags >> 2) % std::size(kLpMethods)].method;
+  options.method =
+      kLpMethods.entries[(flags >> 2) % kLpMethods.entries.size()].value;
   options.iteration_limit = 10000;
   for (const std::string& backend : AvailableLpBackends()) {
     const std::unique_ptr<LpSolver> solver = CreateLpSolver(backend);

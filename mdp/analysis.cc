@@ -104,7 +104,8 @@ std::vector<uint8_t> ReachableFromStart(const Mdp& mdp) {
 
 void CheckDiscount(const Mdp& mdp, double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in [0, 1), got " + FormatNumber(gamma));
+    throw InvalidInput("gamma must be in [0, 1), got " +
+                       internal::FormatNumber(gamma));
   }
   CheckValueRange(mdp, gamma);
   if (gamma < 1.0) return;
@@ -117,11 +118,12 @@ void CheckDiscount(const Mdp& mdp, double gamma) {
     ++count;
   }
   if (count > 0) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "gamma = 1 needs every policy to reach a terminal state, but "
         "from %s "
         "(first: %s) some policy never does; use gamma < 1",
-        Counted(count, "state").c_str(), mdp.state_name(first).c_str()));
+        internal::Counted(count, "state").c_str(),
+        mdp.state_name(first).c_str()));
   }
 }
 
@@ -130,10 +132,10 @@ namespace {
 // `value` with as many digits as it takes to tell it from its neighbours
 // where FormatNumber's 12 would round it (a gamma of 1 - 1e-16 is not 1).
 std::string FormatExactly(double value) {
-  const std::string short_form = FormatNumber(value);
+  const std::string short_form = internal::FormatNumber(value);
   return std::strtod(short_form.c_str(), nullptr) == value
              ? short_form
-             : StrFormat("%.17g", value);
+             : internal::StrFormat("%.17g", value);
 }
 
 }  // namespace
@@ -168,16 +170,17 @@ void CheckValueRange(const Mdp& mdp, double gamma, int horizon,
   const int a = static_cast<int>(row / mdp.num_states());
   const bool endless = horizon == kEndlessHorizon;
   const std::string sum =
-      endless ? std::string("|r| / (1 - gamma)")
-              : StrFormat("|r| sum_{t<H} gamma^t with H = %d", horizon);
+      endless
+          ? std::string("|r| / (1 - gamma)")
+          : internal::StrFormat("|r| sum_{t<H} gamma^t with H = %d", horizon);
   // reward * steps in decimal, which may be beyond a double itself.
   const double exponent = std::log10(reward) + std::log10(steps);
   const double whole = std::floor(exponent);
-  throw InvalidInput(StrFormat(
+  throw InvalidInput(internal::StrFormat(
       "the reward %s (state %s, action %s, next state %s) at gamma %s allows "
       "values up to %s = %.3ge%+.0f, more than the %.3g that leaves room for "
       "sums of values in a double; scale the rewards down or %s",
-      FormatNumber(*largest).c_str(), mdp.state_name(s).c_str(),
+      internal::FormatNumber(*largest).c_str(), mdp.state_name(s).c_str(),
       mdp.action_name(a).c_str(),
       mdp.state_name(mdp.next_states()[entry]).c_str(),
       FormatExactly(gamma).c_str(), sum.c_str(),

@@ -125,8 +125,9 @@ TEST(CheckDiscountTest, GammaOneMessageCountsTheNonTerminatingStates) {
       ADD_FAILURE() << "seed " << seed << ": expected InvalidInput";
     } catch (const InvalidInput& e) {
       EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
-      EXPECT_THAT(e.what(), HasSubstr("from " + Counted(count, "state") +
-                                      StrFormat(" (first: s%d)", first)))
+      EXPECT_THAT(e.what(),
+                  HasSubstr("from " + internal::Counted(count, "state") +
+                            internal::StrFormat(" (first: s%d)", first)))
           << "seed " << seed;
     }
   }
@@ -195,7 +196,7 @@ TEST(CheckDiscountTest, RejectsGammaOutsideTheUnitInterval) {
       ADD_FAILURE() << "gamma " << gamma << " accepted";
     } catch (const InvalidInput& e) {
       EXPECT_THAT(e.what(), HasSubstr("gamma must be in [0, 1)"));
-      EXPECT_THAT(e.what(), HasSubstr(FormatNumber(gamma)));
+      EXPECT_THAT(e.what(), HasSubstr(internal::FormatNumber(gamma)));
     }
   }
 }

@@ -15,8 +15,8 @@ bool IsPrintable(char c) { return c > ' ' && c <= '~'; }
 
 // A character for a message: 'X', or its byte value when it does not print.
 std::string Quoted(char c) {
-  if (IsPrintable(c)) return StrFormat("'%c'", c);
-  return StrFormat("byte 0x%02x", static_cast<unsigned char>(c));
+  if (IsPrintable(c)) return internal::StrFormat("'%c'", c);
+  return internal::StrFormat("byte 0x%02x", static_cast<unsigned char>(c));
 }
 
 bool IsWord(const std::string& text) {
@@ -56,7 +56,7 @@ bool KindsAreValid(const std::vector<CellKind>& kinds, std::string* error) {
     }
     declared = true;
     if (!IsWord(kind.name)) {
-      *error = StrFormat(
+      *error = internal::StrFormat(
           "grid cell kind %s: its name must be one word of letters, digits, "
           "'-' or '_', got '%s'",
           symbol.c_str(), kind.name.c_str());
@@ -70,8 +70,9 @@ bool KindsAreValid(const std::vector<CellKind>& kinds, std::string* error) {
     }
     if (static_cast<int>(kind.mark) < static_cast<int>(CellMark::kNone) ||
         static_cast<int>(kind.mark) > static_cast<int>(CellMark::kCross)) {
-      *error = StrFormat("grid cell kind %s: mark %d is none of CellMark's",
-                         symbol.c_str(), static_cast<int>(kind.mark));
+      *error = internal::StrFormat(
+          "grid cell kind %s: mark %d is none of CellMark's", symbol.c_str(),
+          static_cast<int>(kind.mark));
       return false;
     }
     if (&kind == &kinds.front() &&
@@ -82,7 +83,7 @@ bool KindsAreValid(const std::vector<CellKind>& kinds, std::string* error) {
       return false;
     }
     if (kind.always_visible && always_visible != nullptr) {
-      *error = StrFormat(
+      *error = internal::StrFormat(
           "grid cell kinds %s and %s are both always visible; at most one "
           "can be, as the value palettes leave one colour free",
           Quoted(always_visible->symbol).c_str(), symbol.c_str());
@@ -96,27 +97,28 @@ bool KindsAreValid(const std::vector<CellKind>& kinds, std::string* error) {
 bool ArrowsAreValid(const std::vector<ActionArrow>& arrows, int num_actions,
                     std::string* error) {
   if (arrows.size() != static_cast<size_t>(num_actions)) {
-    *error = StrFormat("%zu action arrows for %d actions", arrows.size(),
-                       num_actions);
+    *error = internal::StrFormat("%zu action arrows for %d actions",
+                                 arrows.size(), num_actions);
     return false;
   }
   for (size_t a = 0; a < arrows.size(); ++a) {
     const ActionArrow& arrow = arrows[a];
     if (!IsOneCharacter(arrow.glyph)) {
-      *error = StrFormat(
+      *error = internal::StrFormat(
           "action %zu: its arrow glyph must be one character, "
           "got '%s'",
           a, arrow.glyph.c_str());
       return false;
     }
     if (!IsPrintable(arrow.ascii)) {
-      *error =
-          StrFormat("action %zu: its ASCII arrow must be printable, got %s", a,
-                    Quoted(arrow.ascii).c_str());
+      *error = internal::StrFormat(
+          "action %zu: its ASCII arrow must be printable, got %s", a,
+          Quoted(arrow.ascii).c_str());
       return false;
     }
     if (!std::isfinite(arrow.dx) || !std::isfinite(arrow.dy)) {
-      *error = StrFormat("action %zu: its arrow's direction must be finite", a);
+      *error = internal::StrFormat(
+          "action %zu: its arrow's direction must be finite", a);
       return false;
     }
   }
@@ -138,8 +140,8 @@ bool GridLayout::IsValid(int num_states, int num_actions,
   if (rows <= 0 || cols <= 0 ||
       static_cast<int64_t>(rows) * cols != num_states ||
       static_cast<int64_t>(cells.size()) != num_states) {
-    *error = StrFormat("grid layout %dx%d does not match %d states", rows, cols,
-                       num_states);
+    *error = internal::StrFormat("grid layout %dx%d does not match %d states",
+                                 rows, cols, num_states);
     return false;
   }
   if (!KindsAreValid(kinds, error)) return false;
@@ -149,7 +151,7 @@ bool GridLayout::IsValid(int num_states, int num_actions,
   }
   for (int s = 0; s < num_states; ++s) {
     if (!declared[static_cast<unsigned char>(cells[s])]) {
-      *error = StrFormat(
+      *error = internal::StrFormat(
           "grid cell (%d,%d) is %s, which is none of the "
           "layout's cell kinds",
           s / cols, s % cols, Quoted(cells[s]).c_str());

@@ -13,13 +13,14 @@ int Mdp::num_terminal_states() const {
 
 std::string Mdp::state_name(int s) const {
   if (!state_names_.empty()) return state_names_[s];
-  if (grid_) return StrFormat("(%d,%d)", s / grid_->cols, s % grid_->cols);
-  return StrFormat("s%d", s);
+  if (grid_)
+    return internal::StrFormat("(%d,%d)", s / grid_->cols, s % grid_->cols);
+  return internal::StrFormat("s%d", s);
 }
 
 std::string Mdp::action_name(int a) const {
   if (!action_names_.empty()) return action_names_[a];
-  return StrFormat("a%d", a);
+  return internal::StrFormat("a%d", a);
 }
 
 Outcome Mdp::Step(int s, int a, Rng& rng) const {
@@ -49,12 +50,12 @@ DenseTransitions Mdp::ToDense() const {
   const int64_t A = num_actions_;
   constexpr int64_t kMaxDoubles = int64_t{1} << 28;  // 2 GiB
   if (S * A > kMaxDoubles / S) {
-    throw InvalidInput(
-        StrFormat("dense transitions of %lld states and %lld actions would "
-                  "need %.1f GiB; "
-                  "use the sparse model",
-                  static_cast<long long>(S), static_cast<long long>(A),
-                  static_cast<double>(S) * A * S * 8 / (1 << 30)));
+    throw InvalidInput(internal::StrFormat(
+        "dense transitions of %lld states and %lld actions would "
+        "need %.1f GiB; "
+        "use the sparse model",
+        static_cast<long long>(S), static_cast<long long>(A),
+        static_cast<double>(S) * A * S * 8 / (1 << 30)));
   }
   std::vector<double> values(S * A * S, 0.0);
   for (int s = 0; s < S; ++s) {

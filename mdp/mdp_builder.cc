@@ -16,14 +16,14 @@ MdpBuilder::MdpBuilder(int num_states, int num_actions)
       num_shown_states_(num_states),
       num_actions_(num_actions) {
   if (num_states <= 0 || num_actions <= 0) {
-    Fail(StrFormat(
+    Fail(internal::StrFormat(
         "an MDP needs at least one state and one action (got %d states, "
         "%d actions)",
         num_states, num_actions));
   }
   if (static_cast<int64_t>(num_states) * num_actions >
       std::numeric_limits<int32_t>::max() - 1) {
-    Fail(StrFormat(
+    Fail(internal::StrFormat(
         "%d states x %d actions is more rows than the model can index "
         "(2^31 - 1)",
         num_states, num_actions));
@@ -50,26 +50,27 @@ void MdpBuilder::Reserve(int64_t num_outcomes) {
 void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
                                double reward) {
   if (s < 0 || s >= num_states_) {
-    Fail(StrFormat("state %d out of range [0, %d)", s, num_states_));
+    Fail(internal::StrFormat("state %d out of range [0, %d)", s, num_states_));
   }
   if (a < 0 || a >= num_actions_) {
-    Fail(StrFormat("state %d: action %d out of range [0, %d)", s, a,
-                   num_actions_));
+    Fail(internal::StrFormat("state %d: action %d out of range [0, %d)", s, a,
+                             num_actions_));
   }
   if (next_state < 0 || next_state >= num_states_) {
-    Fail(StrFormat("state %d, action %d: next state %d out of range [0, %d)", s,
-                   a, next_state, num_states_));
+    Fail(internal::StrFormat(
+        "state %d, action %d: next state %d out of range [0, %d)", s, a,
+        next_state, num_states_));
   }
   if (!std::isfinite(probability) || probability < 0.0) {
-    Fail(
-        StrFormat("state %d, action %d, next state %d: probability %s is not a "
-                  "number in [0, 1]",
-                  s, a, next_state, FormatNumber(probability).c_str()));
+    Fail(internal::StrFormat(
+        "state %d, action %d, next state %d: probability %s is not a "
+        "number in [0, 1]",
+        s, a, next_state, internal::FormatNumber(probability).c_str()));
   }
   if (!std::isfinite(reward)) {
-    Fail(
-        StrFormat("state %d, action %d, next state %d: reward %s is not finite",
-                  s, a, next_state, FormatNumber(reward).c_str()));
+    Fail(internal::StrFormat(
+        "state %d, action %d, next state %d: reward %s is not finite", s, a,
+        next_state, internal::FormatNumber(reward).c_str()));
   }
   if (next_states_.size() >=
       static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
@@ -87,7 +88,8 @@ void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
 
 void MdpBuilder::SetTerminal(int s) {
   if (s < 0 || s >= num_states_) {
-    Fail(StrFormat("terminal state %d out of range [0, %d)", s, num_states_));
+    Fail(internal::StrFormat("terminal state %d out of range [0, %d)", s,
+                             num_states_));
   }
   terminal_[s] = 1;
 }
@@ -98,7 +100,8 @@ void MdpBuilder::SetStartDistribution(std::vector<double> start) {
 
 void MdpBuilder::SetStartState(int s) {
   if (s < 0 || s >= num_states_) {
-    Fail(StrFormat("start state %d out of range [0, %d)", s, num_states_));
+    Fail(internal::StrFormat("start state %d out of range [0, %d)", s,
+                             num_states_));
   }
   start_.assign(num_states_, 0.0);
   start_[s] = 1.0;
@@ -106,8 +109,8 @@ void MdpBuilder::SetStartState(int s) {
 
 void MdpBuilder::SetNumShownStates(int count) {
   if (count < 1 || count > num_states_) {
-    Fail(StrFormat("%d shown states for a model of %d states", count,
-                   num_states_));
+    Fail(internal::StrFormat("%d shown states for a model of %d states", count,
+                             num_states_));
   }
   num_shown_states_ = count;
 }
@@ -123,7 +126,7 @@ void MdpBuilder::SetGrid(GridLayout grid) { grid_ = std::move(grid); }
 void MdpBuilder::SetRowSumTolerance(double tolerance) {
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
     Fail("row-sum tolerance must be a finite number >= 0, got " +
-         FormatNumber(tolerance));
+         internal::FormatNumber(tolerance));
   }
   row_sum_tolerance_ = tolerance;
 }
@@ -188,7 +191,7 @@ void MdpBuilder::CompactRows() {
 
     if (terminal_[s]) {
       if (end > begin) {
-        Fail(StrFormat(
+        Fail(internal::StrFormat(
             "state %d is terminal but has outcomes for action %d; terminal "
             "states are absorbing and take none",
             s, a));
@@ -197,7 +200,7 @@ void MdpBuilder::CompactRows() {
       continue;
     }
     if (end == begin) {
-      Fail(StrFormat(
+      Fail(internal::StrFormat(
           "state %d, action %d: no outcomes (every non-terminal state "
           "needs a distribution over next states for every action)",
           s, a));
@@ -251,10 +254,10 @@ void MdpBuilder::CompactRows() {
 
 void MdpBuilder::CheckRowSum(int s, int a, double sum) const {
   if (!(std::abs(sum - 1.0) <= row_sum_tolerance_)) {
-    FailSum(StrFormat(
+    FailSum(internal::StrFormat(
         "state %d, action %d: probabilities sum to %s, not 1 (tolerance %s)", s,
-        a, FormatNumber(sum).c_str(),
-        FormatNumber(row_sum_tolerance_).c_str()));
+        a, internal::FormatNumber(sum).c_str(),
+        internal::FormatNumber(row_sum_tolerance_).c_str()));
   }
 }
 
@@ -265,31 +268,33 @@ Mdp MdpBuilder::Build() && {
     start_[0] = 1.0;
   }
   if (static_cast<int>(start_.size()) != S) {
-    Fail(StrFormat("start distribution has %zu entries for %d states",
-                   start_.size(), S));
+    Fail(internal::StrFormat("start distribution has %zu entries for %d states",
+                             start_.size(), S));
   }
   double start_sum = 0.0;
   for (int s = 0; s < S; ++s) {
     if (!std::isfinite(start_[s]) || start_[s] < 0.0) {
-      Fail(StrFormat(
+      Fail(internal::StrFormat(
           "start probability of state %d is %s, not a number in [0, 1]", s,
-          FormatNumber(start_[s]).c_str()));
+          internal::FormatNumber(start_[s]).c_str()));
     }
     start_sum += start_[s];
   }
   if (!(std::abs(start_sum - 1.0) <= row_sum_tolerance_)) {
-    FailSum(StrFormat("start distribution sums to %s, not 1 (tolerance %s)",
-                      FormatNumber(start_sum).c_str(),
-                      FormatNumber(row_sum_tolerance_).c_str()));
+    FailSum(internal::StrFormat(
+        "start distribution sums to %s, not 1 (tolerance %s)",
+        internal::FormatNumber(start_sum).c_str(),
+        internal::FormatNumber(row_sum_tolerance_).c_str()));
   }
   for (double& p : start_) p /= start_sum;
   if (!state_names_.empty() && static_cast<int>(state_names_.size()) != S) {
-    Fail(StrFormat("%zu state names for %d states", state_names_.size(), S));
+    Fail(internal::StrFormat("%zu state names for %d states",
+                             state_names_.size(), S));
   }
   if (!action_names_.empty() &&
       static_cast<int>(action_names_.size()) != num_actions_) {
-    Fail(StrFormat("%zu action names for %d actions", action_names_.size(),
-                   num_actions_));
+    Fail(internal::StrFormat("%zu action names for %d actions",
+                             action_names_.size(), num_actions_));
   }
   const int shown = num_shown_states_;
   std::string grid_error;
@@ -298,10 +303,10 @@ Mdp MdpBuilder::Build() && {
   }
   for (int s = shown; s < S; ++s) {
     if (!terminal_[s] || start_[s] != 0.0) {
-      Fail(
-          StrFormat("state %d is not shown, so it must be terminal and have "
-                    "no start probability",
-                    s));
+      Fail(internal::StrFormat(
+          "state %d is not shown, so it must be terminal and have "
+          "no start probability",
+          s));
     }
   }
 

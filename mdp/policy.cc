@@ -12,9 +12,9 @@ namespace {
 void CheckActionsInRange(const DeterministicPolicy& policy, int num_actions) {
   for (size_t s = 0; s < policy.size(); ++s) {
     if (policy[s] < 0 || policy[s] >= num_actions) {
-      throw InvalidInput(
-          StrFormat("policy: state %zu has action %d, out of range [0, %d)", s,
-                    policy[s], num_actions));
+      throw InvalidInput(internal::StrFormat(
+          "policy: state %zu has action %d, out of range [0, %d)", s, policy[s],
+          num_actions));
     }
   }
 }
@@ -23,8 +23,9 @@ void CheckActionsInRange(const DeterministicPolicy& policy, int num_actions) {
 
 void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy) {
   if (static_cast<int>(policy.size()) != mdp.num_states()) {
-    throw InvalidInput(StrFormat("policy has %zu actions for %d states",
-                                 policy.size(), mdp.num_states()));
+    throw InvalidInput(
+        internal::StrFormat("policy has %zu actions for %d states",
+                            policy.size(), mdp.num_states()));
   }
   CheckActionsInRange(policy, mdp.num_actions());
 }
@@ -66,9 +67,9 @@ void CheckPolicyFits(const Mdp& mdp, const StochasticPolicy& policy) {
   if (policy.num_states() != mdp.num_states() ||
       policy.num_actions() != mdp.num_actions()) {
     throw InvalidInput(
-        StrFormat("policy is %d states x %d actions, the MDP %d x %d",
-                  policy.num_states(), policy.num_actions(), mdp.num_states(),
-                  mdp.num_actions()));
+        internal::StrFormat("policy is %d states x %d actions, the MDP %d x %d",
+                            policy.num_states(), policy.num_actions(),
+                            mdp.num_states(), mdp.num_actions()));
   }
 }
 
@@ -79,16 +80,16 @@ void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {
     for (int a = 0; a < num_actions_; ++a) {
       const double p = probability(s, a);
       if (!std::isfinite(p) || p < 0.0) {
-        throw InvalidInput(
-            StrFormat("policy: state %d, action %d has probability %s", s, a,
-                      FormatNumber(p).c_str()));
+        throw InvalidInput(internal::StrFormat(
+            "policy: state %d, action %d has probability %s", s, a,
+            internal::FormatNumber(p).c_str()));
       }
       sum += p;
     }
     if (!(std::abs(sum - 1.0) <= tolerance)) {
       throw InvalidInput(
-          StrFormat("policy: state %d probabilities sum to %s, not 1", s,
-                    FormatNumber(sum).c_str()));
+          internal::StrFormat("policy: state %d probabilities sum to %s, not 1",
+                              s, internal::FormatNumber(sum).c_str()));
     }
   }
 }

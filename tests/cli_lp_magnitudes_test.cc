@@ -75,7 +75,7 @@ TEST_F(LpMagnitudeTest, SolveScalesWithTheRewards) {
     for (const double v : reference) largest = std::max(largest, std::abs(v));
     for (const std::string& backend : backends) {
       for (const double c : kMagnitudes) {
-        const std::string args = StrFormat(
+        const std::string args = internal::StrFormat(
             "--world frozenlake4x4 --algorithm lp --lp-backend %s "
             "--reward-frozen %.17g --reward-hole %.17g --reward-goal %.17g",
             backend.c_str(), dynamics.reward_frozen * c,
@@ -124,7 +124,7 @@ TEST_F(LpMagnitudeTest, IrlScalesWithRmax) {
     const double objective = unit["objective"];
     const std::vector<double> reward = unit["reward"];
     for (const double c : kMagnitudes) {
-      const std::string args = common + StrFormat("--rmax %.17g", c);
+      const std::string args = common + internal::StrFormat("--rmax %.17g", c);
       SCOPED_TRACE(args);
       const nlohmann::json json = RunJson("irl", args);
       ASSERT_FALSE(json.is_null());
@@ -143,9 +143,9 @@ TEST_F(LpMagnitudeTest, IrlScalesWithRmax) {
 TEST_F(LpMagnitudeTest, IrlAtExtremeL1) {
   for (const std::string& backend : Backends()) {
     for (const double l1 : {1e-300, 1e-25, 301.0, 1e25, 1e100, 1e300}) {
-      const std::string args =
-          StrFormat("--world frozenlake4x4 --lp-backend %s --l1 %.17g",
-                    backend.c_str(), l1);
+      const std::string args = internal::StrFormat(
+          "--world frozenlake4x4 --lp-backend %s --l1 %.17g", backend.c_str(),
+          l1);
       SCOPED_TRACE(args);
       const nlohmann::json json = RunJson("irl", args);
       ASSERT_FALSE(json.is_null());

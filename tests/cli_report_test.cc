@@ -65,8 +65,8 @@ void ExpectEveryNumberInText(const nlohmann::json& results,
   for (const double number : numbers) {
     const std::string printed =
         number == std::round(number) && std::abs(number) < 1e15
-            ? StrFormat("%.0f", number)
-            : StrFormat("%.4g", number);
+            ? internal::StrFormat("%.0f", number)
+            : internal::StrFormat("%.4g", number);
     EXPECT_NE(markdown.find(printed), std::string::npos)
         << number << " of results.json is not in report.md";
   }
@@ -221,9 +221,9 @@ struct SmallLake {
   double gamma = 0.9;
 
   std::string LakeOptions() const {
-    return StrFormat(" --success-probability %.17g --gamma %.17g%s",
-                     success_probability, gamma,
-                     holes_terminal ? " --holes-terminal" : "");
+    return internal::StrFormat(" --success-probability %.17g --gamma %.17g%s",
+                               success_probability, gamma,
+                               holes_terminal ? " --holes-terminal" : "");
   }
   bool Terminal(int s) const {
     const char kind = map[s / cols * (cols + 1) + s % cols];
@@ -359,8 +359,8 @@ TEST_F(ReportTest, WorksOnEverySmallLake) {
   for (size_t k = 0; k < lakes.size(); ++k) {
     const SmallLake& lake = lakes[k];
     SCOPED_TRACE(lake.map + lake.LakeOptions());
-    const fs::path map = Write(StrFormat("lake%zu.txt", k), lake.map);
-    const fs::path out = dir_ / StrFormat("report%zu", k);
+    const fs::path map = Write(internal::StrFormat("lake%zu.txt", k), lake.map);
+    const fs::path out = dir_ / internal::StrFormat("report%zu", k);
     const CommandResult result =
         Run("report --map " + map.string() + lake.LakeOptions() +
             " --pg-iterations 10 --pictures svg --quiet --out " + out.string());
@@ -385,7 +385,7 @@ TEST_F(ReportTest, WorksOnEverySmallLake) {
       if (PolynomialFits(lake, degree)) richest = degree;
     }
     if (richest > 0) {
-      EXPECT_EQ(features["chosen"], StrFormat("poly:%d", richest));
+      EXPECT_EQ(features["chosen"], internal::StrFormat("poly:%d", richest));
       EXPECT_EQ(features["passed_over"].size(), 3u - richest);
     } else {
       ++no_polynomial;

@@ -60,7 +60,7 @@ int UnknownCommand(const std::string& name) {
   std::vector<std::string> names;
   for (const Subcommand& command : kSubcommands) names.push_back(command.name);
   std::cerr << "bellman: error: unknown command '" << name
-            << "'; available: " << JoinNames(names) << "\n";
+            << "'; available: " << internal::JoinNames(names) << "\n";
   return kExitUsage;
 }
 

@@ -93,27 +93,28 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
       if (c == ' ' || c == '\t') continue;
       if (!IsCell(c)) {
         const bool printable = c >= 0x20 && c < 0x7f;
-        throw InvalidInput(StrFormat(
+        throw InvalidInput(internal::StrFormat(
             "%s:%d:%zu: unknown cell %s (expected S, F, H or G)",
             source.c_str(), line_number, column + 1,
-            printable ? StrFormat("'%c'", c).c_str()
-                      : StrFormat("byte 0x%02x", static_cast<unsigned char>(c))
+            printable ? internal::StrFormat("'%c'", c).c_str()
+                      : internal::StrFormat("byte 0x%02x",
+                                            static_cast<unsigned char>(c))
                             .c_str()));
       }
       if (c == 'S') {
         if (start_line > 0) {
-          throw InvalidInput(
-              StrFormat("%s:%d:%zu: a second start cell 'S' (the first is at "
-                        "%d:%zu); the map "
-                        "needs exactly one",
-                        source.c_str(), line_number, column + 1, start_line,
-                        start_column));
+          throw InvalidInput(internal::StrFormat(
+              "%s:%d:%zu: a second start cell 'S' (the first is at "
+              "%d:%zu); the map "
+              "needs exactly one",
+              source.c_str(), line_number, column + 1, start_line,
+              start_column));
         }
         start_line = line_number;
         start_column = column + 1;
       }
       if (map.rows > 0 && row_cells == map.cols) {
-        throw InvalidInput(StrFormat(
+        throw InvalidInput(internal::StrFormat(
             "%s:%d:%zu: row is longer than the first row (line %d), which has "
             "%d "
             "cells; rows must all be the same length",
@@ -128,18 +129,18 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
       map.cols = row_cells;
       first_row_line = line_number;
     } else if (row_cells != map.cols) {
-      throw InvalidInput(
-          StrFormat("%s:%d:%zu: row ends after %d cells but the first row "
-                    "(line %d) has %d; "
-                    "rows must all be the same length",
-                    source.c_str(), line_number, last_column + 1, row_cells,
-                    first_row_line, map.cols));
+      throw InvalidInput(internal::StrFormat(
+          "%s:%d:%zu: row ends after %d cells but the first row "
+          "(line %d) has %d; "
+          "rows must all be the same length",
+          source.c_str(), line_number, last_column + 1, row_cells,
+          first_row_line, map.cols));
     }
     ++map.rows;
     if (static_cast<int64_t>(map.cells.size()) > kMaxCells) {
-      throw InvalidInput(StrFormat("%s:%d: the map has more than %lld cells",
-                                   source.c_str(), line_number,
-                                   static_cast<long long>(kMaxCells)));
+      throw InvalidInput(internal::StrFormat(
+          "%s:%d: the map has more than %lld cells", source.c_str(),
+          line_number, static_cast<long long>(kMaxCells)));
     }
   }
   if (map.rows == 0) throw InvalidInput(source + ": the map has no rows");
@@ -199,16 +200,17 @@ bool GoalReachableAvoidingHoles(const LakeMap& map) {
 LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
                       uint64_t seed, int max_attempts) {
   if (rows <= 0 || cols <= 0 || static_cast<int64_t>(rows) * cols < 2) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "a random lake needs at least 2 cells, got %dx%d", rows, cols));
   }
   if (static_cast<int64_t>(rows) * cols > kMaxCells) {
-    throw InvalidInput(StrFormat("a %dx%d lake has more than %lld cells", rows,
-                                 cols, static_cast<long long>(kMaxCells)));
+    throw InvalidInput(
+        internal::StrFormat("a %dx%d lake has more than %lld cells", rows, cols,
+                            static_cast<long long>(kMaxCells)));
   }
   if (!(hole_probability >= 0.0 && hole_probability < 1.0)) {
     throw InvalidInput("hole probability must be in [0, 1), got " +
-                       FormatNumber(hole_probability));
+                       internal::FormatNumber(hole_probability));
   }
   Rng rng(seed);
   LakeMap map;
@@ -222,23 +224,24 @@ LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
     map.cells.back() = 'G';
     if (GoalReachableAvoidingHoles(map)) return map;
   }
-  throw InvalidInput(StrFormat(
+  throw InvalidInput(internal::StrFormat(
       "no %dx%d lake with hole probability %s joined S to G "
       "in %d draws; lower the hole probability",
-      rows, cols, FormatNumber(hole_probability).c_str(), max_attempts));
+      rows, cols, internal::FormatNumber(hole_probability).c_str(),
+      max_attempts));
 }
 
 bool FrozenLakeDynamics::IsValid(std::string* error) const {
   if (!(success_probability >= 0.0 && success_probability <= 1.0)) {
     *error = "success probability must be in [0, 1], got " +
-             FormatNumber(success_probability);
+             internal::FormatNumber(success_probability);
     return false;
   }
   for (double reward :
        {reward_start, reward_frozen, reward_hole, reward_goal}) {
     if (!std::isfinite(reward)) {
-      *error =
-          "cell rewards must be finite numbers, got " + FormatNumber(reward);
+      *error = "cell rewards must be finite numbers, got " +
+               internal::FormatNumber(reward);
       return false;
     }
   }

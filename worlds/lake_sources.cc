@@ -15,15 +15,15 @@ void CheckLakeFitsInMemory(int64_t rows, int64_t cols,
   CheckFitsInMemory(
       static_cast<double>(rows) * static_cast<double>(cols) * kLakeBytesPerCell,
       what,
-      StrFormat("a %lld x %lld lake", static_cast<long long>(rows),
-                static_cast<long long>(cols)));
+      internal::StrFormat("a %lld x %lld lake", static_cast<long long>(rows),
+                          static_cast<long long>(cols)));
 }
 
 int RandomSize(const ParameterValues& values) {
   const int size = values.Integer("random-size");
   if (size < 2) {
     throw InvalidInput(
-        StrFormat("--random-size must be at least 2, got %d", size));
+        internal::StrFormat("--random-size must be at least 2, got %d", size));
   }
   return size;
 }
@@ -133,14 +133,16 @@ ModelSource RandomLakeSource() {
   source.build = [](const ParameterValues& values) {
     // Checked before the map, which is drawn at the full size.
     const int size = RandomSize(values);
-    CheckLakeFitsInMemory(size, size, StrFormat("--random-size %d", size));
+    CheckLakeFitsInMemory(size, size,
+                          internal::StrFormat("--random-size %d", size));
     return BuildFrozenLake(RandomMap(values), LakeDynamicsFrom(values));
   };
   source.model_name = [](const ParameterValues& values) {
     const int size = values.Integer("random-size");
-    return StrFormat("random-lake-%dx%d-p%s-seed%llu", size, size,
-                     FormatNumber(values.Real("hole-probability")).c_str(),
-                     static_cast<unsigned long long>(values.Seed("map-seed")));
+    return internal::StrFormat(
+        "random-lake-%dx%d-p%s-seed%llu", size, size,
+        internal::FormatNumber(values.Real("hole-probability")).c_str(),
+        static_cast<unsigned long long>(values.Seed("map-seed")));
   };
   return source;
 }

@@ -27,7 +27,7 @@ std::string Quote(const Json& value) {
   // the builder's messages.
   std::string text =
       value.is_number_float()
-          ? FormatNumber(value.get<double>())
+          ? internal::FormatNumber(value.get<double>())
           : value.dump(-1, ' ', false, Json::error_handler_t::replace);
   constexpr size_t kMaxLength = 40;
   if (text.size() > kMaxLength) {
@@ -72,9 +72,9 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
   bool key(string_t& key) override {
     if (open_.back()->contains(key)) {
       const std::string path = PathOfInnermost();
-      throw InvalidInput(
-          StrFormat("%s: %sduplicate key \"%s\"", source_.c_str(),
-                    path.empty() ? "" : (path + ": ").c_str(), key.c_str()));
+      throw InvalidInput(internal::StrFormat(
+          "%s: %sduplicate key \"%s\"", source_.c_str(),
+          path.empty() ? "" : (path + ": ").c_str(), key.c_str()));
     }
     keys_.back() = std::move(key);
     return true;
@@ -111,8 +111,9 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
       const size_t colon = what.find(": ");
       if (colon != std::string::npos) what.erase(0, colon + 2);
     }
-    throw InvalidInput(StrFormat("%s:%zu:%zu: not valid JSON: %s",
-                                 source_.c_str(), line, column, what.c_str()));
+    throw InvalidInput(internal::StrFormat("%s:%zu:%zu: not valid JSON: %s",
+                                           source_.c_str(), line, column,
+                                           what.c_str()));
   }
 
  private:
@@ -202,12 +203,12 @@ class Checker {
       in_range = x >= 0 && x < end;
     }
     if (!integral) {
-      Fail(StrFormat("%s: %s must be an integer, got %s", place.c_str(), what,
-                     Quote(value).c_str()));
+      Fail(internal::StrFormat("%s: %s must be an integer, got %s",
+                               place.c_str(), what, Quote(value).c_str()));
     }
     if (!in_range) {
-      Fail(StrFormat("%s: %s %s out of range [0, %d)", place.c_str(), what,
-                     Quote(value).c_str(), end));
+      Fail(internal::StrFormat("%s: %s %s out of range [0, %d)", place.c_str(),
+                               what, Quote(value).c_str(), end));
     }
     return static_cast<int>(value.get<double>());
   }
@@ -217,16 +218,17 @@ class Checker {
       const double p = value.get<double>();
       if (p >= 0.0 && p <= 1.0) return p;
     }
-    Fail(StrFormat("%s: probability must be a number in [0, 1], got %s",
-                   place.c_str(), Quote(value).c_str()));
+    Fail(internal::StrFormat(
+        "%s: probability must be a number in [0, 1], got %s", place.c_str(),
+        Quote(value).c_str()));
   }
 
   // The parser refuses numbers that overflow a double, so any number is finite.
   double Number(const Json& value, const std::string& place,
                 const char* what) const {
     if (!value.is_number()) {
-      Fail(StrFormat("%s: %s must be a number, got %s", place.c_str(), what,
-                     Quote(value).c_str()));
+      Fail(internal::StrFormat("%s: %s must be a number, got %s", place.c_str(),
+                               what, Quote(value).c_str()));
     }
     return value.get<double>();
   }
@@ -234,19 +236,20 @@ class Checker {
   // "states" or "actions": an integer in [1, 2^31).
   int Count(const Json& document, const char* key) const {
     const auto it = document.find(key);
-    if (it == document.end()) Fail(StrFormat("missing \"%s\"", key));
+    if (it == document.end()) Fail(internal::StrFormat("missing \"%s\"", key));
     const Json& value = *it;
     const bool positive_integer =
         value.is_number() &&
         std::floor(value.get<double>()) == value.get<double>() &&
         value.get<double>() >= 1.0;
     if (!positive_integer) {
-      Fail(StrFormat("\"%s\" must be a positive integer, got %s", key,
-                     Quote(value).c_str()));
+      Fail(internal::StrFormat("\"%s\" must be a positive integer, got %s", key,
+                               Quote(value).c_str()));
     }
     if (value.get<double>() > kMaxCount) {
-      Fail(StrFormat("\"%s\" is %s, more than the %d a model can index", key,
-                     Quote(value).c_str(), kMaxCount));
+      Fail(internal::StrFormat(
+          "\"%s\" is %s, more than the %d a model can index", key,
+          Quote(value).c_str(), kMaxCount));
     }
     return static_cast<int>(value.get<double>());
   }
@@ -258,7 +261,7 @@ class Checker {
     const auto it = document.find(key);
     if (it == document.end()) return {};
     if (!it->is_array() || it->size() != static_cast<size_t>(size)) {
-      Fail(StrFormat(
+      Fail(internal::StrFormat(
           "\"%s\" must be an array of strings, one per %s (%d), got %s", key,
           per, size, Quote(*it).c_str()));
     }
@@ -267,8 +270,8 @@ class Checker {
     for (size_t i = 0; i < it->size(); ++i) {
       const Json& name = (*it)[i];
       if (!name.is_string()) {
-        Fail(StrFormat("%s[%zu] must be a string, got %s", key, i,
-                       Quote(name).c_str()));
+        Fail(internal::StrFormat("%s[%zu] must be a string, got %s", key, i,
+                                 Quote(name).c_str()));
       }
       names.push_back(name.get<std::string>());
     }
@@ -285,12 +288,13 @@ class Checker {
                     [](char c) { return c >= '0' && c <= '9'; }) &&
         (key == "0" || key[0] != '0');
     if (!decimal) {
-      Fail(StrFormat("%s: %s key \"%s\" is not an index (\"0\", \"1\", ...)",
-                     place.c_str(), what, key.c_str()));
+      Fail(internal::StrFormat(
+          "%s: %s key \"%s\" is not an index (\"0\", \"1\", ...)",
+          place.c_str(), what, key.c_str()));
     }
     const int64_t index = std::stoll(key);
     if (index >= end) {
-      Fail(StrFormat(
+      Fail(internal::StrFormat(
           "%s: %s key \"%s\" out of range: expected \"0\" .. \"%d\" (%s)",
           place.c_str(), what, key.c_str(), end - 1, why));
     }
@@ -334,8 +338,9 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
       std::string known;
       for (const char* key : kKnownKeys)
         known += (known.empty() ? "" : ", ") + std::string(key);
-      check.Fail(StrFormat("unknown key \"%s\" (the known keys are %s)",
-                           item.key().c_str(), known.c_str()));
+      check.Fail(
+          internal::StrFormat("unknown key \"%s\" (the known keys are %s)",
+                              item.key().c_str(), known.c_str()));
     }
   }
   const int num_states = check.Count(document, "states");
@@ -365,11 +370,11 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
       num_actions;
   if (num_rows > kRowsLeftToBuilder &&
       rows_needed > static_cast<int64_t>(transitions->size())) {
-    check.Fail(
-        StrFormat("%d states x %d actions need at least %lld transitions "
-                  "(one per action of each non-terminal state), found %zu",
-                  num_states, num_actions, static_cast<long long>(rows_needed),
-                  transitions->size()));
+    check.Fail(internal::StrFormat(
+        "%d states x %d actions need at least %lld transitions "
+        "(one per action of each non-terminal state), found %zu",
+        num_states, num_actions, static_cast<long long>(rows_needed),
+        transitions->size()));
   }
 
   MdpBuilder builder = NewBuilder(num_states, num_actions, source);
@@ -378,8 +383,9 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   std::vector<uint8_t> is_terminal(num_states, 0);
   if (terminal != document.end()) {
     for (size_t i = 0; i < terminal->size(); ++i) {
-      const int s = check.Index((*terminal)[i], num_states,
-                                StrFormat("terminal[%zu]", i), "state");
+      const int s =
+          check.Index((*terminal)[i], num_states,
+                      internal::StrFormat("terminal[%zu]", i), "state");
       is_terminal[s] = 1;
       builder.SetTerminal(s);
     }
@@ -394,7 +400,7 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   builder.Reserve(static_cast<int64_t>(transitions->size()));
   for (size_t k = 0; k < transitions->size(); ++k) {
     const Json& transition = (*transitions)[k];
-    const std::string place = StrFormat("transitions[%zu]", k);
+    const std::string place = internal::StrFormat("transitions[%zu]", k);
     if (!transition.is_array() || transition.size() != 5) {
       check.Fail(place +
                  " must be an array of 5 numbers [s, a, s2, p, r], got " +
@@ -410,13 +416,13 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
       // Tools without a terminal flag write the absorbing loop out; it says
       // what "terminal" says, so it is checked and left out.
       if (next_state != s || r != 0.0) {
-        check.Fail(StrFormat(
+        check.Fail(internal::StrFormat(
             "%s: state %d is terminal; a terminal state is absorbing and may "
             "list only its self-loop with reward 0, not %s",
             place.c_str(), s,
             next_state != s
-                ? StrFormat("a move to state %d", next_state).c_str()
-                : ("reward " + FormatNumber(r)).c_str()));
+                ? internal::StrFormat("a move to state %d", next_state).c_str()
+                : ("reward " + internal::FormatNumber(r)).c_str()));
       }
       terminal_loop_sums[builder_row(s, a)] += p;
       continue;
@@ -432,14 +438,15 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   if (start != document.end()) {
     if (!start->is_array() ||
         start->size() != static_cast<size_t>(num_states)) {
-      check.Fail(
-          StrFormat("\"start\" must be an array of probabilities, one per "
-                    "state (%d), got %s",
-                    num_states, Quote(*start).c_str()));
+      check.Fail(internal::StrFormat(
+          "\"start\" must be an array of probabilities, one per "
+          "state (%d), got %s",
+          num_states, Quote(*start).c_str()));
     }
     std::vector<double> rho(num_states);
     for (int s = 0; s < num_states; ++s) {
-      rho[s] = check.Probability((*start)[s], StrFormat("start[%d]", s));
+      rho[s] =
+          check.Probability((*start)[s], internal::StrFormat("start[%d]", s));
     }
     builder.SetStartDistribution(std::move(rho));
   }
@@ -465,8 +472,9 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
         Quote(table));
   }
   if (table.size() > static_cast<size_t>(kMaxCount)) {
-    check.Fail(StrFormat("%zu states, more than the %d a model can index",
-                         table.size(), kMaxCount));
+    check.Fail(
+        internal::StrFormat("%zu states, more than the %d a model can index",
+                            table.size(), kMaxCount));
   }
   const int num_states = static_cast<int>(table.size());
   // Keys are unique and each below S, so all of 0 .. S-1 are there.
@@ -484,8 +492,8 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
         Quote(first));
   }
   if (first.size() > static_cast<size_t>(kMaxCount)) {
-    check.Fail(StrFormat("P[0] has %zu actions, more than a model can index",
-                         first.size()));
+    check.Fail(internal::StrFormat(
+        "P[0] has %zu actions, more than a model can index", first.size()));
   }
   const int num_actions = static_cast<int>(first.size());
 
@@ -494,13 +502,13 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
                                        num_actions);
   for (int s = 0; s < num_states; ++s) {
     const Json& actions = *actions_of[s];
-    const std::string place = StrFormat("P[%d]", s);
+    const std::string place = internal::StrFormat("P[%d]", s);
     if (!actions.is_object() ||
         actions.size() != static_cast<size_t>(num_actions)) {
-      check.Fail(
-          StrFormat("%s must be an object of actions like P[0] (every state "
-                    "needs the same actions; P[0] has %d), got %s",
-                    place.c_str(), num_actions, Quote(actions).c_str()));
+      check.Fail(internal::StrFormat(
+          "%s must be an object of actions like P[0] (every state "
+          "needs the same actions; P[0] has %d), got %s",
+          place.c_str(), num_actions, Quote(actions).c_str()));
     }
     for (const auto& item : actions.items()) {
       const int a = check.KeyIndex(item.key(), num_actions, place, "action",
@@ -527,7 +535,7 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
       const Json& outcomes =
           *outcomes_of[static_cast<size_t>(a) * num_states + s];
       if (!outcomes.is_array()) {
-        check.Fail(StrFormat(
+        check.Fail(internal::StrFormat(
             "P[%d][%d] must be an array of outcomes [p, s2, r, done], "
             "got %s",
             s, a, Quote(outcomes).c_str()));
@@ -535,7 +543,8 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
       bool can_happen = false;
       for (size_t k = 0; k < outcomes.size(); ++k) {
         const Json& outcome = outcomes[k];
-        const std::string place = StrFormat("P[%d][%d][%zu]", s, a, k);
+        const std::string place =
+            internal::StrFormat("P[%d][%d][%zu]", s, a, k);
         if (!outcome.is_array() || outcome.size() != 4) {
           check.Fail(place + " must be an array [p, s2, r, done], got " +
                      Quote(outcome));
@@ -545,8 +554,9 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
             check.Index(outcome[1], num_states, place, "next state");
         const double r = check.Number(outcome[2], place, "reward");
         if (!outcome[3].is_boolean()) {
-          check.Fail(StrFormat("%s: done must be true or false, got %s",
-                               place.c_str(), Quote(outcome[3]).c_str()));
+          check.Fail(
+              internal::StrFormat("%s: done must be true or false, got %s",
+                                  place.c_str(), Quote(outcome[3]).c_str()));
         }
         const bool terminated = outcome[3].get<bool>();
         if (p > 0.0) {

@@ -20,7 +20,7 @@ std::string FormatBytes(double bytes) {
     bytes /= 1000.0;
     ++unit;
   }
-  return StrFormat("%.3g %s", bytes, units[unit]);
+  return internal::StrFormat("%.3g %s", bytes, units[unit]);
 }
 
 // Appends those of `more` whose name `options` lacks.
@@ -40,7 +40,7 @@ ModelSource WorldSource() {
   source.choice = {
       .name = "world",
       .value = std::string("frozenlake8x8"),
-      .help = "a built-in world: " + JoinNames(BuiltinWorldNames()) +
+      .help = "a built-in world: " + internal::JoinNames(BuiltinWorldNames()) +
               " (see `bellman worlds`)"};
   source.kind = SourceKind::kWorld;
   source.build = [](const ParameterValues& values) {
@@ -168,7 +168,7 @@ void CheckFitsInMemory(double bytes, const std::string& what,
   const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
                           static_cast<double>(sysconf(_SC_PAGESIZE));
   if (physical > 0.0 && bytes > physical) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "%s: %s needs about %s of memory to build and solve, more than this "
         "machine has (%s)",
         what.c_str(), model.c_str(), FormatBytes(bytes).c_str(),

@@ -12,7 +12,7 @@ std::string Parameter::DefaultText() const {
       [](const auto& v) -> std::string {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, double>) {
-          return FormatNumber(v);
+          return internal::FormatNumber(v);
         } else if constexpr (std::is_same_v<T, bool>) {
           return v ? "true" : "false";
         } else if constexpr (std::is_same_v<T, std::string>) {
@@ -109,10 +109,11 @@ ParameterValues CheckedValues(const std::vector<Parameter>& parameters,
     const double number = real ? *real : integer ? *integer : 0.0;
     if ((real || integer) && ranged &&
         !(number >= declared->min && number <= declared->max)) {
-      throw InvalidInput(StrFormat(
+      throw InvalidInput(internal::StrFormat(
           "%s: --%s must be in [%s, %s], got %s", owner.c_str(), name.c_str(),
-          FormatNumber(declared->min).c_str(),
-          FormatNumber(declared->max).c_str(), FormatNumber(number).c_str()));
+          internal::FormatNumber(declared->min).c_str(),
+          internal::FormatNumber(declared->max).c_str(),
+          internal::FormatNumber(number).c_str()));
     }
     values.Set(name, value);
   }

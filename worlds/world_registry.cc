@@ -32,8 +32,8 @@ const World& FindWorld(std::string_view name) {
   for (const World& world : BuiltinWorlds()) {
     if (world.name == name) return world;
   }
-  throw InvalidInput("unknown world '" + std::string(name) +
-                     "'; available: " + JoinNames(BuiltinWorldNames()));
+  throw InvalidInput("unknown world '" + std::string(name) + "'; available: " +
+                     internal::JoinNames(BuiltinWorldNames()));
 }
 
 }  // namespace bellman

@@ -36,10 +36,12 @@ constexpr auto kAscentNames =
 
 void CheckHorizonAndDiscount(int horizon, double gamma) {
   if (horizon <= 0) {
-    throw InvalidInput(StrFormat("the horizon must be > 0, got %d", horizon));
+    throw InvalidInput(
+        internal::StrFormat("the horizon must be > 0, got %d", horizon));
   }
   if (!(gamma > 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in (0, 1], got " + FormatNumber(gamma));
+    throw InvalidInput("gamma must be in (0, 1], got " +
+                       internal::FormatNumber(gamma));
   }
 }
 
@@ -58,8 +60,8 @@ double EstimateHeadroom(int horizon, int episodes) {
 // V_t(s) for t = 0..H under `policy`, backward from V_H = 0, into H + 1 rows
 // of `values_t_s` (index t*S + s); the extra row spares step H-1 a special
 // case. Terminal rows of the model are empty, so V_t = 0 there.
-void PolicyValuesInto(const CsrView& model, const StochasticPolicy& policy,
-                      int horizon, double gamma,
+void PolicyValuesInto(const internal::CsrView& model,
+                      const StochasticPolicy& policy, int horizon, double gamma,
                       std::vector<double>* values_t_s) {
   const int S = model.num_states;
   const int A = model.num_actions;
@@ -83,7 +85,7 @@ void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
                        int num_actions, StochasticPolicy* policy) {
   if (theta_s_a.size() !=
       static_cast<size_t>(num_states) * static_cast<size_t>(num_actions)) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "softmax policy: %zu parameters do not fit %d states x %d actions",
         theta_s_a.size(), num_states, num_actions));
   }
@@ -96,7 +98,7 @@ void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
         theta_s_a.data() + static_cast<size_t>(s) * num_actions;
     const double largest = *std::max_element(theta, theta + num_actions);
     if (!std::isfinite(largest)) {
-      throw InvalidInput(StrFormat(
+      throw InvalidInput(internal::StrFormat(
           "softmax policy: a parameter of state %d is not finite", s));
     }
     std::span<double> pi = policy->mutable_row(s);
@@ -108,7 +110,7 @@ void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
       total += pi[a];
     }
     if (!std::isfinite(total)) {
-      throw InvalidInput(StrFormat(
+      throw InvalidInput(internal::StrFormat(
           "softmax policy: a parameter of state %d is not finite", s));
     }
     for (int a = 0; a < num_actions; ++a) pi[a] /= total;
@@ -128,7 +130,7 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
   CheckHorizonAndDiscount(horizon, gamma);
   CheckPolicyFits(mdp, policy);
   CheckValueRange(mdp, gamma, horizon);
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const int A = model.num_actions;
   const size_t H = static_cast<size_t>(horizon);
@@ -180,7 +182,7 @@ FiniteHorizonOptimum ComputeFiniteHorizonOptimum(const Mdp& mdp, int horizon,
                                                  double gamma) {
   CheckHorizonAndDiscount(horizon, gamma);
   CheckValueRange(mdp, gamma, horizon);
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   std::vector<double> v_next(S, 0.0);
   std::vector<double> v(S, 0.0);
@@ -215,14 +217,14 @@ void Baseline::Check(int num_states, int horizon) const {
                             ? static_cast<size_t>(num_states)
                             : static_cast<size_t>(horizon) * num_states;
   if (time_stride_ != 0 && time_stride_ != num_states) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "a time-dependent baseline over %d states does not fit a model of %d "
         "states",
         time_stride_, num_states));
   }
   if (values_.size() < needed ||
       (time_stride_ == 0 && values_.size() != needed)) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "the baseline has %zu values; %zu are needed (%s)", values_.size(),
         needed,
         time_stride_ == 0 ? "one per state" : "one per state and step"));
@@ -258,7 +260,7 @@ void EstimatePolicyGradientInto(const Mdp& mdp, const StochasticPolicy& policy,
   CheckHorizonAndDiscount(1, gamma);
   const int K = static_cast<int>(episodes.size());
   if (K < 2) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "a gradient estimate with a variance needs at least 2 episodes, got %d",
         K));
   }
@@ -430,50 +432,51 @@ Ascent ParseAscent(std::string_view name) { return kAscentNames.Parse(name); }
 
 bool PolicyGradientOptions::IsValid(std::string* error) const {
   if (horizon <= 0) {
-    *error = StrFormat("the horizon must be > 0, got %d", horizon);
+    *error = internal::StrFormat("the horizon must be > 0, got %d", horizon);
     return false;
   }
   if (!(gamma > 0.0 && gamma <= 1.0)) {
-    *error = "gamma must be in (0, 1], got " + FormatNumber(gamma);
+    *error = "gamma must be in (0, 1], got " + internal::FormatNumber(gamma);
     return false;
   }
   if (episodes_per_step < 2) {
-    *error = StrFormat(
+    *error = internal::StrFormat(
         "episodes per step must be at least 2 (for a variance), got %d",
         episodes_per_step);
     return false;
   }
   if (iterations < 0) {
-    *error = StrFormat("iterations must be >= 0, got %d", iterations);
+    *error = internal::StrFormat("iterations must be >= 0, got %d", iterations);
     return false;
   }
   if (!(step_size > 0.0) || !std::isfinite(step_size)) {
-    *error =
-        "the step size must be a number > 0, got " + FormatNumber(step_size);
+    *error = "the step size must be a number > 0, got " +
+             internal::FormatNumber(step_size);
     return false;
   }
   if (!(step_decay >= 0.0) || !std::isfinite(step_decay)) {
-    *error =
-        "the step decay must be a number >= 0, got " + FormatNumber(step_decay);
+    *error = "the step decay must be a number >= 0, got " +
+             internal::FormatNumber(step_decay);
     return false;
   }
   if (!(probability_floor > 0.0 && probability_floor <= 1.0)) {
     *error = "the probability floor must be in (0, 1], got " +
-             FormatNumber(probability_floor);
+             internal::FormatNumber(probability_floor);
     return false;
   }
   if (!(step_limit >= 0.0)) {
-    *error =
-        "the step limit must be a number >= 0, got " + FormatNumber(step_limit);
+    *error = "the step limit must be a number >= 0, got " +
+             internal::FormatNumber(step_limit);
     return false;
   }
   if (progress_every <= 0) {
-    *error = StrFormat("progress_every must be > 0, got %d", progress_every);
+    *error = internal::StrFormat("progress_every must be > 0, got %d",
+                                 progress_every);
     return false;
   }
   if (exact_objective_every < 0) {
-    *error = StrFormat("exact_objective_every must be >= 0, got %d",
-                       exact_objective_every);
+    *error = internal::StrFormat("exact_objective_every must be >= 0, got %d",
+                                 exact_objective_every);
     return false;
   }
   if (baseline == BaselineSource::kStateValues && state_baseline.empty()) {
@@ -516,7 +519,7 @@ PolicyGradientResult TrainPolicyGradient(
   Rng rng(options.seed);
   std::vector<Episode> episodes(options.episodes_per_step);
   std::vector<double> visits_s(S, 0.0);
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   std::vector<double> values_t_s;
   std::vector<double> td_values_s;
   EstimateWorkspace work;
@@ -582,7 +585,7 @@ PolicyGradientResult TrainPolicyGradient(
                 ? scale * g[a] / std::max(pi[a], options.probability_floor)
                 : scale * g[a];
         theta[a] += std::clamp(change, -limit, limit);
-        largest = MaxKeepingNaN(largest, std::abs(theta[a]));
+        largest = internal::MaxKeepingNaN(largest, std::abs(theta[a]));
       }
     }
     result.learning_curve.push_back(point);
@@ -601,7 +604,7 @@ PolicyGradientResult TrainPolicyGradient(
   if (result.summary.termination == Termination::kDiverged) {
     result.exact_objective = kNaN;
     result.summary.message = DivergedMessage(
-        "parameters", Counted(result.summary.iterations, "step"),
+        "parameters", internal::Counted(result.summary.iterations, "step"),
         "lower the step size or limit the step");
     result.summary.seconds = stopwatch.Seconds();
     return result;
@@ -621,9 +624,9 @@ PolicyGradientResult TrainPolicyGradient(
 
   result.summary.termination = Termination::kConverged;
   result.summary.iterations = options.iterations;
-  result.summary.message =
-      StrFormat("stopped after the %s asked for",
-                Counted(options.iterations, "iteration").c_str());
+  result.summary.message = internal::StrFormat(
+      "stopped after the %s asked for",
+      internal::Counted(options.iterations, "iteration").c_str());
   result.summary.seconds = stopwatch.Seconds();
   return result;
 }

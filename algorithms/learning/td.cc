@@ -36,7 +36,8 @@ constexpr auto kRegressionLossNames = MakeNameTable<RegressionLoss>(
 
 bool GammaIsValid(double gamma, std::string* error) {
   if (!(gamma >= 0.0 && gamma < 1.0)) {
-    *error = "gamma must be in [0, 1) for TD, got " + FormatNumber(gamma);
+    *error =
+        "gamma must be in [0, 1) for TD, got " + internal::FormatNumber(gamma);
     return false;
   }
   return true;
@@ -44,8 +45,8 @@ bool GammaIsValid(double gamma, std::string* error) {
 
 bool PositiveFinite(double value, const char* name, std::string* error) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    *error =
-        std::string(name) + " must be a number > 0, got " + FormatNumber(value);
+    *error = std::string(name) + " must be a number > 0, got " +
+             internal::FormatNumber(value);
     return false;
   }
   return true;
@@ -55,10 +56,10 @@ void CheckFits(const Mdp& mdp, const AnyValueFunction& f) {
   const int states =
       std::visit([](const auto& function) { return function.num_states(); }, f);
   if (states != mdp.num_states()) {
-    throw InvalidInput(
-        StrFormat("the value function has features for %d states, the "
-                  "model has %d",
-                  states, mdp.num_states()));
+    throw InvalidInput(internal::StrFormat(
+        "the value function has features for %d states, the "
+        "model has %d",
+        states, mdp.num_states()));
   }
 }
 
@@ -158,17 +159,18 @@ TdResult FinishOnline(const Mdp& mdp, const AnyValueFunction& f,
   // checked.
   if (!AllFinite(result.parameters) || !AllFinite(result.values)) {
     summary.termination = Termination::kDiverged;
-    summary.message = DivergedMessage("values", Counted(updates, "update"),
-                                      "lower the step size");
+    summary.message = DivergedMessage(
+        "values", internal::Counted(updates, "update"), "lower the step size");
     return result;
   }
   summary.termination = Termination::kConverged;
-  summary.message = StrFormat("%s of %s (nu %s, step %s %s)",
-                              Counted(updates, "update").c_str(),
-                              Counted(options.batch_size, "sample").c_str(),
-                              StateDistributionName(options.state_distribution),
-                              StepScheduleName(options.schedule),
-                              FormatNumber(options.step_size).c_str());
+  summary.message = internal::StrFormat(
+      "%s of %s (nu %s, step %s %s)",
+      internal::Counted(updates, "update").c_str(),
+      internal::Counted(options.batch_size, "sample").c_str(),
+      StateDistributionName(options.state_distribution),
+      StepScheduleName(options.schedule),
+      internal::FormatNumber(options.step_size).c_str());
   return result;
 }
 
@@ -372,7 +374,8 @@ double UpdateTargetsAndResidual(const F& f, const TransitionTable& table,
     f.AccumulateGradient(entry.state, theta, w * rho[1] * e, gradient);
   }
   double largest = 0.0;
-  for (const double g : gradient) largest = MaxKeepingNaN(largest, std::abs(g));
+  for (const double g : gradient)
+    largest = internal::MaxKeepingNaN(largest, std::abs(g));
   return largest;
 }
 
@@ -415,18 +418,18 @@ void FitByCeres(const F& f, const TransitionTable& table,
     // Ceres still calls its answer usable.
     if (!std::isfinite(residual)) {
       summary.termination = Termination::kDiverged;
-      summary.message =
-          DivergedMessage("projected Bellman residuals",
-                          Counted(k, "outer step"), "use other features");
+      summary.message = DivergedMessage("projected Bellman residuals",
+                                        internal::Counted(k, "outer step"),
+                                        "use other features");
       return;
     }
     if (residual < options.tolerance) {
       summary.termination = Termination::kConverged;
-      summary.message = StrFormat(
+      summary.message = internal::StrFormat(
           "converged in %s (%s): projected Bellman residual %.3g < %s",
-          Counted(k, "outer step").c_str(),
-          Counted(result.inner_iterations, "Ceres iteration").c_str(), residual,
-          FormatNumber(options.tolerance).c_str());
+          internal::Counted(k, "outer step").c_str(),
+          internal::Counted(result.inner_iterations, "Ceres iteration").c_str(),
+          residual, internal::FormatNumber(options.tolerance).c_str());
       return;
     }
     // The residual shrinks by about gamma per outer step; when it has not
@@ -434,21 +437,21 @@ void FitByCeres(const F& f, const TransitionTable& table,
     if (k >= kStallSteps &&
         residual >= result.residual_history[k - kStallSteps]) {
       summary.termination = Termination::kIterationLimit;
-      summary.message = StrFormat(
+      summary.message = internal::StrFormat(
           "stalled after %s at projected Bellman residual %.3g, "
           "above the tolerance %s: the outer steps no longer reduce it (the "
           "rounding of Ceres's cost, or a network's oscillation)",
-          Counted(k, "outer step").c_str(), residual,
-          FormatNumber(options.tolerance).c_str());
+          internal::Counted(k, "outer step").c_str(), residual,
+          internal::FormatNumber(options.tolerance).c_str());
       return;
     }
     if (k == options.max_outer_iterations) {
       summary.termination = Termination::kIterationLimit;
-      summary.message = StrFormat(
+      summary.message = internal::StrFormat(
           "stopped after %s: projected Bellman residual %.3g, "
           "tolerance %s",
-          Counted(k, "outer step").c_str(), residual,
-          FormatNumber(options.tolerance).c_str());
+          internal::Counted(k, "outer step").c_str(), residual,
+          internal::FormatNumber(options.tolerance).c_str());
       return;
     }
     ceres::Solver::Summary ceres_summary;
@@ -457,8 +460,9 @@ void FitByCeres(const F& f, const TransitionTable& table,
         static_cast<int>(ceres_summary.iterations.size());
     if (!ceres_summary.IsSolutionUsable()) {
       summary.termination = Termination::kFailed;
-      summary.message = StrFormat("Ceres failed in outer step %d: %s", k + 1,
-                                  ceres_summary.BriefReport().c_str());
+      summary.message =
+          internal::StrFormat("Ceres failed in outer step %d: %s", k + 1,
+                              ceres_summary.BriefReport().c_str());
       return;
     }
   }
@@ -577,26 +581,27 @@ RegressionLoss ParseRegressionLoss(const std::string& name) {
 bool OnlineTdOptions::IsValid(std::string* error) const {
   if (!GammaIsValid(gamma, error)) return false;
   if (samples <= 0 || samples > kMaxSamples) {
-    *error = StrFormat("the number of samples must be in 1..%lld, got %lld",
-                       static_cast<long long>(kMaxSamples),
-                       static_cast<long long>(samples));
+    *error = internal::StrFormat(
+        "the number of samples must be in 1..%lld, got %lld",
+        static_cast<long long>(kMaxSamples), static_cast<long long>(samples));
     return false;
   }
   if (batch_size <= 0 || batch_size > samples) {
-    *error = StrFormat("the batch size must be in 1..samples (%lld), got %d",
-                       static_cast<long long>(samples), batch_size);
+    *error = internal::StrFormat(
+        "the batch size must be in 1..samples (%lld), got %d",
+        static_cast<long long>(samples), batch_size);
     return false;
   }
   if (!PositiveFinite(step_size, "the step size", error)) return false;
   if (!PositiveFinite(decay_updates, "the step decay n0", error)) return false;
   if (horizon <= 0) {
-    *error = StrFormat("the horizon must be > 0, got %d", horizon);
+    *error = internal::StrFormat("the horizon must be > 0, got %d", horizon);
     return false;
   }
   if (buffer_size < 0 || buffer_size > kMaxSamples) {
-    *error = StrFormat("the buffer size must be in 0..%lld, got %lld",
-                       static_cast<long long>(kMaxSamples),
-                       static_cast<long long>(buffer_size));
+    *error = internal::StrFormat("the buffer size must be in 0..%lld, got %lld",
+                                 static_cast<long long>(kMaxSamples),
+                                 static_cast<long long>(buffer_size));
     return false;
   }
   return true;
@@ -607,15 +612,15 @@ bool FittedTdOptions::IsValid(std::string* error) const {
   if (!PositiveFinite(loss_scale, "the loss scale", error)) return false;
   if (!PositiveFinite(tolerance, "the tolerance", error)) return false;
   if (max_outer_iterations < 1 || max_inner_iterations < 1) {
-    *error = StrFormat(
+    *error = internal::StrFormat(
         "fitted TD needs at least one outer and one inner iteration, got %d "
         "and %d",
         max_outer_iterations, max_inner_iterations);
     return false;
   }
   if (num_threads < 1) {
-    *error =
-        StrFormat("the number of threads must be >= 1, got %d", num_threads);
+    *error = internal::StrFormat("the number of threads must be >= 1, got %d",
+                                 num_threads);
     return false;
   }
   return true;
@@ -624,7 +629,8 @@ bool FittedTdOptions::IsValid(std::string* error) const {
 bool LstdOptions::IsValid(std::string* error) const {
   if (!GammaIsValid(gamma, error)) return false;
   if (!(ridge >= 0.0) || !std::isfinite(ridge)) {
-    *error = "the ridge must be a number >= 0, got " + FormatNumber(ridge);
+    *error =
+        "the ridge must be a number >= 0, got " + internal::FormatNumber(ridge);
     return false;
   }
   return true;
@@ -658,10 +664,10 @@ TransitionTable ExpectedTransitions(const Mdp& mdp,
                                     std::span<const double> nu) {
   policy.Validate(mdp);
   if (nu.size() != static_cast<size_t>(mdp.num_states())) {
-    throw InvalidInput(StrFormat("nu has %zu weights for %d states", nu.size(),
-                                 mdp.num_states()));
+    throw InvalidInput(internal::StrFormat("nu has %zu weights for %d states",
+                                           nu.size(), mdp.num_states()));
   }
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const std::span<const double> rewards = mdp.rewards();
   TransitionTable table;
   for (int s = 0; s < mdp.num_states(); ++s) {
@@ -688,7 +694,7 @@ ReplayBuffer CollectSamples(const Mdp& mdp, const StochasticPolicy& policy,
                             StateDistribution nu, int64_t count, int horizon,
                             Rng& rng) {
   if (count <= 0 || count > kMaxSamples) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "the number of samples must be in 1..%lld, "
         "got %lld",
         static_cast<long long>(kMaxSamples), static_cast<long long>(count)));
@@ -700,7 +706,8 @@ ReplayBuffer CollectSamples(const Mdp& mdp, const StochasticPolicy& policy,
     return buffer;
   }
   if (horizon <= 0) {
-    throw InvalidInput(StrFormat("the horizon must be > 0, got %d", horizon));
+    throw InvalidInput(
+        internal::StrFormat("the horizon must be > 0, got %d", horizon));
   }
   const std::vector<int> states = NonTerminalStates(mdp);
   for (int64_t n = 0; n < count; ++n) {
@@ -835,7 +842,7 @@ TdResult RunFittedTd(const Mdp& mdp, const TransitionTable& table,
   if (result.summary.answered() && !AllFinite(result.values)) {
     result.summary.termination = Termination::kDiverged;
     result.summary.message = DivergedMessage(
-        "values", Counted(result.summary.iterations, "outer step"),
+        "values", internal::Counted(result.summary.iterations, "outer step"),
         "use other features");
   }
   return result;
@@ -861,7 +868,7 @@ TdResult RunLstd(const Mdp& mdp, const TransitionTable& table,
   Eigen::VectorXd x;
   if (!SolveLstd(phi, table, index, m, options, &x)) {
     summary.termination = Termination::kFailed;
-    summary.message = StrFormat(
+    summary.message = internal::StrFormat(
         "the LSTD matrix of %d features over %zu distinct transitions is "
         "singular (too few distinct states for the features: more samples, "
         "other features or a ridge)",
@@ -884,7 +891,7 @@ TdResult RunLstd(const Mdp& mdp, const TransitionTable& table,
     return result;
   }
   summary.termination = Termination::kConverged;
-  summary.message = StrFormat(
+  summary.message = internal::StrFormat(
       "solved A theta = b for %d of %d features over %zu distinct "
       "transitions",
       m, phi.num_features(), table.entries.size());
@@ -896,7 +903,7 @@ std::vector<double> ApplyPolicyOperator(const Mdp& mdp,
                                         const StochasticPolicy& policy,
                                         std::span<const double> values,
                                         double gamma) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   std::vector<double> backed_up(mdp.num_states(), 0.0);
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (mdp.is_terminal(s)) continue;
@@ -939,9 +946,9 @@ PredictionAssessment AssessPrediction(const Mdp& mdp,
                                       double gamma) {
   if (values.size() != static_cast<size_t>(mdp.num_states()) ||
       nu.size() != values.size()) {
-    throw InvalidInput(
-        StrFormat("assessment: %zu values and %zu weights for %d states",
-                  values.size(), nu.size(), mdp.num_states()));
+    throw InvalidInput(internal::StrFormat(
+        "assessment: %zu values and %zu weights for %d states", values.size(),
+        nu.size(), mdp.num_states()));
   }
   const EvaluationResult exact = EvaluatePolicyExact(mdp, policy, gamma);
   PredictionAssessment assessment;
@@ -950,9 +957,9 @@ PredictionAssessment AssessPrediction(const Mdp& mdp,
       ApplyPolicyOperator(mdp, policy, values, gamma);
   for (int s = 0; s < mdp.num_states(); ++s) {
     const double error = std::abs(values[s] - exact.values[s]);
-    assessment.sup_error = MaxKeepingNaN(assessment.sup_error, error);
+    assessment.sup_error = internal::MaxKeepingNaN(assessment.sup_error, error);
     assessment.nu_weighted_error += nu[s] * error;
-    assessment.bellman_error = MaxKeepingNaN(
+    assessment.bellman_error = internal::MaxKeepingNaN(
         assessment.bellman_error, std::abs(values[s] - backed_up[s]));
   }
   assessment.bound = assessment.bellman_error / (1.0 - gamma);

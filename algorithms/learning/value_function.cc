@@ -132,8 +132,9 @@ FeatureMatrix FileFeatures(const std::string& path, const Mdp& mdp) {
     while (words >> word) {
       double value = 0.0;
       if (!ParseDouble(word, &value)) {
-        throw InvalidInput(StrFormat("%s:%d: '%s' is not a finite number",
-                                     path.c_str(), line_number, word.c_str()));
+        throw InvalidInput(
+            internal::StrFormat("%s:%d: '%s' is not a finite number",
+                                path.c_str(), line_number, word.c_str()));
       }
       phi_s_j.push_back(value);
       ++count;
@@ -142,13 +143,13 @@ FeatureMatrix FileFeatures(const std::string& path, const Mdp& mdp) {
     if (num_features < 0) num_features = count;
     if (count != num_features) {
       throw InvalidInput(
-          StrFormat("%s:%d: %d features on this row, %d on the first",
-                    path.c_str(), line_number, count, num_features));
+          internal::StrFormat("%s:%d: %d features on this row, %d on the first",
+                              path.c_str(), line_number, count, num_features));
     }
     ++rows;
   }
   if (rows != num_states) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "%s: %d rows of features for a model of %d states (one row per state)",
         path.c_str(), rows, num_states));
   }
@@ -193,8 +194,8 @@ FeatureMatrix::FeatureMatrix(int num_states, int num_features,
       columns_(std::move(columns)),
       values_(std::move(values)) {
   if (num_states <= 0 || num_features <= 0) {
-    throw InvalidInput(StrFormat("feature matrix: %d x %d has no entries",
-                                 num_states, num_features));
+    throw InvalidInput(internal::StrFormat(
+        "feature matrix: %d x %d has no entries", num_states, num_features));
   }
   if (row_offsets_.size() != static_cast<size_t>(num_states) + 1 ||
       row_offsets_.front() != 0 ||
@@ -204,14 +205,15 @@ FeatureMatrix::FeatureMatrix(int num_states, int num_features,
   }
   for (int s = 0; s < num_states; ++s) {
     if (row_offsets_[s + 1] < row_offsets_[s]) {
-      throw InvalidInput(
-          StrFormat("feature matrix: row offsets decrease at state %d", s));
+      throw InvalidInput(internal::StrFormat(
+          "feature matrix: row offsets decrease at state %d", s));
     }
   }
   for (size_t k = 0; k < columns_.size(); ++k) {
     if (columns_[k] < 0 || columns_[k] >= num_features) {
-      throw InvalidInput(StrFormat("feature matrix: column %d out of range",
-                                   static_cast<int>(columns_[k])));
+      throw InvalidInput(
+          internal::StrFormat("feature matrix: column %d out of range",
+                              static_cast<int>(columns_[k])));
     }
     if (!std::isfinite(values_[k])) {
       throw InvalidInput("feature matrix: a value is not finite");
@@ -252,8 +254,9 @@ NeuralValueFunction::NeuralValueFunction(FeatureMatrix inputs, int hidden_units)
       num_inputs_(inputs_.num_features()),
       hidden_units_(hidden_units) {
   if (hidden_units <= 0 || hidden_units > kMaxHiddenUnits) {
-    throw InvalidInput(StrFormat("a network needs 1 to %d hidden units, got %d",
-                                 kMaxHiddenUnits, hidden_units));
+    throw InvalidInput(
+        internal::StrFormat("a network needs 1 to %d hidden units, got %d",
+                            kMaxHiddenUnits, hidden_units));
   }
 }
 
@@ -279,18 +282,19 @@ std::string FeatureSpec::ToString() const {
     case FeatureFamily::kTabular:
       return "tabular";
     case FeatureFamily::kPolynomial:
-      return StrFormat("poly:%d", degree);
+      return internal::StrFormat("poly:%d", degree);
     case FeatureFamily::kRadialBasis: {
       const double w =
           width > 0.0
               ? width
               : (centres_per_side > 1 ? 1.0 / (centres_per_side - 1) : 1.0);
-      return StrFormat("rbf:%d:%s", centres_per_side, FormatNumber(w).c_str());
+      return internal::StrFormat("rbf:%d:%s", centres_per_side,
+                                 internal::FormatNumber(w).c_str());
     }
     case FeatureFamily::kFile:
       return "file:" + path;
     case FeatureFamily::kNeural:
-      return StrFormat("nn:%d", hidden_units);
+      return internal::StrFormat("nn:%d", hidden_units);
   }
   return "unknown";
 }
@@ -331,8 +335,9 @@ FeatureSpec ParseFeatureSpec(const std::string& text) {
     spec.family = FeatureFamily::kNeural;
     if (parts.size() != 2 || !ParsePositiveInt(parts[1], &spec.hidden_units) ||
         spec.hidden_units > NeuralValueFunction::kMaxHiddenUnits) {
-      return fail(StrFormat("the hidden units must be an integer in 1..%d",
-                            NeuralValueFunction::kMaxHiddenUnits));
+      return fail(
+          internal::StrFormat("the hidden units must be an integer in 1..%d",
+                              NeuralValueFunction::kMaxHiddenUnits));
     }
   } else {
     return fail(std::string("unknown family (expected ") + kFamilies + ")");

@@ -272,7 +272,7 @@ TEST(RankCompactFeatures, RanksThePolynomialsOfAGrid) {
   ASSERT_EQ(ranked.size(), 3u);
   const int features[] = {10, 6, 3};
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(ranked[k].spec.ToString(), StrFormat("poly:%d", 3 - k));
+    EXPECT_EQ(ranked[k].spec.ToString(), internal::StrFormat("poly:%d", 3 - k));
     EXPECT_EQ(ranked[k].rank.features, features[k]);
     EXPECT_TRUE(ranked[k].rank.full());
   }
@@ -309,11 +309,11 @@ TEST(RankOfDesign, FallsShortExactlyWhereLstdIsSingular) {
           ExpectedTransitions(lake, uniform, UniformOverNonTerminal(lake));
       const std::vector<int> states = SampledStates(table, lake.num_states());
       for (int degree = 1; degree <= 3; ++degree) {
-        SCOPED_TRACE(StrFormat("%s%s, poly:%d", rows[0].c_str(),
-                               holes_terminal ? " (holes terminal)" : "",
-                               degree));
-        const FeatureMatrix phi =
-            BuildFeatures(ParseFeatureSpec(StrFormat("poly:%d", degree)), lake);
+        SCOPED_TRACE(internal::StrFormat(
+            "%s%s, poly:%d", rows[0].c_str(),
+            holes_terminal ? " (holes terminal)" : "", degree));
+        const FeatureMatrix phi = BuildFeatures(
+            ParseFeatureSpec(internal::StrFormat("poly:%d", degree)), lake);
         const bool rank_full = RankOfDesign(phi, states).full();
         const TdResult lstd =
             RunLstd(lake, table, LinearValueFunction(phi), LstdOptions{});

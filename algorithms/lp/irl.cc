@@ -11,6 +11,7 @@
 #include "bellman/algorithms/planning/backup.h"
 #include "bellman/algorithms/planning/policy_evaluation.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/mdp/mdp_builder.h"
@@ -26,9 +27,10 @@ bool IsRoundOff(double r, const IrlOptions& options) {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
-constexpr IrlFormulation kAllFormulations[] = {IrlFormulation::kAutomatic,
-                                               IrlFormulation::kDense,
-                                               IrlFormulation::kSparse};
+constexpr auto kFormulationNames = MakeNameTable<IrlFormulation>(
+    "IRL formulation", {{IrlFormulation::kAutomatic, "auto"},
+                        {IrlFormulation::kDense, "dense"},
+                        {IrlFormulation::kSparse, "sparse"}});
 
 // Entries of a dense row below this fraction of its largest are dropped. They
 // are cancellation noise of the solve (a row is the difference of two rows of
@@ -56,7 +58,8 @@ constexpr int kBatch = 256;
 
 // P(.|s, a) of the absorbing model: a terminal state's row is its self-loop.
 template <typename F>
-void ForEachOutcome(const Mdp& mdp, const CsrView& model, int s, int a, F f) {
+void ForEachOutcome(const Mdp& mdp, const internal::CsrView& model, int s,
+                    int a, F f) {
   if (mdp.is_terminal(s)) {
     f(s, 1.0);
     return;
@@ -69,7 +72,7 @@ void ForEachOutcome(const Mdp& mdp, const CsrView& model, int s, int a, F f) {
 
 // P_pi(s) - P_a(s) as (next state, difference) pairs, each next state once,
 // round-off differences (kProbabilityRoundOff) left out.
-void OutcomeDifference(const Mdp& mdp, const CsrView& model, int s,
+void OutcomeDifference(const Mdp& mdp, const internal::CsrView& model, int s,
                        int expert_action, int a,
                        std::vector<std::pair<int, double>>& difference) {
   difference.clear();
@@ -114,7 +117,7 @@ std::vector<int> AddMinTermColumns(const Mdp& mdp, double bound, double gamma,
 void AddDenseRows(const Mdp& mdp, const DeterministicPolicy& expert,
                   double gamma, int reward, const std::vector<int>& min_term,
                   LpProblem& lp) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   // Transpose of I - gamma P_pi: entry (s', s) holds -gamma P_pi(s'|s).
   std::vector<Eigen::Triplet<double, int>> triplets;
@@ -179,7 +182,7 @@ void AddDenseRows(const Mdp& mdp, const DeterministicPolicy& expert,
 void AddSparseRows(const Mdp& mdp, const DeterministicPolicy& expert,
                    double gamma, int value, int reward_plus, int reward_minus,
                    const std::vector<int>& min_term, LpProblem& lp) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   std::vector<LpTerm> terms;
   std::vector<std::pair<int, double>> difference;
@@ -222,7 +225,7 @@ void CheckInput(const Mdp& mdp, const DeterministicPolicy& expert,
 // A copy of `mdp` whose reward of each outcome is reward(s, next).
 template <typename Reward>
 Mdp WithRewards(const Mdp& mdp, Reward reward) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   MdpBuilder builder(S, model.num_actions);
   builder.Reserve(mdp.num_entries());
@@ -255,8 +258,9 @@ Mdp WithRewards(const Mdp& mdp, Reward reward) {
 
 void CheckReward(const Mdp& mdp, std::span<const double> reward) {
   if (static_cast<int>(reward.size()) != mdp.num_states()) {
-    throw InvalidInput(StrFormat("reward has %zu values for %d states",
-                                 reward.size(), mdp.num_states()));
+    throw InvalidInput(
+        internal::StrFormat("reward has %zu values for %d states",
+                            reward.size(), mdp.num_states()));
   }
 }
 
@@ -337,19 +341,20 @@ std::string CheckOptimum(const std::string& backend, const LpProblem& lp,
                                     options.primal_feasibility_tolerance *
                                     (1.0 + largest);
   if (!(violation <= accepted_violation)) {
-    return StrFormat(
+    return internal::StrFormat(
         "%s reported an optimum that violates the LP by %s (accepted: %s): %s",
-        backend.c_str(), FormatNumber(violation).c_str(),
-        FormatNumber(accepted_violation).c_str(), result.message.c_str());
+        backend.c_str(), internal::FormatNumber(violation).c_str(),
+        internal::FormatNumber(accepted_violation).c_str(),
+        result.message.c_str());
   }
   const double gap = std::abs(DualBound(lp, result.dual) - result.objective);
   const double accepted_gap = kAcceptedGap * (1.0 + std::abs(result.objective));
   if (!(gap <= accepted_gap)) {
-    return StrFormat(
+    return internal::StrFormat(
         "%s reported an optimum %s away from what its own duals bound "
         "(accepted: %s), so not optimal: %s",
-        backend.c_str(), FormatNumber(gap).c_str(),
-        FormatNumber(accepted_gap).c_str(), result.message.c_str());
+        backend.c_str(), internal::FormatNumber(gap).c_str(),
+        internal::FormatNumber(accepted_gap).c_str(), result.message.c_str());
   }
   return {};
 }
@@ -357,57 +362,44 @@ std::string CheckOptimum(const std::string& backend, const LpProblem& lp,
 }  // namespace
 
 const char* IrlFormulationName(IrlFormulation formulation) {
-  switch (formulation) {
-    case IrlFormulation::kAutomatic:
-      return "auto";
-    case IrlFormulation::kDense:
-      return "dense";
-    case IrlFormulation::kSparse:
-      return "sparse";
-  }
-  return "unknown";
+  return kFormulationNames.Name(formulation);
 }
 
 std::vector<std::string> IrlFormulationNames() {
-  std::vector<std::string> names;
-  for (IrlFormulation formulation : kAllFormulations) {
-    names.push_back(IrlFormulationName(formulation));
-  }
-  return names;
+  return kFormulationNames.Names();
 }
 
 IrlFormulation ParseIrlFormulation(std::string_view name) {
-  for (IrlFormulation formulation : kAllFormulations) {
-    if (name == IrlFormulationName(formulation)) return formulation;
-  }
-  throw InvalidInput("unknown IRL formulation '" + std::string(name) +
-                     "'; available: " + JoinNames(IrlFormulationNames()));
+  return kFormulationNames.Parse(name);
 }
 
 bool IrlOptions::IsValid(std::string* error) const {
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     *error = "IRL needs gamma in [0, 1) (terminal states are absorbing), got " +
-             FormatNumber(gamma);
+             internal::FormatNumber(gamma);
     return false;
   }
   if (!(rmax > 0.0) || !std::isfinite(rmax)) {
-    *error = "rmax must be a positive number, got " + FormatNumber(rmax);
+    *error =
+        "rmax must be a positive number, got " + internal::FormatNumber(rmax);
     return false;
   }
   if (!std::isfinite(2.0 * rmax / (1.0 - gamma))) {
-    *error = StrFormat(
+    *error = internal::StrFormat(
         "rmax %s with gamma %s: values under R, up to 2 rmax / (1 - gamma), "
         "would overflow a double",
-        FormatNumber(rmax).c_str(), FormatNumber(gamma).c_str());
+        internal::FormatNumber(rmax).c_str(),
+        internal::FormatNumber(gamma).c_str());
     return false;
   }
   if (!(l1 >= 0.0) || !std::isfinite(l1)) {
-    *error = "the l1 weight must be a number >= 0, got " + FormatNumber(l1);
+    *error = "the l1 weight must be a number >= 0, got " +
+             internal::FormatNumber(l1);
     return false;
   }
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
     *error = "the IRL tolerance must be a positive number, got " +
-             FormatNumber(tolerance);
+             internal::FormatNumber(tolerance);
     return false;
   }
   return true;
@@ -445,10 +437,10 @@ IrlLp BuildIrlLp(const Mdp& mdp, const DeterministicPolicy& expert,
     for (int s = 0; s < S; ++s) non_terminal += !mdp.is_terminal(s);
     const int64_t entries = non_terminal * (mdp.num_actions() - 1) * (S + 1);
     if (entries > INT_MAX) {
-      throw InvalidInput(
-          StrFormat("the dense IRL formulation of %d states would need %lld LP "
-                    "entries, more than an LP holds; use the sparse one",
-                    S, static_cast<long long>(entries)));
+      throw InvalidInput(internal::StrFormat(
+          "the dense IRL formulation of %d states would need %lld LP "
+          "entries, more than an LP holds; use the sparse one",
+          S, static_cast<long long>(entries)));
     }
     // R(s) with t(s) >= |R(s)|: splitting R instead would double the dense
     // rows.
@@ -546,8 +538,8 @@ IrlResult SolveIrl(const Mdp& mdp, const DeterministicPolicy& expert,
     }
     summary.message = backend + ": " + result.lp.BriefReport();
     if (options.rmax != 1.0) {
-      summary.message +=
-          " (solved for rmax 1, scaled by " + FormatNumber(options.rmax) + ")";
+      summary.message += " (solved for rmax 1, scaled by " +
+                         internal::FormatNumber(options.rmax) + ")";
     }
   }
   result.lp.primal.clear();
@@ -588,7 +580,7 @@ Mdp LpRewardModel(const Mdp& mdp, std::span<const double> reward,
   CheckReward(mdp, reward);
   if (!(gamma >= 0.0 && gamma < 1.0)) {
     throw InvalidInput("the LP's reward model needs gamma in [0, 1), got " +
-                       FormatNumber(gamma));
+                       internal::FormatNumber(gamma));
   }
   const double tail = gamma / (1.0 - gamma);
   return WithRewards(mdp, [&](int s, int next) {

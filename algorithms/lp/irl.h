@@ -126,8 +126,8 @@ struct IrlResult {
   double min_advantage = std::numeric_limits<double>::quiet_NaN();
   bool expert_optimal = false;
   // Building the LP (the dense rows' solves included); summary.seconds is
-  // the whole solve, building included.
-  double build_seconds = 0.0;
+  // the whole solve, building included. -1 until the LP is built.
+  double build_seconds = -1.0;
 
   // As every algorithm's: algorithm "irl-dense" or "irl-sparse";
   // termination kConverged when solved(), else kFailed; iterations the LP's

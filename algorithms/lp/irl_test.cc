@@ -238,7 +238,8 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, IrlTest, ::testing::ValuesIn(IrlParams()),
                                std::get<0>(info.param) + "_" +
                                std::get<1>(info.param).name + "_" +
                                IrlFormulationName(std::get<2>(info.param)) +
-                               "_l1_" + FormatNumber(std::get<3>(info.param));
+                               "_l1_" +
+                               internal::FormatNumber(std::get<3>(info.param));
                            std::replace(name.begin(), name.end(), '.', '_');
                            return name;
                          });
@@ -368,8 +369,8 @@ TEST_P(IrlBackendTest, RmaxOfAnyMagnitudeScalesTheAnswer) {
     }
     for (const double c :
          {1e-300, 1e-200, 1e-25, 1e-8, 1e8, 1e25, 1e200, 1e300}) {
-      SCOPED_TRACE(
-          StrFormat("%s, rmax %g", IrlFormulationName(formulation), c));
+      SCOPED_TRACE(internal::StrFormat("%s, rmax %g",
+                                       IrlFormulationName(formulation), c));
       IrlOptions scaled = options;
       scaled.rmax = c;
       const IrlResult result = SolveIrl(mdp, expert, scaled, *solver_);
@@ -402,7 +403,8 @@ TEST_P(IrlBackendTest, HugeL1GivesZeroReward) {
   EXPECT_LE(threshold.l1, bound);
   for (const IrlFormulation formulation : kFormulations) {
     for (const double l1 : {2.0 * bound, 1e25, 1e300}) {
-      SCOPED_TRACE(StrFormat("%s, l1 %g", IrlFormulationName(formulation), l1));
+      SCOPED_TRACE(internal::StrFormat("%s, l1 %g",
+                                       IrlFormulationName(formulation), l1));
       options.formulation = formulation;
       options.l1 = l1;
       const IrlResult result = SolveIrl(mdp, expert, options, *solver_);

@@ -16,9 +16,10 @@ namespace bellman {
 
 LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in [0, 1), got " + FormatNumber(gamma));
+    throw InvalidInput("gamma must be in [0, 1), got " +
+                       internal::FormatNumber(gamma));
   }
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   double lowest_reward = 0.0;
   for (const double r : mdp.rewards())
@@ -90,11 +91,11 @@ PlanningResult PlanByLinearProgram(const Mdp& mdp,
                               lp_options.primal_feasibility_tolerance * largest;
     summary.bellman_residual = greedy.residual;
     if (!(greedy.residual <= acceptable)) {
-      summary.message = StrFormat(
+      summary.message = internal::StrFormat(
           "%s reported an optimum whose values miss the Bellman equation by "
           "%s (more than its tolerance allows, %s): %s",
-          backend.c_str(), FormatNumber(greedy.residual).c_str(),
-          FormatNumber(acceptable).c_str(), lp.message.c_str());
+          backend.c_str(), internal::FormatNumber(greedy.residual).c_str(),
+          internal::FormatNumber(acceptable).c_str(), lp.message.c_str());
     } else {
       result.values = lp.primal;
       result.policy = std::move(greedy.policy);
@@ -104,8 +105,9 @@ PlanningResult PlanByLinearProgram(const Mdp& mdp,
         summary.policy_loss_bound =
             2.0 * greedy.residual / (1.0 - options.gamma);
       }
-      summary.message = StrFormat("%s: optimal in %d simplex iterations",
-                                  backend.c_str(), lp.iterations);
+      summary.message =
+          internal::StrFormat("%s: optimal in %d simplex iterations",
+                              backend.c_str(), lp.iterations);
       // CLP's "optimal for the scaled problem only" is worth passing on.
       if (lp.call_status != LpCallStatus::kOk) {
         summary.message += " (" + lp.message + ")";

@@ -50,11 +50,11 @@ std::vector<NamedModel> Models() {
   std::vector<NamedModel> models = testing::WorldModels();
   for (const auto& [rows, cols, seed] : std::vector<std::tuple<int, int, int>>{
            {8, 8, 1}, {16, 16, 2}, {12, 20, 3}}) {
-    models.push_back({StrFormat("random_lake_%dx%d_seed%d", rows, cols, seed),
-                      [rows = rows, cols = cols, seed = seed] {
-                        return BuildFrozenLake(
-                            RandomLakeMap(rows, cols, 0.2, seed));
-                      }});
+    models.push_back(
+        {internal::StrFormat("random_lake_%dx%d_seed%d", rows, cols, seed),
+         [rows = rows, cols = cols, seed = seed] {
+           return BuildFrozenLake(RandomLakeMap(rows, cols, 0.2, seed));
+         }});
   }
   models.push_back(
       {"random_mdp40", [] { return testing::RandomMdp(40, 4, 5, 3, 7); }});
@@ -253,7 +253,7 @@ TEST_P(LpPlanningBackendTest, RewardsOfAnyMagnitudeScaleTheValues) {
   const PlanningResult reference = Oracle(unscaled, 0.9);
   for (const double c : {1e-300, 1e-200, 1e-100, 1e-25, 1e-20, 1e-8, 1e8, 1e20,
                          1e25, 1e100, 1e200, 1e300}) {
-    SCOPED_TRACE(StrFormat("rewards x %g", c));
+    SCOPED_TRACE(internal::StrFormat("rewards x %g", c));
     FrozenLakeDynamics scaled = dynamics;
     scaled.reward_frozen *= c;
     scaled.reward_hole *= c;
@@ -284,7 +284,7 @@ TEST_P(LpPlanningBackendTest, RewardsOfAnyMagnitudeScaleTheValues) {
 TEST_P(LpPlanningBackendTest, GammaNearZeroAndNearOne) {
   const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
   for (const double gamma : {1e-300, 1e-10, 0.999, 1.0 - 1e-6}) {
-    SCOPED_TRACE(StrFormat("gamma %.17g", gamma));
+    SCOPED_TRACE(internal::StrFormat("gamma %.17g", gamma));
     const PlanningResult reference = Oracle(mdp, gamma);
     PlanningOptions options;
     options.gamma = gamma;

@@ -7,6 +7,9 @@
 #include "bellman/mdp/mdp.h"
 
 namespace bellman {
+// The inner loops' helpers, shared by the algorithms' .cc files and the
+// benchmarks; not part of the interface.
+namespace internal {
 
 // max(largest, x) for the sup-norm reductions of the sweeps: std::max and
 // std::fmax drop a NaN, which would let a sweep that produced one report a
@@ -59,6 +62,7 @@ struct CsrView {
   const double* expected_rewards;
 };
 
+}  // namespace internal
 }  // namespace bellman
 
 #endif  // BELLMAN_ALGORITHMS_PLANNING_BACKUP_H_

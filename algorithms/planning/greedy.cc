@@ -11,7 +11,7 @@ GreedyPolicyAndResidual GreedyPolicyWithResidual(const Mdp& mdp,
                                                  std::span<const double> v,
                                                  double gamma,
                                                  double tie_tolerance) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   GreedyPolicyAndResidual result;
   result.policy.assign(mdp.num_states(), 0);
   for (int s = 0; s < model.num_states; ++s) {
@@ -20,14 +20,15 @@ GreedyPolicyAndResidual GreedyPolicyWithResidual(const Mdp& mdp,
     int best_action = 0;
     for (int a = 1; a < model.num_actions; ++a) {
       const double q = model.ActionValue(model.row(s, a), v.data(), gamma);
-      max_q = MaxKeepingNaN(max_q, q);
+      max_q = internal::MaxKeepingNaN(max_q, q);
       if (q > best + tie_tolerance) {
         best = q;
         best_action = a;
       }
     }
     result.policy[s] = best_action;
-    result.residual = MaxKeepingNaN(result.residual, std::abs(max_q - v[s]));
+    result.residual =
+        internal::MaxKeepingNaN(result.residual, std::abs(max_q - v[s]));
   }
   return result;
 }
@@ -41,10 +42,10 @@ DeterministicPolicy PolicyFromValueFunction(const Mdp& mdp,
 
 double BellmanOptimalityResidual(const Mdp& mdp, std::span<const double> v,
                                  double gamma) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   double residual = 0.0;
   for (int s = 0; s < model.num_states; ++s) {
-    residual = MaxKeepingNaN(
+    residual = internal::MaxKeepingNaN(
         residual, std::abs(model.OptimalBackup(s, v.data(), gamma) - v[s]));
   }
   return residual;
@@ -52,7 +53,7 @@ double BellmanOptimalityResidual(const Mdp& mdp, std::span<const double> v,
 
 std::vector<double> ActionValues(const Mdp& mdp, std::span<const double> v,
                                  double gamma, int s) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   std::vector<double> q(model.num_actions);
   for (int a = 0; a < model.num_actions; ++a) {
     q[a] = model.ActionValue(model.row(s, a), v.data(), gamma);

@@ -38,7 +38,8 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
   summary.seconds = stopwatch.Seconds();
   if (summary.termination == Termination::kDiverged) {
     summary.message = DivergedMessage(
-        "values", Counted(summary.iterations, unit_noun), kRewardsOverflow);
+        "values", internal::Counted(summary.iterations, unit_noun),
+        kRewardsOverflow);
     return;
   }
   summary.bellman_residual = greedy.residual;
@@ -47,13 +48,15 @@ void Finish(const Mdp& mdp, const PlanningOptions& options,
     summary.policy_loss_bound = 2.0 * greedy.residual / (1.0 - options.gamma);
   }
   if (summary.converged()) {
-    summary.message = "converged in " + Counted(summary.iterations, unit_noun);
+    summary.message =
+        "converged in " + internal::Counted(summary.iterations, unit_noun);
   } else {
     summary.message = "NOT CONVERGED: stopped at the limit of " +
-                      Counted(summary.iterations, unit_noun);
+                      internal::Counted(summary.iterations, unit_noun);
   }
   if (!std::isnan(summary.last_change)) {
-    summary.message += StrFormat(" (last change %.3g)", summary.last_change);
+    summary.message +=
+        internal::StrFormat(" (last change %.3g)", summary.last_change);
   }
 }
 
@@ -83,7 +86,7 @@ void RecordChange(const PlanningOptions& options, int iteration, double change,
 
 PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
   const Stopwatch stopwatch;
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const double gamma = options.gamma;
   const bool in_place = options.algorithm == PlanningAlgorithm::kGaussSeidel;
@@ -99,13 +102,13 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
     if (in_place) {
       for (int s = 0; s < S; ++s) {
         const double updated = model.OptimalBackup(s, v.data(), gamma);
-        change = MaxKeepingNaN(change, std::abs(updated - v[s]));
+        change = internal::MaxKeepingNaN(change, std::abs(updated - v[s]));
         v[s] = updated;
       }
     } else {
       for (int s = 0; s < S; ++s) {
         next[s] = model.OptimalBackup(s, v.data(), gamma);
-        change = MaxKeepingNaN(change, std::abs(next[s] - v[s]));
+        change = internal::MaxKeepingNaN(change, std::abs(next[s] - v[s]));
       }
       v.swap(next);
     }
@@ -126,7 +129,7 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
 
 PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   const Stopwatch stopwatch;
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const double gamma = options.gamma;
   DeterministicPolicy policy = options.initial_policy;
@@ -195,7 +198,7 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
 PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
                                        const PlanningOptions& options) {
   const Stopwatch stopwatch;
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   const double gamma = options.gamma;
   std::vector<double> v(S, 0.0), next(S, 0.0);
@@ -218,7 +221,7 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
       }
       policy[s] = best_action;
       next[s] = best;
-      residual = MaxKeepingNaN(residual, std::abs(best - v[s]));
+      residual = internal::MaxKeepingNaN(residual, std::abs(best - v[s]));
     }
     RecordChange(options, iteration, residual, summary);
     // The sweeps of T_pi between greedy steps overflow into this residual.
@@ -262,13 +265,13 @@ bool PlanningOptions::IsValid(std::string* error) const {
     return false;
   }
   if (evaluation_sweeps < 1) {
-    *error = StrFormat("evaluation sweeps must be at least 1, got %d",
-                       evaluation_sweeps);
+    *error = internal::StrFormat("evaluation sweeps must be at least 1, got %d",
+                                 evaluation_sweeps);
     return false;
   }
   if (!(tie_tolerance >= 0.0) || !std::isfinite(tie_tolerance)) {
     *error = "tie tolerance must be a number >= 0, got " +
-             FormatNumber(tie_tolerance);
+             internal::FormatNumber(tie_tolerance);
     return false;
   }
   return true;

@@ -212,7 +212,7 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(0.0, 0.5, 0.9, 1.0)),
     [](const auto& info) {
       // gamma 0.9 -> "Gamma0p9".
-      std::string gamma = FormatNumber(std::get<1>(info.param));
+      std::string gamma = internal::FormatNumber(std::get<1>(info.param));
       std::replace(gamma.begin(), gamma.end(), '.', 'p');
       return CamelName(std::get<0>(info.param)) + "_Gamma" + gamma;
     });

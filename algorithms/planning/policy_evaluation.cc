@@ -28,7 +28,7 @@ struct EvaluationSystem {
 template <typename ForEachAction>
 EvaluationSystem BuildSystem(const Mdp& mdp, double gamma,
                              ForEachAction for_each_action) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   std::vector<Eigen::Triplet<double, int>> triplets;
   triplets.reserve(mdp.num_entries() / mdp.num_actions() + S);
@@ -131,10 +131,10 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
   CheckDiscount(mdp, gamma);
   if (!initial_guess.empty() &&
       static_cast<int>(initial_guess.size()) != mdp.num_states()) {
-    throw InvalidInput(
-        StrFormat("policy evaluation: initial guess has %zu values for "
-                  "%d states",
-                  initial_guess.size(), mdp.num_states()));
+    throw InvalidInput(internal::StrFormat(
+        "policy evaluation: initial guess has %zu values for "
+        "%d states",
+        initial_guess.size(), mdp.num_states()));
   }
   const Stopwatch stopwatch;
   const EvaluationSystem system =
@@ -159,10 +159,10 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
   }
   // BiCGSTAB can break down into NaN and still report success.
   if (solver.info() == Eigen::Success && v.allFinite()) {
-    return Finish(
-        system, v, gamma, "krylov-evaluation",
-        "solved by BiCGSTAB in " + Counted(solver.iterations(), "iteration"),
-        static_cast<int>(solver.iterations()), stopwatch);
+    return Finish(system, v, gamma, "krylov-evaluation",
+                  "solved by BiCGSTAB in " +
+                      internal::Counted(solver.iterations(), "iteration"),
+                  static_cast<int>(solver.iterations()), stopwatch);
   }
   return Finish(system, SolveByLu(system), gamma, "krylov-evaluation",
                 "BiCGSTAB did not converge; solved by sparse LU", 1, stopwatch);
@@ -180,7 +180,7 @@ EvaluationResult EvaluatePolicyIterative(
   ValidatePolicy(mdp, policy);
   CheckDiscount(mdp, options.gamma);
   const Stopwatch stopwatch;
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   const int S = model.num_states;
   std::vector<double> v(S, 0.0), next(S, 0.0);
   EvaluationResult result;
@@ -192,7 +192,7 @@ EvaluationResult EvaluatePolicyIterative(
     for (int s = 0; s < S; ++s) {
       next[s] =
           model.ActionValue(model.row(s, policy[s]), v.data(), options.gamma);
-      change = MaxKeepingNaN(change, std::abs(next[s] - v[s]));
+      change = internal::MaxKeepingNaN(change, std::abs(next[s] - v[s]));
     }
     v.swap(next);
     summary.iterations = iteration;
@@ -209,20 +209,22 @@ EvaluationResult EvaluatePolicyIterative(
   }
   if (summary.termination == Termination::kDiverged) {
     summary.message = DivergedMessage(
-        "values", Counted(summary.iterations, "sweep"), kRewardsOverflow);
+        "values", internal::Counted(summary.iterations, "sweep"),
+        kRewardsOverflow);
     summary.seconds = stopwatch.Seconds();
     result.values = std::move(v);
     return result;
   }
   summary.message =
       summary.converged()
-          ? StrFormat("converged in %s (last change %.3g < %.3g)",
-                      Counted(summary.iterations, "sweep").c_str(),
-                      summary.last_change, options.tolerance)
-          : StrFormat(
+          ? internal::StrFormat(
+                "converged in %s (last change %.3g < %.3g)",
+                internal::Counted(summary.iterations, "sweep").c_str(),
+                summary.last_change, options.tolerance)
+          : internal::StrFormat(
                 "NOT CONVERGED: stopped at the limit of %s (last change "
                 "%.3g >= %.3g)",
-                Counted(summary.iterations, "sweep").c_str(),
+                internal::Counted(summary.iterations, "sweep").c_str(),
                 summary.last_change, options.tolerance);
   summary.bellman_residual =
       PolicyBellmanResidual(mdp, policy, v, options.gamma);
@@ -237,12 +239,12 @@ EvaluationResult EvaluatePolicyIterative(
 
 double PolicyBellmanResidual(const Mdp& mdp, const DeterministicPolicy& policy,
                              const std::vector<double>& v, double gamma) {
-  const CsrView model(mdp);
+  const internal::CsrView model(mdp);
   double residual = 0.0;
   for (int s = 0; s < model.num_states; ++s) {
     const double backup =
         model.ActionValue(model.row(s, policy[s]), v.data(), gamma);
-    residual = MaxKeepingNaN(residual, std::abs(backup - v[s]));
+    residual = internal::MaxKeepingNaN(residual, std::abs(backup - v[s]));
   }
   return residual;
 }

@@ -8,7 +8,8 @@ namespace {
 
 void CheckHorizon(int horizon) {
   if (horizon <= 0) {
-    throw InvalidInput(StrFormat("the horizon must be > 0, got %d", horizon));
+    throw InvalidInput(
+        internal::StrFormat("the horizon must be > 0, got %d", horizon));
   }
 }
 
@@ -62,9 +63,9 @@ void SampleEpisodeInto(const Mdp& mdp, const StochasticPolicy& policy,
 Episode SampleEpisode(const Mdp& mdp, const DeterministicPolicy& policy,
                       int horizon, Rng& rng) {
   if (static_cast<int>(policy.size()) != mdp.num_states()) {
-    throw InvalidInput(
-        StrFormat("a policy of %zu actions does not fit a model of %d states",
-                  policy.size(), mdp.num_states()));
+    throw InvalidInput(internal::StrFormat(
+        "a policy of %zu actions does not fit a model of %d states",
+        policy.size(), mdp.num_states()));
   }
   CheckHorizon(horizon);
   const int start = mdp.SampleStartState(rng);
@@ -79,8 +80,8 @@ Episode SampleEpisodeFrom(const Mdp& mdp, const StochasticPolicy& policy,
   CheckPolicyFits(mdp, policy);
   CheckHorizon(horizon);
   if (start_state < 0 || start_state >= mdp.num_states()) {
-    throw InvalidInput(StrFormat("start state %d is not in 0..%d", start_state,
-                                 mdp.num_states() - 1));
+    throw InvalidInput(internal::StrFormat("start state %d is not in 0..%d",
+                                           start_state, mdp.num_states() - 1));
   }
   Episode episode;
   SampleFrom(
@@ -138,8 +139,8 @@ void CollectTransitions(const Mdp& mdp, const StochasticPolicy& policy,
   CheckHorizon(horizon);
   if (count <= 0) {
     throw InvalidInput(
-        StrFormat("the number of transitions must be > 0, got %lld",
-                  static_cast<long long>(count)));
+        internal::StrFormat("the number of transitions must be > 0, got %lld",
+                            static_cast<long long>(count)));
   }
   double non_terminal_start_mass = 0.0;
   for (int s = 0; s < mdp.num_states(); ++s) {

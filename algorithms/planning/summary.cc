@@ -13,7 +13,7 @@ namespace {
 std::string Number(double value) {
   if (std::isnan(value)) return "none";
   if (std::isinf(value)) return "beyond a double";
-  return StrFormat("%.3g", value);
+  return internal::StrFormat("%.3g", value);
 }
 
 constexpr auto kTerminationNames = MakeNameTable<Termination>(
@@ -39,20 +39,21 @@ std::string Summary::BriefReport() const {
   std::string report = algorithm + ": " + message;
   // Policy gradient and TD have no Bellman residual of their own.
   if (!std::isnan(bellman_residual)) {
-    report +=
-        StrFormat("; Bellman residual %s", Number(bellman_residual).c_str());
+    report += internal::StrFormat("; Bellman residual %s",
+                                  Number(bellman_residual).c_str());
   }
   // An infinite bound is true but says nothing; it means eps / (1 - gamma)
   // overflowed, not that the error may be unbounded.
   if (std::isinf(value_error_bound)) {
     report += "; no error bound (residual / (1 - gamma) exceeds a double)";
   } else if (!std::isnan(value_error_bound)) {
-    report += StrFormat("; |V - V*| <= %s", Number(value_error_bound).c_str());
+    report += internal::StrFormat("; |V - V*| <= %s",
+                                  Number(value_error_bound).c_str());
     report += std::isinf(policy_loss_bound)
                   ? std::string(", no policy loss bound (exceeds a double)")
                   : ", policy loss <= " + Number(policy_loss_bound);
   }
-  report += StrFormat("; %.3g s", seconds);
+  report += internal::StrFormat("; %.3g s", seconds);
   return report;
 }
 
@@ -62,12 +63,12 @@ std::string Summary::FullReport() const {
   report +=
       std::string("termination        ") + TerminationName(termination) + "\n";
   report += "message            " + message + "\n";
-  report += StrFormat("iterations         %d\n", iterations);
+  report += internal::StrFormat("iterations         %d\n", iterations);
   report += "last change        " + Number(last_change) + "\n";
   report += "Bellman residual   " + Number(bellman_residual) + "\n";
   report += "|V - V*| bound     " + Number(value_error_bound) + "\n";
   report += "policy loss bound  " + Number(policy_loss_bound) + "\n";
-  report += StrFormat("seconds            %.6f\n", seconds);
+  report += internal::StrFormat("seconds            %.6f\n", seconds);
   return report;
 }
 

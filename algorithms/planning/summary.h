@@ -57,8 +57,8 @@ struct Summary {
   double bellman_residual = std::numeric_limits<double>::quiet_NaN();
   double value_error_bound = std::numeric_limits<double>::quiet_NaN();
   double policy_loss_bound = std::numeric_limits<double>::quiet_NaN();
-  // Wall-clock time of the algorithm alone.
-  double seconds = 0.0;
+  // Wall-clock time of the algorithm alone; -1 until it has run.
+  double seconds = -1.0;
 
   bool converged() const { return termination == Termination::kConverged; }
   // Whether there is an answer to use: converged, or stopped at the iteration

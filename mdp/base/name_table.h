@@ -20,7 +20,7 @@ inline std::string UnknownNameMessage(std::string_view what,
                                       std::string_view name,
                                       const std::vector<std::string>& valid) {
   return "unknown " + std::string(what) + " '" + std::string(name) +
-         "'; available: " + JoinNames(valid);
+         "'; available: " + internal::JoinNames(valid);
 }
 
 // "a, b or c": for messages that say which choices something applies to.

@@ -14,8 +14,9 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
       std::fopen(path.c_str(), "rb"), &std::fclose);
   if (file == nullptr) {
-    throw InvalidInput(StrFormat("%s: cannot open %s file: %s", path.c_str(),
-                                 kind, std::strerror(errno)));
+    throw InvalidInput(internal::StrFormat("%s: cannot open %s file: %s",
+                                           path.c_str(), kind,
+                                           std::strerror(errno)));
   }
   std::string text;
   char buffer[1 << 16];
@@ -25,8 +26,9 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
   }
   // A directory opens fine on Linux and fails only here, with EISDIR.
   if (std::ferror(file.get())) {
-    throw InvalidInput(StrFormat("%s: cannot read %s file: %s", path.c_str(),
-                                 kind, std::strerror(errno)));
+    throw InvalidInput(internal::StrFormat("%s: cannot read %s file: %s",
+                                           path.c_str(), kind,
+                                           std::strerror(errno)));
   }
   return text;
 }

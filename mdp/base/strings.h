@@ -6,6 +6,8 @@
 #include <vector>
 
 namespace bellman {
+// Message formatting for the library's own code; not part of the interface.
+namespace internal {
 
 // printf-style formatting into a std::string (g++ 12 has no <format>).
 template <typename... Args>
@@ -64,6 +66,7 @@ inline std::string XmlEscaped(const std::string& text) {
   return escaped;
 }
 
+}  // namespace internal
 }  // namespace bellman
 
 #endif  // BELLMAN_MDP_BASE_STRINGS_H_

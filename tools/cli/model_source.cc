@@ -57,7 +57,8 @@ void AddOption(po::options_description& group, const Parameter& parameter,
   po::value_semantic* semantic = nullptr;
   if (auto* real = std::get_if<double>(&slot)) {
     auto* value = po::value(real);
-    if (parameter.has_default) value->default_value(*real, FormatNumber(*real));
+    if (parameter.has_default)
+      value->default_value(*real, internal::FormatNumber(*real));
     if (!parameter.value_name.empty()) value->value_name(parameter.value_name);
     semantic = value;
   } else if (auto* integer = std::get_if<int>(&slot)) {

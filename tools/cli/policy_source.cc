@@ -21,7 +21,7 @@ std::string Printable(const std::string& word) {
   for (size_t k = 0; k < word.size() && k < kMaxShown; ++k) {
     const unsigned char c = static_cast<unsigned char>(word[k]);
     shown += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c))
-                                   : StrFormat("\\x%02x", c);
+                                   : internal::StrFormat("\\x%02x", c);
   }
   if (word.size() > kMaxShown) shown += "...";
   return shown;
@@ -66,8 +66,8 @@ DeterministicPolicy ParsePolicy(const std::string& file_text,
                     entry.get<int64_t>() <= std::numeric_limits<int>::max();
       if (!fits_int) {
         throw InvalidInput(
-            StrFormat("%s: entry %zu (%s) is not an action index", path.c_str(),
-                      k, entry.dump().c_str()));
+            internal::StrFormat("%s: entry %zu (%s) is not an action index",
+                                path.c_str(), k, entry.dump().c_str()));
       }
       policy.push_back(entry.get<int>());
     }
@@ -83,15 +83,15 @@ DeterministicPolicy ParsePolicy(const std::string& file_text,
         used = 0;
       }
       if (used == 0 || used != word.size()) {
-        throw InvalidInput(
-            StrFormat("%s: entry %zu ('%s') is not an action index",
-                      path.c_str(), policy.size(), Printable(word).c_str()));
+        throw InvalidInput(internal::StrFormat(
+            "%s: entry %zu ('%s') is not an action index", path.c_str(),
+            policy.size(), Printable(word).c_str()));
       }
       policy.push_back(action);
     }
   }
   if (static_cast<int>(policy.size()) != num_states) {
-    throw InvalidInput(StrFormat(
+    throw InvalidInput(internal::StrFormat(
         "%s: %zu actions for a world of %d states (one per state, terminal "
         "states included)",
         path.c_str(), policy.size(), num_states));
@@ -99,8 +99,8 @@ DeterministicPolicy ParsePolicy(const std::string& file_text,
   for (int s = 0; s < num_states; ++s) {
     if (policy[s] < 0 || policy[s] >= num_actions) {
       throw InvalidInput(
-          StrFormat("%s: state %d has action %d; actions are 0 to %d",
-                    path.c_str(), s, policy[s], num_actions - 1));
+          internal::StrFormat("%s: state %d has action %d; actions are 0 to %d",
+                              path.c_str(), s, policy[s], num_actions - 1));
     }
   }
   return policy;

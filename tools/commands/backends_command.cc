@@ -9,12 +9,6 @@ namespace bellman {
 namespace po = boost::program_options;
 namespace {
 
-std::vector<std::string> MethodNames() {
-  std::vector<std::string> names;
-  for (const LpMethodEntry& entry : kLpMethods) names.push_back(entry.name);
-  return names;
-}
-
 std::string DefaultBackend() {
   const std::vector<std::string> backends = AvailableLpBackends();
   return backends.empty() ? std::string() : backends.front();
@@ -31,7 +25,7 @@ po::options_description LpDescription(LpCommandOptions& options) {
                     AvailableLpBackendList() + " (see `bellman backends`)")
                        .c_str())(
       "lp-method", po::value(&options.method)->default_value(options.method),
-      ("one of: " + JoinNames(MethodNames()) +
+      ("one of: " + internal::JoinNames(kLpMethods.Names()) +
        "; automatic lets the backend choose")
           .c_str())("lp-iteration-limit",
                     IntegerValue<int>(nullptr, 0)
@@ -53,17 +47,12 @@ std::unique_ptr<LpSolver> CreateSolver(const LpCommandOptions& options) {
 
 LpOptions ToLpOptions(const LpCommandOptions& options) {
   LpOptions lp;
-  const std::optional<LpMethod> method = ParseLpMethod(options.method);
-  if (!method) {
-    throw InvalidInput("unknown LP method '" + options.method +
-                       "'; available: " + JoinNames(MethodNames()));
-  }
-  lp.method = *method;
+  lp.method = ParseLpMethod(options.method);
   if (options.iteration_limit) lp.iteration_limit = *options.iteration_limit;
   if (options.time_limit) {
     if (!(*options.time_limit >= 0.0)) {
       throw InvalidInput("--lp-time-limit must be >= 0, got " +
-                         FormatNumber(*options.time_limit));
+                         internal::FormatNumber(*options.time_limit));
     }
     lp.time_limit_seconds = *options.time_limit;
   }
@@ -99,7 +88,7 @@ int RunBackends(const std::vector<std::string>& args) {
   if (output.format == "json") {
     text = nlohmann::json({{"backends", backends},
                            {"default", DefaultBackend()},
-                           {"methods", MethodNames()}})
+                           {"methods", kLpMethods.Names()}})
                .dump(2) +
            "\n";
   } else if (backends.empty()) {

@@ -96,8 +96,9 @@ void ShowProgress(ProgressLine& progress, OnlineTdOptions& online,
     progress.UpdateTowardEstimate(
         "fitted TD", steps, estimate.TotalIterations(steps, residual),
         "outer steps",
-        StrFormat("projected Bellman residual %.3g (tolerance %s)", residual,
-                  FormatNumber(tolerance).c_str()));
+        internal::StrFormat("projected Bellman residual %.3g (tolerance %s)",
+                            residual,
+                            internal::FormatNumber(tolerance).c_str()));
   };
 }
 
@@ -129,7 +130,7 @@ Evaluation Evaluate(const Mdp& mdp, const EvaluateSettings& settings,
     throw InvalidInput(
         result.summary.algorithm + " " + result.summary.message +
         (settings.method_name == "td"
-             ? " (--step-size " + FormatNumber(online.step_size) + ")"
+             ? " (--step-size " + internal::FormatNumber(online.step_size) + ")"
              : std::string()));
   }
   progress.Show("comparing with the exact V^pi...");
@@ -233,17 +234,17 @@ std::string EvaluateText(const LoadedModel& model,
   const Mdp& mdp = model.mdp;
   const TdResult& result = evaluation.result;
   const PredictionAssessment& assessment = evaluation.assessment;
-  std::string text =
-      StrFormat("%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
-                model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
-                FormatNumber(online.gamma).c_str(),
-                evaluation.policy_source.c_str(), settings.method_name.c_str());
+  std::string text = internal::StrFormat(
+      "%s: %d states, %d actions, gamma %s\nPolicy: %s\nMethod: %s",
+      model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
+      internal::FormatNumber(online.gamma).c_str(),
+      evaluation.policy_source.c_str(), settings.method_name.c_str());
   if (settings.method->uses_features) {
-    text += StrFormat(", features %s (%zu parameters), ",
-                      evaluation.features.ToString().c_str(),
-                      result.parameters.size());
+    text += internal::StrFormat(", features %s (%zu parameters), ",
+                                evaluation.features.ToString().c_str(),
+                                result.parameters.size());
     text += result.samples > 0
-                ? Counted(result.samples, "sample")
+                ? internal::Counted(result.samples, "sample")
                 : std::string("the model's expected transitions");
   }
   text += "\n\n";
@@ -253,7 +254,7 @@ std::string EvaluateText(const LoadedModel& model,
                                                      assessment.exact_values)) +
             "\n";
   } else if (mdp.grid()) {
-    text += StrFormat(
+    text += internal::StrFormat(
         "(a %dx%d grid is too large to draw as text; --format json gives "
         "every value)\n\n",
         mdp.grid()->rows, mdp.grid()->cols);
@@ -264,19 +265,20 @@ std::string EvaluateText(const LoadedModel& model,
             ? "%-12s %10.3e %10.3e\n"
             : "%-12s %10.4f %10.4f\n";
     for (int s = 0; s < mdp.num_shown_states(); ++s) {
-      text += StrFormat(format, mdp.state_name(s).c_str(), result.values[s],
-                        assessment.exact_values[s]);
+      text += internal::StrFormat(format, mdp.state_name(s).c_str(),
+                                  result.values[s], assessment.exact_values[s]);
     }
     text += "\n";
   }
-  text += StrFormat(
+  text += internal::StrFormat(
       "Prediction error: sup %.4g, nu-weighted %.4g\n"
       "Largest Bellman error c = %.4g; ",
       assessment.sup_error, assessment.nu_weighted_error,
       assessment.bellman_error);
   text += assessment.bound_checked
-              ? StrFormat("bound c/(1-gamma) = %.4g: %s\n", assessment.bound,
-                          assessment.bound_holds ? "holds" : "VIOLATED")
+              ? internal::StrFormat(
+                    "bound c/(1-gamma) = %.4g: %s\n", assessment.bound,
+                    assessment.bound_holds ? "holds" : "VIOLATED")
               : std::string(
                     "bound c/(1-gamma) exceeds a double: nothing to "
                     "check\n");
@@ -310,7 +312,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "spacing), file:PATH (S rows of d numbers), nn:H (H tanh units)")(
       "gamma",
       po::value(&online.gamma)
-          ->default_value(online.gamma, FormatNumber(online.gamma)),
+          ->default_value(online.gamma, internal::FormatNumber(online.gamma)),
       "discount factor in [0, 1)")(
       "policy", po::value(&settings.policy_file)->value_name("FILE"),
       "the policy to evaluate: one action per state (JSON array, `bellman "
@@ -351,7 +353,8 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "B: transitions per semi-gradient step")(
       "step-size",
       po::value(&online.step_size)
-          ->default_value(online.step_size, FormatNumber(online.step_size)),
+          ->default_value(online.step_size,
+                          internal::FormatNumber(online.step_size)),
       "mu_0 > 0")("step-schedule",
                   po::value(&schedule)->default_value(schedule),
                   "constant (mu_n = mu_0) or decaying (mu_n = mu_0 / (1 + n / "
@@ -359,20 +362,22 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "step-decay",
       po::value(&online.decay_updates)
           ->default_value(online.decay_updates,
-                          FormatNumber(online.decay_updates)),
+                          internal::FormatNumber(online.decay_updates)),
       "n_0 of the decaying schedule, in updates");
   po::options_description batch = OptionGroup("Fitted TD (--method fitted-td)");
-  batch.add_options()(
-      "loss", po::value(&loss)->default_value(loss),
-      ("rho of the regression, one of: " + JoinNames(RegressionLossNames()))
-          .c_str())(
+  batch.add_options()("loss", po::value(&loss)->default_value(loss),
+                      ("rho of the regression, one of: " +
+                       internal::JoinNames(RegressionLossNames()))
+                          .c_str())(
       "loss-scale",
       po::value(&fitted.loss_scale)
-          ->default_value(fitted.loss_scale, FormatNumber(fitted.loss_scale)),
+          ->default_value(fitted.loss_scale,
+                          internal::FormatNumber(fitted.loss_scale)),
       "delta of huber and soft-l1")(
       "tolerance",
       po::value(&fitted.tolerance)
-          ->default_value(fitted.tolerance, FormatNumber(fitted.tolerance)),
+          ->default_value(fitted.tolerance,
+                          internal::FormatNumber(fitted.tolerance)),
       "stop when the projected Bellman residual is below this")(
       "max-outer-iterations",
       IntegerValue(&fitted.max_outer_iterations, 1)
@@ -382,7 +387,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
   lstd_group.add_options()(
       "ridge",
       po::value(&lstd.ridge)
-          ->default_value(lstd.ridge, FormatNumber(lstd.ridge)),
+          ->default_value(lstd.ridge, internal::FormatNumber(lstd.ridge)),
       "solve (A + ridge I) theta = b");
   OptionScopes scopes;
   po::options_description options = OptionGroup("");

@@ -41,13 +41,13 @@ int RunWorlds(const std::vector<std::string>& args) {
     text = nlohmann::json({{"worlds", worlds}}).dump(2) + "\n";
   } else {
     for (const World& world : BuiltinWorlds()) {
-      text += StrFormat("%-16s %s\n", world.name.c_str(),
-                        world.description.c_str());
+      text += internal::StrFormat("%-16s %s\n", world.name.c_str(),
+                                  world.description.c_str());
       for (const Parameter& parameter : world.parameters) {
-        text +=
-            StrFormat("  --%s %s (default %s): %s\n", parameter.name.c_str(),
-                      parameter.TypeName().c_str(),
-                      parameter.DefaultText().c_str(), parameter.help.c_str());
+        text += internal::StrFormat(
+            "  --%s %s (default %s): %s\n", parameter.name.c_str(),
+            parameter.TypeName().c_str(), parameter.DefaultText().c_str(),
+            parameter.help.c_str());
       }
     }
   }

@@ -35,8 +35,8 @@ double ParseNumber(const std::string& word, const char* what) {
     used = 0;
   }
   if (used == 0 || used != word.size() || !std::isfinite(value)) {
-    throw InvalidInput(
-        StrFormat("--l1: %s '%s' is not a number", what, word.c_str()));
+    throw InvalidInput(internal::StrFormat("--l1: %s '%s' is not a number",
+                                           what, word.c_str()));
   }
   return value;
 }
@@ -67,8 +67,8 @@ std::vector<double> ParseL1Values(const std::string& text) {
     for (int k = 0; start + k * step <= stop + 1e-9 * step; ++k) {
       if (k == kMaxL1Values) {
         throw InvalidInput(
-            StrFormat("--l1: the range %s has more than %d values",
-                      text.c_str(), kMaxL1Values));
+            internal::StrFormat("--l1: the range %s has more than %d values",
+                                text.c_str(), kMaxL1Values));
       }
       values.push_back(start + k * step);
     }
@@ -80,7 +80,8 @@ std::vector<double> ParseL1Values(const std::string& text) {
   if (values.empty()) throw InvalidInput("--l1 needs a value");
   for (const double l1 : values) {
     if (l1 < 0.0) {
-      throw InvalidInput("--l1 must be >= 0, got " + FormatNumber(l1));
+      throw InvalidInput("--l1 must be >= 0, got " +
+                         internal::FormatNumber(l1));
     }
   }
   return values;
@@ -148,26 +149,28 @@ nlohmann::json HeaderJson(const Setting& setting, IrlFormulation formulation) {
 }
 
 std::string Percent(double fraction) {
-  return StrFormat("%.1f%%", 100.0 * fraction);
+  return internal::StrFormat("%.1f%%", 100.0 * fraction);
 }
 
 std::string HeaderText(const Setting& setting, IrlFormulation formulation) {
   const Mdp& mdp = setting.model.mdp;
-  return StrFormat(
+  return internal::StrFormat(
       "%s: %d states, %d actions, gamma %s\n"
       "Expert: %s\n"
       "IRL (Ng & Russell 2000): rmax %s, %s formulation\n",
       setting.model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
-      FormatNumber(setting.options.gamma).c_str(),
-      setting.expert_source.c_str(), FormatNumber(setting.options.rmax).c_str(),
+      internal::FormatNumber(setting.options.gamma).c_str(),
+      setting.expert_source.c_str(),
+      internal::FormatNumber(setting.options.rmax).c_str(),
       IrlFormulationName(formulation));
 }
 
 // For models without a drawable grid: one line per state.
 std::string PolicyTable(const Mdp& mdp, const IrlRun& run,
                         const DeterministicPolicy& expert) {
-  std::string text = StrFormat("%-12s %10s  %-10s %-12s %s\n", "state", "R(s)",
-                               "expert", "course", "LP model");
+  std::string text =
+      internal::StrFormat("%-12s %10s  %-10s %-12s %s\n", "state", "R(s)",
+                          "expert", "course", "LP model");
   const auto action = [&](const DeterministicPolicy& policy, int s) {
     return mdp.is_terminal(s) ? std::string("(terminal)")
                               : mdp.action_name(policy[s]);
@@ -176,11 +179,11 @@ std::string PolicyTable(const Mdp& mdp, const IrlRun& run,
                            ? "%-12s %10.3e  %-10s %-12s %s\n"
                            : "%-12s %10.4f  %-10s %-12s %s\n";
   for (int s = 0; s < mdp.num_shown_states(); ++s) {
-    text +=
-        StrFormat(format, mdp.state_name(s).c_str(), run.result.reward[s],
-                  action(expert, s).c_str(),
-                  action(run.replanning.course_rerun.plan.policy, s).c_str(),
-                  action(run.replanning.lp_model.plan.policy, s).c_str());
+    text += internal::StrFormat(
+        format, mdp.state_name(s).c_str(), run.result.reward[s],
+        action(expert, s).c_str(),
+        action(run.replanning.course_rerun.plan.policy, s).c_str(),
+        action(run.replanning.lp_model.plan.policy, s).c_str());
   }
   return text;
 }
@@ -190,8 +193,9 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
   const IrlResult& result = run.result;
   const IrlReplanning& replanning = run.replanning;
   std::string text = HeaderText(setting, result.formulation);
-  text += StrFormat("l1 %s: %s\n\n", FormatNumber(run.l1).c_str(),
-                    result.summary.message.c_str());
+  text += internal::StrFormat("l1 %s: %s\n\n",
+                              internal::FormatNumber(run.l1).c_str(),
+                              result.summary.message.c_str());
   const bool draw = mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns;
   if (draw) {
     const std::vector<double> shown =
@@ -201,20 +205,21 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
     text += "Expert policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, setting.expert, ascii) + "\n";
   } else if (mdp.grid()) {
-    text += StrFormat(
+    text += internal::StrFormat(
         "(a %dx%d grid is too large to draw as text; --format json gives "
         "the reward and the policies)\n\n",
         mdp.grid()->rows, mdp.grid()->cols);
   } else {
     text += PolicyTable(mdp, run, setting.expert) + "\n";
   }
-  text += StrFormat(
+  text += internal::StrFormat(
       "Under R the expert is %s: its least advantage over another action is "
       "%.3g (tolerance %s).\n||R||_1 = %.6g, %s with R != 0.\n\n",
       result.expert_optimal ? "optimal" : "NOT optimal", result.min_advantage,
-      FormatNumber(setting.options.tolerance).c_str(), result.reward_l1_norm,
-      Counted(result.nonzeros, "state").c_str());
-  text += StrFormat(
+      internal::FormatNumber(setting.options.tolerance).c_str(),
+      result.reward_l1_norm,
+      internal::Counted(result.nonzeros, "state").c_str());
+  text += internal::StrFormat(
       "Re-planned on R by value iteration, agreement with the expert "
       "(exact / within ties):\n"
       "  course re-run (R(s') paid on arrival, a terminal's once): %s / %s\n"
@@ -249,24 +254,25 @@ std::string RunJsonText(const Setting& setting, const IrlRun& run) {
 std::string PathText(const Setting& setting, const std::vector<IrlRun>& runs,
                      const IrlThreshold& threshold) {
   std::string text = HeaderText(setting, runs.front().result.formulation);
-  text += StrFormat("LP %s\n\n", runs.front().result.lp_backend.c_str());
   text +=
-      StrFormat("%8s %14s %10s %9s %19s %19s\n", "l1", "objective", "||R||_1",
-                "non-zero", "course exact/ties", "LP model exact/ties");
+      internal::StrFormat("LP %s\n\n", runs.front().result.lp_backend.c_str());
+  text += internal::StrFormat("%8s %14s %10s %9s %19s %19s\n", "l1",
+                              "objective", "||R||_1", "non-zero",
+                              "course exact/ties", "LP model exact/ties");
   for (const IrlRun& run : runs) {
     const PolicyAgreement& course = run.replanning.course_rerun.agreement;
     const PolicyAgreement& lp = run.replanning.lp_model.agreement;
-    text +=
-        StrFormat("%8s %14.9g %10.4g %9d %9.3f / %5.3f %9.3f / %5.3f%s\n",
-                  FormatNumber(run.l1).c_str(), run.result.objective,
-                  run.result.reward_l1_norm, run.result.nonzeros, course.exact,
-                  course.within_ties, lp.exact, lp.within_ties,
-                  run.result.expert_optimal ? "" : "  expert NOT optimal");
+    text += internal::StrFormat(
+        "%8s %14.9g %10.4g %9d %9.3f / %5.3f %9.3f / %5.3f%s\n",
+        internal::FormatNumber(run.l1).c_str(), run.result.objective,
+        run.result.reward_l1_norm, run.result.nonzeros, course.exact,
+        course.within_ties, lp.exact, lp.within_ties,
+        run.result.expert_optimal ? "" : "  expert NOT optimal");
   }
-  text += StrFormat(
+  text += internal::StrFormat(
       "\nR = 0 is the only optimum for every l1 above %s (the largest "
       "sum_s min_a D_a(s) R with ||R||_1 <= 1; %s).\n",
-      FormatNumber(threshold.l1).c_str(), threshold.message.c_str());
+      internal::FormatNumber(threshold.l1).c_str(), threshold.message.c_str());
   return text;
 }
 
@@ -297,8 +303,8 @@ void WarnIfNeeded(const IrlRun& run) {
   // Each warning on a line of its own, not after a progress line.
   const auto warning = [&]() -> std::ostream& {
     ClearProgressForWarning();
-    return std::cerr << "bellman irl: warning: l1 " << FormatNumber(run.l1)
-                     << ": ";
+    return std::cerr << "bellman irl: warning: l1 "
+                     << internal::FormatNumber(run.l1) << ": ";
   };
   for (const Replanning* replanning :
        {&run.replanning.course_rerun, &run.replanning.lp_model}) {
@@ -312,7 +318,7 @@ void WarnIfNeeded(const IrlRun& run) {
   if (!run.result.expert_optimal) {
     warning() << "the expert is not optimal under the recovered reward "
                  "(least advantage "
-              << FormatNumber(run.result.min_advantage)
+              << internal::FormatNumber(run.result.min_advantage)
               << "): the LP's answer is less accurate than its tolerance\n";
   }
 }
@@ -327,9 +333,10 @@ void Plot(OutputFiles& outputs, const Setting& setting,
     const std::vector<double> shown =
         WithoutRoundOff(run.result.reward, setting.options);
     const GridPicture picture = IrlRewardPicture(
-        StrFormat("%s: R(s) at l1 %s (%s) and the policy re-planned on it",
-                  setting.model.name.c_str(), FormatNumber(run.l1).c_str(),
-                  run.result.lp_backend.c_str()),
+        internal::StrFormat(
+            "%s: R(s) at l1 %s (%s) and the policy re-planned on it",
+            setting.model.name.c_str(), internal::FormatNumber(run.l1).c_str(),
+            run.result.lp_backend.c_str()),
         shown, run.replanning.course_rerun.plan.policy,
         run.replanning.course_rerun.agreement);
     SetPicture(outputs, "--plot", [&](PictureFormat format) {
@@ -342,8 +349,9 @@ void Plot(OutputFiles& outputs, const Setting& setting,
     path.push_back({run.l1, run.result.objective, run.result.reward_l1_norm});
   }
   const CurvePicture picture = IrlPathPicture(
-      StrFormat("%s: the l1 path of IRL (%s)", setting.model.name.c_str(),
-                runs.front().result.lp_backend.c_str()),
+      internal::StrFormat("%s: the l1 path of IRL (%s)",
+                          setting.model.name.c_str(),
+                          runs.front().result.lp_backend.c_str()),
       path);
   SetPicture(outputs, "--plot",
              [&](PictureFormat format) { return DrawCurves(picture, format); });
@@ -356,7 +364,7 @@ int RunIrl(const std::vector<std::string>& args) {
   IrlOptions irl;
   LpCommandOptions lp;
   OutputOptions output;
-  std::string l1_text = FormatNumber(irl.l1);
+  std::string l1_text = internal::FormatNumber(irl.l1);
   std::string formulation = IrlFormulationName(irl.formulation);
   std::string policy_file;
   bool ascii = false;
@@ -366,17 +374,21 @@ int RunIrl(const std::vector<std::string>& args) {
   po::options_description irl_group = OptionGroup("Inverse RL");
   irl_group.add_options()(
       "gamma",
-      po::value(&irl.gamma)->default_value(irl.gamma, FormatNumber(irl.gamma)),
+      po::value(&irl.gamma)
+          ->default_value(irl.gamma, internal::FormatNumber(irl.gamma)),
       "discount factor in [0, 1), of the IRL and of the default expert")(
       "rmax",
-      po::value(&irl.rmax)->default_value(irl.rmax, FormatNumber(irl.rmax)),
+      po::value(&irl.rmax)->default_value(irl.rmax,
+                                          internal::FormatNumber(irl.rmax)),
       "bound on |R(s)|, > 0")(
       "l1", po::value(&l1_text)->default_value(l1_text),
       "weight lambda of ||R||_1, >= 0; a list a,b,c or a range "
       "start:stop:step tabulates the path and the lambda above which R = 0")(
       "formulation", po::value(&formulation)->default_value(formulation),
-      StrFormat("one of: %s; auto is dense up to %d states, sparse above",
-                JoinNames(IrlFormulationNames()).c_str(), kIrlDenseStateLimit)
+      internal::StrFormat(
+          "one of: %s; auto is dense up to %d states, sparse above",
+          internal::JoinNames(IrlFormulationNames()).c_str(),
+          kIrlDenseStateLimit)
           .c_str())(
       "policy", po::value(&policy_file)->value_name("FILE"),
       "the expert: one action per state, as a JSON array, `bellman solve "
@@ -443,14 +455,15 @@ int RunIrl(const std::vector<std::string>& args) {
       progress.Update("IRL l1 path on " + solver->name(),
                       static_cast<double>(runs.size()),
                       static_cast<double>(l1_values.size()), "LPs",
-                      "l1 " + FormatNumber(l1));
+                      "l1 " + internal::FormatNumber(l1));
     }
     IrlOptions point = irl;
     point.l1 = l1;
     IrlRun run{l1, SolveIrl(mdp, expert, point, *solver, lp_options), {}};
     if (!run.result.solved()) {
-      throw InvalidInput(StrFormat("l1 %s: %s", FormatNumber(l1).c_str(),
-                                   run.result.summary.message.c_str()));
+      throw InvalidInput(
+          internal::StrFormat("l1 %s: %s", internal::FormatNumber(l1).c_str(),
+                              run.result.summary.message.c_str()));
     }
     run.replanning = ReplanOnReward(mdp, expert, run.result.reward, point);
     WarnIfNeeded(run);

@@ -53,7 +53,7 @@ std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
 std::string Cell(double value) {
   if (std::isinf(value)) return "overflow";
   if (std::isnan(value)) return "none";
-  return StrFormat("%.4g", value);
+  return internal::StrFormat("%.4g", value);
 }
 
 // --check: the exact V_t, or a TD baseline learned from episodes sampled
@@ -87,29 +87,29 @@ std::string TrainText(const LoadedModel& model,
                       const PolicyGradientResult& result, double optimum,
                       bool ascii) {
   const Mdp& mdp = model.mdp;
-  std::string text = StrFormat(
+  std::string text = internal::StrFormat(
       "%s: %d states, %d actions, horizon %d, gamma %s\n"
       "policy gradient: %s estimator, %s, %s ascent, %d episodes "
       "per step, step size %s\n\n",
       model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
-      options.horizon, FormatNumber(options.gamma).c_str(),
+      options.horizon, internal::FormatNumber(options.gamma).c_str(),
       GradientEstimatorName(options.estimator), BaselineText(options).c_str(),
       AscentName(options.ascent), options.episodes_per_step,
-      FormatNumber(options.step_size).c_str());
+      internal::FormatNumber(options.step_size).c_str());
   text += "Learning curve\n  iteration  estimated J      exact J\n";
   const int every = std::max(1, options.iterations / kCurveLines);
   for (const LearningCurvePoint& point : result.learning_curve) {
     if (point.iteration % every != 0 && point.iteration != options.iterations) {
       continue;
     }
-    text +=
-        StrFormat("  %9d  %11s  %11s\n", point.iteration,
-                  std::isnan(point.estimated_objective)
-                      ? "-"
-                      : StrFormat("%.4f", point.estimated_objective).c_str(),
-                  std::isnan(point.exact_objective)
-                      ? "-"
-                      : StrFormat("%.4f", point.exact_objective).c_str());
+    text += internal::StrFormat(
+        "  %9d  %11s  %11s\n", point.iteration,
+        std::isnan(point.estimated_objective)
+            ? "-"
+            : internal::StrFormat("%.4f", point.estimated_objective).c_str(),
+        std::isnan(point.exact_objective)
+            ? "-"
+            : internal::StrFormat("%.4f", point.exact_objective).c_str());
   }
   text += "\n";
   const DeterministicPolicy actions = MostLikelyActions(result.policy);
@@ -120,11 +120,11 @@ std::string TrainText(const LoadedModel& model,
   }
   const double relative_gap =
       (optimum - result.exact_objective) / std::abs(optimum);
-  text += StrFormat(
+  text += internal::StrFormat(
       "exact J of the learned policy %.6f; finite-horizon optimum %.6f; %s\n",
       result.exact_objective, optimum,
       std::isfinite(relative_gap)
-          ? StrFormat("gap %.2f%%", 100.0 * relative_gap).c_str()
+          ? internal::StrFormat("gap %.2f%%", 100.0 * relative_gap).c_str()
           : "no relative gap to an optimum of 0");
   text += result.summary.BriefReport() + "\n";
   return text;
@@ -206,8 +206,8 @@ std::string Check(const LoadedModel& model,
   const double exact_norm = Norm(exact.gradient_s_a);
   nlohmann::json rows = nlohmann::json::array();
   std::string table =
-      StrFormat("  %-13s %12s %12s %14s %14s\n", "estimator", "|g - grad|",
-                "relative", "total var", "var of mean");
+      internal::StrFormat("  %-13s %12s %12s %14s %14s\n", "estimator",
+                          "|g - grad|", "relative", "total var", "var of mean");
   for (const std::string& name : GradientEstimatorNames()) {
     const GradientEstimate estimate = EstimatePolicyGradient(
         mdp, policy, episodes, ParseGradientEstimator(name), baseline,
@@ -226,7 +226,7 @@ std::string Check(const LoadedModel& model,
          {"variance_of_mean",
           NumberOrNull(estimate.total_variance / estimate.episodes)},
          {"estimate", ShownStates(mdp, estimate.mean_s_a, mdp.num_actions())}});
-    table += StrFormat(
+    table += internal::StrFormat(
         "  %-13s %12s %12s %14s %14s\n", name.c_str(), Cell(error).c_str(),
         Cell(relative).c_str(), Cell(estimate.total_variance).c_str(),
         Cell(estimate.total_variance / estimate.episodes).c_str());
@@ -248,14 +248,14 @@ std::string Check(const LoadedModel& model,
     if (output.timings) json["seconds"] = stopwatch.Seconds();
     return json.dump(2) + "\n";
   }
-  return StrFormat(
+  return internal::StrFormat(
              "%s: %d states, %d actions, horizon %d, gamma %s\n"
              "uniform policy (theta = 0): exact J %.6f, |exact gradient| "
              "%.6g\n"
              "%d episodes, the same for every estimator; baseline of eq. 10: "
              "%s\n\n",
              model.name.c_str(), mdp.num_shown_states(), mdp.num_actions(),
-             options.horizon, FormatNumber(options.gamma).c_str(),
+             options.horizon, internal::FormatNumber(options.gamma).c_str(),
              exact.objective, exact_norm, options.episodes_per_step,
              baseline_name.c_str()) +
          table +
@@ -282,10 +282,10 @@ int RunPg(const std::vector<std::string>& args) {
   learning.add_options()(
       "horizon", IntegerValue(&pg.horizon, 1)->default_value(pg.horizon),
       "H: steps per episode at most (an episode also ends in a terminal "
-      "state)")(
-      "gamma",
-      po::value(&pg.gamma)->default_value(pg.gamma, FormatNumber(pg.gamma)),
-      "discount in (0, 1]; 1 is the course's undiscounted R(tau)")(
+      "state)")("gamma",
+                po::value(&pg.gamma)->default_value(
+                    pg.gamma, internal::FormatNumber(pg.gamma)),
+                "discount in (0, 1]; 1 is the course's undiscounted R(tau)")(
       "episodes",
       IntegerValue(&pg.episodes_per_step, 2)
           ->default_value(pg.episodes_per_step),
@@ -295,31 +295,32 @@ int RunPg(const std::vector<std::string>& args) {
       "gradient steps")(
       "step-size",
       po::value(&pg.step_size)
-          ->default_value(pg.step_size, FormatNumber(pg.step_size)),
+          ->default_value(pg.step_size, internal::FormatNumber(pg.step_size)),
       "step n ascends by step-size / (1 + step-decay * n)")(
       "step-decay",
       po::value(&pg.step_decay)
-          ->default_value(pg.step_decay, FormatNumber(pg.step_decay)),
+          ->default_value(pg.step_decay, internal::FormatNumber(pg.step_decay)),
       "decay of the step size (0: fixed)")(
       "estimator", po::value(&estimator)->default_value(estimator),
-      ("one of: " + JoinNames(GradientEstimatorNames()) +
+      ("one of: " + internal::JoinNames(GradientEstimatorNames()) +
        " (eq. 3, 5 and 10 of the course)")
           .c_str())("baseline", po::value(&baseline)->default_value(baseline),
                     "baseline of eq. 10: exact (V_t of the current policy, "
                     "from the model), td (LSTD on the previous step's "
                     "episodes) or none (0)")(
       "ascent", po::value(&ascent)->default_value(ascent),
-      ("one of: " + JoinNames(AscentNames()) +
+      ("one of: " + internal::JoinNames(AscentNames()) +
        " (plain: theta += step g; per-visit: rows divided by visits per "
        "episode; natural: also by pi(a|s))")
-          .c_str())("probability-floor",
-                    po::value(&pg.probability_floor)
-                        ->default_value(pg.probability_floor,
-                                        FormatNumber(pg.probability_floor)),
-                    "natural ascent: divide by max(pi(a|s), this)")(
+          .c_str())(
+      "probability-floor",
+      po::value(&pg.probability_floor)
+          ->default_value(pg.probability_floor,
+                          internal::FormatNumber(pg.probability_floor)),
+      "natural ascent: divide by max(pi(a|s), this)")(
       "step-limit",
       po::value(&pg.step_limit)
-          ->default_value(pg.step_limit, FormatNumber(pg.step_limit)),
+          ->default_value(pg.step_limit, internal::FormatNumber(pg.step_limit)),
       "largest change of one parameter per step (0: none)")(
       "exact-every",
       IntegerValue(&pg.exact_objective_every, 0)
@@ -408,19 +409,19 @@ int RunPg(const std::vector<std::string>& args) {
   ProgressLine progress(quiet);
   if (progress.shown()) {
     pg.on_progress = [&](int steps, double estimated_objective) {
-      progress.Update(
-          "policy gradient", steps, pg.iterations, "steps",
-          "J of the last step's episodes " + FormatNumber(estimated_objective));
+      progress.Update("policy gradient", steps, pg.iterations, "steps",
+                      "J of the last step's episodes " +
+                          internal::FormatNumber(estimated_objective));
     };
   }
   PolicyGradientResult result = TrainPolicyGradient(model.mdp, pg);
   progress.Clear();
   if (!result.summary.answered()) {
-    throw InvalidInput(StrFormat("%s %s (--step-size %s, --step-limit %s)",
-                                 result.summary.algorithm.c_str(),
-                                 result.summary.message.c_str(),
-                                 FormatNumber(pg.step_size).c_str(),
-                                 FormatNumber(pg.step_limit).c_str()));
+    throw InvalidInput(internal::StrFormat(
+        "%s %s (--step-size %s, --step-limit %s)",
+        result.summary.algorithm.c_str(), result.summary.message.c_str(),
+        internal::FormatNumber(pg.step_size).c_str(),
+        internal::FormatNumber(pg.step_limit).c_str()));
   }
   // The gap is the command's answer, and it costs one evaluation, as the
   // optimum did: --exact-every 0 spares the curve's points, not this.

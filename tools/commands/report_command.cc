@@ -42,9 +42,9 @@ constexpr int kMaxTabulatedStates = 1024;
 std::string Number(double value) {
   if (std::isnan(value)) return "n/a";
   if (value == std::round(value) && std::abs(value) < 1e15) {
-    return StrFormat("%.0f", value);
+    return internal::StrFormat("%.0f", value);
   }
-  return StrFormat("%.4g", value);
+  return internal::StrFormat("%.4g", value);
 }
 
 std::string Percent(double fraction) {
@@ -103,7 +103,7 @@ class Report {
       std::string header = "|";
       std::string rule = "|";
       for (int col = 0; col < grid.cols; ++col) {
-        header += StrFormat(" %d |", col);
+        header += internal::StrFormat(" %d |", col);
         rule += "---:|";
       }
       markdown_ += header + "\n" + rule + "\n";
@@ -157,12 +157,12 @@ void PlanningSection(const Mdp& mdp, const StudyPlanning& planning,
   nlohmann::json planners = nlohmann::json::array();
   for (const PlanningResult& result : planning.results) {
     const Summary& summary = result.summary;
-    report.Text(StrFormat("| %s | %s | %s | %s | %s |\n",
-                          summary.algorithm.c_str(),
-                          Number(summary.iterations).c_str(),
-                          summary.converged() ? "yes" : "**no**",
-                          Number(summary.bellman_residual).c_str(),
-                          Number(summary.value_error_bound).c_str()));
+    report.Text(internal::StrFormat("| %s | %s | %s | %s | %s |\n",
+                                    summary.algorithm.c_str(),
+                                    Number(summary.iterations).c_str(),
+                                    summary.converged() ? "yes" : "**no**",
+                                    Number(summary.bellman_residual).c_str(),
+                                    Number(summary.value_error_bound).c_str()));
     planners.push_back(SummaryJson(summary));
   }
   report.Text("\n");
@@ -172,7 +172,7 @@ void PlanningSection(const Mdp& mdp, const StudyPlanning& planning,
   report.results()["planning"]["vi_vs_pi"] = {
       {"exact_percent", 100.0 * agreement.exact},
       {"within_ties_percent", 100.0 * agreement.within_ties}};
-  report.Text(StrFormat(
+  report.Text(internal::StrFormat(
       "Value iteration's policy agrees with policy iteration's on %s of the "
       "non-terminal states exactly and on %s within ties (the VI action is "
       "among the best under PI's exact values).\n\n",
@@ -235,18 +235,18 @@ void IrlPath(const StudyIrl& irl, Report& report) {
     case StudyPathOutcome::kWalked:
       break;
     case StudyPathOutcome::kTooLarge:
-      return leave_out(
-          StrFormat("its 13 LPs take minutes beyond %d states; `bellman irl "
-                    "--l1 0:2:0.25` walks it",
-                    StudyOptions{}.max_path_states));
+      return leave_out(internal::StrFormat(
+          "its 13 LPs take minutes beyond %d states; `bellman irl "
+          "--l1 0:2:0.25` walks it",
+          StudyOptions{}.max_path_states));
     case StudyPathOutcome::kFailed:
       if (std::isnan(irl.path_failure_l1)) {
         return leave_out("its threshold on " + backend + ": " +
                          irl.path_failure);
       }
-      return leave_out(StrFormat("%s at l1 %s: %s", backend.c_str(),
-                                 Number(irl.path_failure_l1).c_str(),
-                                 irl.path_failure.c_str()));
+      return leave_out(internal::StrFormat("%s at l1 %s: %s", backend.c_str(),
+                                           Number(irl.path_failure_l1).c_str(),
+                                           irl.path_failure.c_str()));
   }
   if (irl.path_outcome != StudyPathOutcome::kWalked) return;
   nlohmann::json path = nlohmann::json::array();
@@ -257,15 +257,15 @@ void IrlPath(const StudyIrl& irl, Report& report) {
   }
   report.results()["irl"]["l1_threshold"] = irl.threshold.l1;
   report.results()["irl"]["l1_path"] = path;
-  report.Text(StrFormat(
+  report.Text(internal::StrFormat(
       "The l1 weight trades the margin for sparsity: above lambda* = %s "
       "(%s), R = 0 is the only optimum.\n\n"
       "| lambda | objective | ‖R‖₁ |\n|---:|---:|---:|\n",
       Number(irl.threshold.l1).c_str(), backend.c_str()));
   for (const IrlPathPoint& point : irl.path) {
-    report.Text(StrFormat("| %s | %s | %s |\n", Number(point.l1).c_str(),
-                          Number(point.objective).c_str(),
-                          Number(point.reward_l1_norm).c_str()));
+    report.Text(internal::StrFormat(
+        "| %s | %s | %s |\n", Number(point.l1).c_str(),
+        Number(point.objective).c_str(), Number(point.reward_l1_norm).c_str()));
   }
   report.Text("\n");
   report.Picture(
@@ -296,7 +296,7 @@ void IrlSection(const Mdp& mdp, const StudyIrl& irl, Report& report) {
   for (const StudyIrlRun& run : irl.solved) {
     const IrlResult& result = run.result;
     const PolicyAgreement& agreement = run.replanning.course_rerun.agreement;
-    report.Text(StrFormat(
+    report.Text(internal::StrFormat(
         "| %s | %s | %s | %s | %s | %s | %s |\n", run.backend.c_str(),
         Number(result.objective).c_str(), Number(result.reward_l1_norm).c_str(),
         Number(result.nonzeros).c_str(), result.expert_optimal ? "yes" : "no",
@@ -364,7 +364,7 @@ void TdSection(const StudyTd& td, Report& report) {
       "Tabular features (one per state) fit any model; beside them the study "
       "takes the richest polynomial of poly:3, poly:2, poly:1 whose design "
       "(its features at the " +
-      Counted(td.states_sampled, "state") +
+      internal::Counted(td.states_sampled, "state") +
       " sampled) has full column rank, so that its fit is unique. ";
   if (td.compact) {
     choice["chosen"] = td.compact->ToString();
@@ -392,14 +392,14 @@ void TdSection(const StudyTd& td, Report& report) {
   nlohmann::json runs = nlohmann::json::array();
   for (const StudyTdRun& run : td.runs) {
     const PredictionAssessment& assessment = run.assessment;
-    report.Text(StrFormat("| %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                          run.method.c_str(), run.features.c_str(),
-                          Number(run.result.samples).c_str(),
-                          Number(assessment.sup_error).c_str(),
-                          Number(assessment.nu_weighted_error).c_str(),
-                          Number(assessment.bellman_error).c_str(),
-                          Number(assessment.bound).c_str(),
-                          assessment.bound_holds ? "yes" : "**no**"));
+    report.Text(internal::StrFormat(
+        "| %s | %s | %s | %s | %s | %s | %s | %s |\n", run.method.c_str(),
+        run.features.c_str(), Number(run.result.samples).c_str(),
+        Number(assessment.sup_error).c_str(),
+        Number(assessment.nu_weighted_error).c_str(),
+        Number(assessment.bellman_error).c_str(),
+        Number(assessment.bound).c_str(),
+        assessment.bound_holds ? "yes" : "**no**"));
     runs.push_back({{"method", run.method},
                     {"features", run.features},
                     {"samples", run.result.samples},
@@ -429,9 +429,9 @@ void TdSection(const StudyTd& td, Report& report) {
       "Online TD's error falls with the samples it sees:\n\n"
       "| samples | sup error | ν-weighted error |\n|---:|---:|---:|\n");
   for (size_t k = 0; k < error.x.size(); ++k) {
-    report.Text(StrFormat("| %s | %s | %s |\n", Number(error.x[k]).c_str(),
-                          Number(error.y[k]).c_str(),
-                          Number(weighted.y[k]).c_str()));
+    report.Text(internal::StrFormat(
+        "| %s | %s | %s |\n", Number(error.x[k]).c_str(),
+        Number(error.y[k]).c_str(), Number(weighted.y[k]).c_str()));
   }
   report.Text("\n");
   CurvePicture picture;
@@ -448,7 +448,7 @@ void TdSection(const StudyTd& td, Report& report) {
 void PolicyGradientSection(const Mdp& mdp, const StudyPolicyGradient& study,
                            Report& report) {
   const PolicyGradientOptions& options = study.options;
-  report.Text(StrFormat(
+  report.Text(internal::StrFormat(
       "## 4. Policy gradient\n\n"
       "A softmax policy with a parameter per (s, a), horizon H = %d, "
       "undiscounted as in the course. First the three estimators of the "
@@ -462,10 +462,10 @@ void PolicyGradientSection(const Mdp& mdp, const StudyPolicyGradient& study,
   nlohmann::json estimators = nlohmann::json::array();
   for (const StudyGradientEstimate& estimate : study.estimates) {
     const std::string name = GradientEstimatorName(estimate.estimator);
-    report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
-                          Number(estimate.distance_to_exact).c_str(),
-                          Number(estimate.relative_distance).c_str(),
-                          Number(estimate.total_variance).c_str()));
+    report.Text(internal::StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
+                                    Number(estimate.distance_to_exact).c_str(),
+                                    Number(estimate.relative_distance).c_str(),
+                                    Number(estimate.total_variance).c_str()));
     estimators.push_back(
         {{"estimator", name},
          {"distance_to_exact", estimate.distance_to_exact},
@@ -482,7 +482,7 @@ void PolicyGradientSection(const Mdp& mdp, const StudyPolicyGradient& study,
       {"exact_gradient_norm", study.exact_gradient_norm},
       {"estimators", estimators}};
 
-  report.Text(StrFormat(
+  report.Text(internal::StrFormat(
       "Then training by gradient ascent with each estimator, from the same "
       "seed (%s ascent, %d episodes a step, %d steps), against the "
       "finite-horizon optimum J* = %s (the gap J* − J, and as a share of "
@@ -495,10 +495,10 @@ void PolicyGradientSection(const Mdp& mdp, const StudyPolicyGradient& study,
   for (const StudyTraining& run : study.training) {
     const std::string name = GradientEstimatorName(run.estimator);
     runs.push_back({name, &run.result});
-    report.Text(StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
-                          Number(run.result.exact_objective).c_str(),
-                          Number(run.gap).c_str(),
-                          Percent(run.relative_gap).c_str()));
+    report.Text(internal::StrFormat("| %s | %s | %s | %s |\n", name.c_str(),
+                                    Number(run.result.exact_objective).c_str(),
+                                    Number(run.gap).c_str(),
+                                    Percent(run.relative_gap).c_str()));
     training.push_back(
         {{"estimator", name},
          {"learned_objective", run.result.exact_objective},
@@ -545,7 +545,7 @@ std::string MarkdownToHtml(const std::string& markdown,
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<title>" +
-      XmlEscaped(title) +
+      internal::XmlEscaped(title) +
       "</title>\n<style>\n"
       "body { font-family: 'DejaVu Sans', sans-serif; max-width: 60em; "
       "margin: 2em auto; padding: 0 1em; color: #222; }\n"
@@ -630,7 +630,8 @@ int RunReport(const std::vector<std::string>& args) {
       "out", po::value(&out)->default_value(out)->value_name("DIR"),
       "the folder to write report.md, report.html, results.json and the "
       "pictures into (an existing report there is replaced)")(
-      "gamma", po::value(&gamma)->default_value(gamma, FormatNumber(gamma)),
+      "gamma",
+      po::value(&gamma)->default_value(gamma, internal::FormatNumber(gamma)),
       "discount factor in [0, 1) of planning, IRL and TD (policy gradient "
       "is undiscounted over its horizon, as in the course)")(
       "seed", SeedValue(&sample_seed),
@@ -664,7 +665,8 @@ int RunReport(const std::vector<std::string>& args) {
   }
   CheckModelSource(variables);
   if (!(gamma >= 0.0 && gamma < 1.0)) {
-    throw InvalidInput("--gamma must be in [0, 1), got " + FormatNumber(gamma));
+    throw InvalidInput("--gamma must be in [0, 1), got " +
+                       internal::FormatNumber(gamma));
   }
   if (pictures != "png" && pictures != "svg") {
     throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
@@ -681,8 +683,8 @@ int RunReport(const std::vector<std::string>& args) {
     progress.Show("report: " + std::string(name) + "...");
   };
   const auto finished = [&](std::string_view name, double seconds) {
-    progress.Finish(
-        StrFormat("report: %s (%.2f s)", std::string(name).c_str(), seconds));
+    progress.Finish(internal::StrFormat("report: %s (%.2f s)",
+                                        std::string(name).c_str(), seconds));
   };
   std::optional<LoadedModel> model;
   {
@@ -703,8 +705,8 @@ int RunReport(const std::vector<std::string>& args) {
                                             std::string_view estimator,
                                             int steps, int total) {
       const std::string stage =
-          StrFormat("report: policy gradient %d/%d, %s", run, runs,
-                    std::string(estimator).c_str());
+          internal::StrFormat("report: policy gradient %d/%d, %s", run, runs,
+                              std::string(estimator).c_str());
       if (steps == 0) {
         progress.Show(stage + "...");
       } else {
@@ -722,7 +724,7 @@ int RunReport(const std::vector<std::string>& args) {
 
   Report report(folder, mdp,
                 pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg);
-  report.Text(StrFormat(
+  report.Text(internal::StrFormat(
       "# Bellman report: %s\n\n%d states, %d actions, discount %s.\n\n",
       MarkdownEscaped(model->name).c_str(), mdp.num_shown_states(),
       mdp.num_actions(), Number(gamma).c_str()));

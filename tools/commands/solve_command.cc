@@ -75,16 +75,17 @@ std::string SolveJson(LoadedModel&& model, const Planner& planner,
 std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
                       const PlanningResult& result, bool ascii) {
   const Mdp& mdp = model.mdp;
-  std::string text = StrFormat(
+  std::string text = internal::StrFormat(
       "%s: %d states, %d actions, gamma %s, %s\n\n", model.name.c_str(),
       mdp.num_shown_states(), mdp.num_actions(),
-      FormatNumber(options.gamma).c_str(), result.summary.algorithm.c_str());
+      internal::FormatNumber(options.gamma).c_str(),
+      result.summary.algorithm.c_str());
   if (mdp.grid() && mdp.grid()->cols <= kMaxDrawnColumns) {
     text += "Values\n" + RenderValueGrid(*mdp.grid(), result.values) + "\n";
     text += "Policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, result.policy, ascii) + "\n";
   } else if (mdp.grid()) {
-    text += StrFormat(
+    text += internal::StrFormat(
         "(a %dx%d grid is too large to draw as text; --format json "
         "gives every value)\n\n",
         mdp.grid()->rows, mdp.grid()->cols);
@@ -92,7 +93,7 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
     text += RenderValueTable(mdp, result.values, result.policy) + "\n";
   }
   text += result.summary.BriefReport() +
-          StrFormat("; model built in %.3g s\n", model.build_seconds);
+          internal::StrFormat("; model built in %.3g s\n", model.build_seconds);
   return text;
 }
 
@@ -111,9 +112,10 @@ void ShowIterations(ProgressLine& progress, const Planner& planner,
                               int iteration, double change) mutable {
     const std::string detail =
         std::isnan(change) ? std::string()
-        : estimated        ? StrFormat("change %.3g (tolerance %s)", change,
-                                       FormatNumber(tolerance).c_str())
-                           : StrFormat("change %.3g", change);
+        : estimated
+            ? internal::StrFormat("change %.3g (tolerance %s)", change,
+                                  internal::FormatNumber(tolerance).c_str())
+            : internal::StrFormat("change %.3g", change);
     if (estimated) {
       progress.UpdateTowardEstimate(name, iteration,
                                     estimate.TotalIterations(iteration, change),
@@ -128,7 +130,8 @@ void ShowIterations(ProgressLine& progress, const Planner& planner,
 std::string AlgorithmList() {
   std::string list;
   for (const Planner& planner : Planners()) {
-    list += StrFormat("  %-26s %s\n", planner.name, planner.description);
+    list +=
+        internal::StrFormat("  %-26s %s\n", planner.name, planner.description);
   }
   return list;
 }
@@ -139,8 +142,8 @@ std::string ToleranceHelp() {
   bool first = true;
   for (const Planner& planner : Planners()) {
     if (planner.tolerance_meaning == nullptr) continue;
-    help += StrFormat("%s %s (%s)", first ? "" : ";", planner.tolerance_meaning,
-                      planner.name);
+    help += internal::StrFormat("%s %s (%s)", first ? "" : ";",
+                                planner.tolerance_meaning, planner.name);
     first = false;
   }
   return help;
@@ -159,18 +162,19 @@ int RunSolve(const std::vector<std::string>& args) {
   std::string plot;
 
   po::options_description solver = OptionGroup("Planning");
-  solver.add_options()("algorithm",
-                       po::value(&algorithm)->default_value(algorithm),
-                       ("one of: " + JoinNames(PlannerNames())).c_str())(
+  solver.add_options()(
+      "algorithm", po::value(&algorithm)->default_value(algorithm),
+      ("one of: " + internal::JoinNames(PlannerNames())).c_str())(
       "gamma",
       po::value(&planning.gamma)
-          ->default_value(planning.gamma, FormatNumber(planning.gamma)),
+          ->default_value(planning.gamma,
+                          internal::FormatNumber(planning.gamma)),
       "discount factor in [0, 1); 1 only if every policy reaches a terminal "
-      "state")(
-      "tolerance",
-      po::value(&planning.tolerance)
-          ->default_value(planning.tolerance, FormatNumber(planning.tolerance)),
-      ToleranceHelp().c_str())(
+      "state")("tolerance",
+               po::value(&planning.tolerance)
+                   ->default_value(planning.tolerance,
+                                   internal::FormatNumber(planning.tolerance)),
+               ToleranceHelp().c_str())(
       "max-iterations",
       IntegerValue(&planning.max_iterations, 1)
           ->default_value(planning.max_iterations),

@@ -67,8 +67,8 @@ class CairoCanvas final : public Canvas {
                  &cairo_surface_destroy),
         cairo_(cairo_create(surface_.get())) {
     if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS) {
-      throw InvalidInput(
-          StrFormat("cairo could not make a %dx%d image", width, height));
+      throw InvalidInput(internal::StrFormat(
+          "cairo could not make a %dx%d image", width, height));
     }
   }
   ~CairoCanvas() override { cairo_destroy(cairo_); }
@@ -161,7 +161,7 @@ class CairoCanvas final : public Canvas {
 };
 
 std::string SvgColor(Rgb color) {
-  return StrFormat("#%06x", OpaquePixel(color) & 0xFFFFFFu);
+  return internal::StrFormat("#%06x", OpaquePixel(color) & 0xFFFFFFu);
 }
 
 std::string Base64(const std::string& bytes) {
@@ -180,7 +180,7 @@ std::string RoleAttribute(std::string_view role) {
 class SvgCanvas final : public Canvas {
  public:
   SvgCanvas(int width, int height) {
-    svg_ = StrFormat(
+    svg_ = internal::StrFormat(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
         "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, sans-serif\">\n",
@@ -189,13 +189,13 @@ class SvgCanvas final : public Canvas {
 
   void Rect(double x, double y, double width, double height,
             Rgb fill) override {
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         "<rect x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" height=\"%.6g\" "
         "fill=\"%s\"/>\n",
         x, y, width, height, SvgColor(fill).c_str());
   }
   void Cell(int state, double x, double y, double size, Rgb fill) override {
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         "<rect class=\"cell\" data-state=\"%d\" x=\"%.6g\" y=\"%.6g\" "
         "width=\"%.6g\" height=\"%.6g\" fill=\"%s\"/>\n",
         state, x, y, size, size, SvgColor(fill).c_str());
@@ -204,23 +204,24 @@ class SvgCanvas final : public Canvas {
                std::string_view role) override {
     svg_ += "<polygon" + RoleAttribute(role) + " points=\"";
     for (const Point& point : points) {
-      svg_ += StrFormat("%.6g,%.6g ", point.x, point.y);
+      svg_ += internal::StrFormat("%.6g,%.6g ", point.x, point.y);
     }
-    svg_ += StrFormat("\" fill=\"%s\"/>\n", SvgColor(fill).c_str());
+    svg_ += internal::StrFormat("\" fill=\"%s\"/>\n", SvgColor(fill).c_str());
   }
   void Disc(Point centre, double radius, Rgb fill,
             std::string_view role) override {
     svg_ += "<circle" + RoleAttribute(role);
-    svg_ += StrFormat(" cx=\"%.6g\" cy=\"%.6g\" r=\"%.6g\" fill=\"%s\"/>\n",
-                      centre.x, centre.y, radius, SvgColor(fill).c_str());
+    svg_ += internal::StrFormat(
+        " cx=\"%.6g\" cy=\"%.6g\" r=\"%.6g\" fill=\"%s\"/>\n", centre.x,
+        centre.y, radius, SvgColor(fill).c_str());
   }
   void Polyline(std::span<const Point> points, Rgb color, double width,
                 std::string_view role) override {
     svg_ += "<polyline" + RoleAttribute(role) + " points=\"";
     for (const Point& point : points) {
-      svg_ += StrFormat("%.6g,%.6g ", point.x, point.y);
+      svg_ += internal::StrFormat("%.6g,%.6g ", point.x, point.y);
     }
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         "\" fill=\"none\" stroke=\"%s\" stroke-width=\"%.6g\" "
         "stroke-linejoin=\"round\"/>\n",
         SvgColor(color).c_str(), width);
@@ -228,7 +229,7 @@ class SvgCanvas final : public Canvas {
   void Frame(double x, double y, double width, double height, double line,
              Rgb color, std::string_view role) override {
     svg_ += "<rect" + RoleAttribute(role);
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         " x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" height=\"%.6g\" "
         "fill=\"none\" stroke=\"%s\" stroke-width=\"%.6g\"/>\n",
         x + line / 2, y + line / 2, width - line, height - line,
@@ -237,17 +238,17 @@ class SvgCanvas final : public Canvas {
   void Text(Point at, const std::string& text, double size, Rgb color,
             TextAnchor anchor, bool bold) override {
     static const char* const kAnchors[] = {"start", "middle", "end"};
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         "<text x=\"%.6g\" y=\"%.6g\" font-size=\"%.6g\" fill=\"%s\" "
         "text-anchor=\"%s\"%s>%s</text>\n",
         at.x, at.y, size, SvgColor(color).c_str(),
         kAnchors[static_cast<int>(anchor)], bold ? " font-weight=\"bold\"" : "",
-        XmlEscaped(text).c_str());
+        internal::XmlEscaped(text).c_str());
   }
   void Raster(double x, double y, int cols, int rows, double cell,
               std::span<const Rgb> colors) override {
     const SurfacePtr image = CellImage(cols, rows, colors);
-    svg_ += StrFormat(
+    svg_ += internal::StrFormat(
         "<image class=\"cells\" x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" "
         "height=\"%.6g\" style=\"image-rendering:pixelated\" "
         "preserveAspectRatio=\"none\" href=\"data:image/png;base64,",

@@ -33,11 +33,11 @@ TEST(DivergingColor, IsColorBrewersRdBuLightestInTheMiddle) {
       "#d1e5f0", "#92c5de", "#4393c3", "#2166ac", "#053061"};
   for (int k = 0; k <= 10; ++k) {
     const Rgb c = DivergingColor(k / 10.0);
-    EXPECT_EQ(
-        StrFormat("#%02x%02x%02x", static_cast<int>(std::lround(c.r * 255)),
-                  static_cast<int>(std::lround(c.g * 255)),
-                  static_cast<int>(std::lround(c.b * 255))),
-        rdbu[k])
+    EXPECT_EQ(internal::StrFormat("#%02x%02x%02x",
+                                  static_cast<int>(std::lround(c.r * 255)),
+                                  static_cast<int>(std::lround(c.g * 255)),
+                                  static_cast<int>(std::lround(c.b * 255))),
+              rdbu[k])
         << k;
   }
   // Lightness falls from the middle outwards on both sides; red below the

@@ -230,8 +230,9 @@ void DrawLegend(const Layout& layout, const GridLayout& grid,
                              ? 0.0
                              : scale.low + t * (scale.high - scale.low);
     canvas.Rect(x + kLegendBarWidth, y - 0.5, 4.0, 1.0, kInk);
-    canvas.Text({x + kLegendBarWidth + 6.0, y + 4.0}, StrFormat("%.3g", value),
-                11.0, kInk, TextAnchor::kStart, false);
+    canvas.Text({x + kLegendBarWidth + 6.0, y + 4.0},
+                internal::StrFormat("%.3g", value), 11.0, kInk,
+                TextAnchor::kStart, false);
   }
 }
 
@@ -412,8 +413,8 @@ std::vector<uint8_t> StateFlags(const Mdp& mdp, std::span<const int> states,
   std::vector<uint8_t> flags(mdp.num_states(), 0);
   for (const int s : states) {
     if (s < 0 || s >= mdp.num_states()) {
-      throw InvalidInput(StrFormat("%s state %d is not in 0..%d", what, s,
-                                   mdp.num_states() - 1));
+      throw InvalidInput(internal::StrFormat("%s state %d is not in 0..%d",
+                                             what, s, mdp.num_states() - 1));
     }
     flags[s] = 1;
   }
@@ -434,15 +435,16 @@ double FrameWidth(double cell) { return std::max(1.0, 0.07 * cell); }
 
 void CheckArrows(const Mdp& mdp, const DeterministicPolicy& policy) {
   if (policy.size() != static_cast<size_t>(mdp.num_states())) {
-    throw InvalidInput(StrFormat("a policy of %zu actions for %d states",
-                                 policy.size(), mdp.num_states()));
+    throw InvalidInput(
+        internal::StrFormat("a policy of %zu actions for %d states",
+                            policy.size(), mdp.num_states()));
   }
   const int num_arrows = static_cast<int>(mdp.grid()->arrows.size());
   for (const int action : policy) {
     if (action < 0 || action >= num_arrows) {
-      throw InvalidInput(
-          StrFormat("action %d has no arrow: this grid draws actions 0 to %d",
-                    action, num_arrows - 1));
+      throw InvalidInput(internal::StrFormat(
+          "action %d has no arrow: this grid draws actions 0 to %d", action,
+          num_arrows - 1));
     }
   }
 }
@@ -454,8 +456,9 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
   CheckGrid(mdp);
   if (!picture.values.empty() &&
       picture.values.size() != static_cast<size_t>(mdp.num_states())) {
-    throw InvalidInput(StrFormat("%zu values for a grid of %d states",
-                                 picture.values.size(), mdp.num_states()));
+    throw InvalidInput(internal::StrFormat("%zu values for a grid of %d states",
+                                           picture.values.size(),
+                                           mdp.num_states()));
   }
   if (picture.policy != nullptr) CheckArrows(mdp, *picture.policy);
   const std::vector<uint8_t> framed =
@@ -490,8 +493,8 @@ std::string DrawGridPicture(const Mdp& mdp, const GridPicture& picture,
     }
     if (number) {
       canvas.Text({x + cell / 2, y + 0.9 * cell},
-                  StrFormat("%.3f", picture.values[s]), 0.17 * cell, mark,
-                  TextAnchor::kMiddle, false);
+                  internal::StrFormat("%.3f", picture.values[s]), 0.17 * cell,
+                  mark, TextAnchor::kMiddle, false);
     }
     if (framed[s]) {
       // Centred on its cell and never smaller than kMinFramePixels, so that

@@ -157,9 +157,10 @@ TEST(GridPicture, HolesAreMarkedOnLargeLakes) {
         const Rgb pixel = png.Pixel(kMargin + (s % side + 0.5) * cell,
                                     kMargin + (s / side + 0.5) * cell);
         const bool is_hole_colour =
-            StrFormat("#%02x%02x%02x", static_cast<int>(pixel.r * 255 + 0.5),
-                      static_cast<int>(pixel.g * 255 + 0.5),
-                      static_cast<int>(pixel.b * 255 + 0.5)) == hole;
+            internal::StrFormat("#%02x%02x%02x",
+                                static_cast<int>(pixel.r * 255 + 0.5),
+                                static_cast<int>(pixel.g * 255 + 0.5),
+                                static_cast<int>(pixel.b * 255 + 0.5)) == hole;
         EXPECT_EQ(is_hole_colour, grid.cell_of_state(s) == 'H') << s;
         marked += is_hole_colour;
       }
@@ -377,9 +378,10 @@ TEST(GridPicture, LargeGridsBecomeAHeatMap) {
 // The colour an SVG writes for `c`, computed here: each component rounded to
 // the nearest of 256 steps.
 std::string Hex(Rgb c) {
-  return StrFormat("#%02x%02x%02x", static_cast<int>(std::lround(c.r * 255)),
-                   static_cast<int>(std::lround(c.g * 255)),
-                   static_cast<int>(std::lround(c.b * 255)));
+  return internal::StrFormat("#%02x%02x%02x",
+                             static_cast<int>(std::lround(c.r * 255)),
+                             static_cast<int>(std::lround(c.g * 255)),
+                             static_cast<int>(std::lround(c.b * 255)));
 }
 
 std::vector<std::string> Texts(const pugi::xml_document& document,

@@ -127,8 +127,9 @@ Axis FitAxis(const std::vector<const std::vector<double>*>& series, bool log) {
 
 std::string TickLabel(double value, bool log) {
   if (log)
-    return StrFormat("1e%d", static_cast<int>(std::lround(std::log10(value))));
-  return StrFormat("%g", value);
+    return internal::StrFormat(
+        "1e%d", static_cast<int>(std::lround(std::log10(value))));
+  return internal::StrFormat("%g", value);
 }
 
 // Of the four corners a box can take between `first` (its top left at the
@@ -175,9 +176,9 @@ std::string DrawCurves(const CurvePicture& picture, PictureFormat format) {
   std::vector<const std::vector<double>*> ys;
   for (const Curve& curve : picture.curves) {
     if (curve.x.size() != curve.y.size()) {
-      throw InvalidInput(StrFormat("curve '%s' has %zu x and %zu y values",
-                                   curve.name.c_str(), curve.x.size(),
-                                   curve.y.size()));
+      throw InvalidInput(internal::StrFormat(
+          "curve '%s' has %zu x and %zu y values", curve.name.c_str(),
+          curve.x.size(), curve.y.size()));
     }
     xs.push_back(&curve.x);
     ys.push_back(&curve.y);

@@ -144,7 +144,7 @@ TEST(Curves, ValueTicksAreRoundAndCoverTheData) {
     const double width = std::pow(10.0, exponent(rng));
     const double low = place(rng) * width;
     const double high = low + width;
-    SCOPED_TRACE(StrFormat("[%.17g, %.17g]", low, high));
+    SCOPED_TRACE(internal::StrFormat("[%.17g, %.17g]", low, high));
     CurvePicture picture;
     picture.curves.push_back({"c", {0, 1}, {low, high}});
     pugi::xml_document document;

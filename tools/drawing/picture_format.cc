@@ -16,8 +16,8 @@ PictureFormat PictureFormatOfPath(const std::string& path) {
                  [](unsigned char c) { return std::tolower(c); });
   if (extension == "png") return PictureFormat::kPng;
   if (extension == "svg") return PictureFormat::kSvg;
-  throw InvalidInput(
-      StrFormat("%s: a picture file must end in .png or .svg", path.c_str()));
+  throw InvalidInput(internal::StrFormat(
+      "%s: a picture file must end in .png or .svg", path.c_str()));
 }
 
 void SetPicture(OutputFiles& outputs, const std::string& option,

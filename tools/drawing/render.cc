@@ -23,7 +23,7 @@ std::string RenderValueGrid(const GridLayout& grid,
   for (int row = 0; row < grid.rows; ++row) {
     for (int col = 0; col < grid.cols; ++col) {
       if (col > 0) text += ' ';
-      text += StrFormat(format, values[row * grid.cols + col]);
+      text += internal::StrFormat(format, values[row * grid.cols + col]);
     }
     text += '\n';
   }
@@ -79,10 +79,10 @@ std::string RenderValueTable(const Mdp& mdp, std::span<const double> values,
   }
   const char* format =
       NeedsExponents(values) ? "%-*s  %10.3e  %s\n" : "%-*s  %10.4f  %s\n";
-  std::string text = StrFormat("%-*s  %10s  %s\n", static_cast<int>(width),
-                               "state", "value", "action");
+  std::string text = internal::StrFormat(
+      "%-*s  %10s  %s\n", static_cast<int>(width), "state", "value", "action");
   for (int s = 0; s < mdp.num_shown_states(); ++s) {
-    text += StrFormat(
+    text += internal::StrFormat(
         format, static_cast<int>(width), mdp.state_name(s).c_str(), values[s],
         mdp.is_terminal(s) ? "(terminal)" : mdp.action_name(policy[s]).c_str());
   }

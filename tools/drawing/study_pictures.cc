@@ -14,7 +14,7 @@ CurvePicture LearningCurvePicture(const std::string& title,
   CurvePicture picture{
       .title = title,
       .x_label = "gradient steps",
-      .y_label = StrFormat(
+      .y_label = internal::StrFormat(
           "J* − J, the gap to the finite-horizon optimum J* = %.4g", optimum),
       .log_x = false,
       .log_y = true,

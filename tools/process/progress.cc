@@ -17,9 +17,9 @@ constexpr double kSecondsBetweenDraws = 0.1;
 // A time left, which is an estimate: rounded, and never "0 s".
 std::string Duration(double seconds) {
   if (seconds < 1.0) return "<1 s";
-  if (seconds < 60.0) return StrFormat("~%.0f s", seconds);
+  if (seconds < 60.0) return internal::StrFormat("~%.0f s", seconds);
   const long whole = static_cast<long>(seconds);
-  return StrFormat("~%ld min %02ld s", whole / 60, whole % 60);
+  return internal::StrFormat("~%ld min %02ld s", whole / 60, whole % 60);
 }
 
 // The progress line alive now: a command has one at a time.
@@ -30,11 +30,11 @@ ProgressLine* active_line = nullptr;
 std::string Count(double value) {
   if (value < 1e5) {
     return value >= 100.0 || value == std::floor(value)
-               ? StrFormat("%.0f", value)
-               : StrFormat("%.3g", value);
+               ? internal::StrFormat("%.0f", value)
+               : internal::StrFormat("%.3g", value);
   }
-  if (value < 1e6) return StrFormat("%.3gk", value / 1e3);
-  return StrFormat("%.3gM", value / 1e6);
+  if (value < 1e6) return internal::StrFormat("%.3gk", value / 1e3);
+  return internal::StrFormat("%.3gM", value / 1e6);
 }
 
 }  // namespace
@@ -103,7 +103,8 @@ void ProgressLine::Draw(const std::string& what, double done, double total,
       !known && done == 1.0 && !unit.empty() && unit.back() == 's';
   line += " " + (singular ? unit.substr(0, unit.size() - 1) : unit);
   if (known)
-    line += StrFormat(" (%.0f%%)", 100.0 * std::min(done / total, 1.0));
+    line +=
+        internal::StrFormat(" (%.0f%%)", 100.0 * std::min(done / total, 1.0));
   if (rate > 0.0) line += ", " + Count(rate) + " " + unit + "/s";
   if (!detail.empty()) line += ", " + detail;
   if (known && rate > 0.0 && done < total) {
