@@ -102,15 +102,28 @@ TdResult EvaluateByLstd(const Mdp& mdp, const StochasticPolicy& pi,
 }
 
 const EvaluationMethod kMethods[] = {
-    {"exact", "sparse LU of V^pi", EvaluateExactly, false, false, false, false},
-    {"td", "online TD(0), eq. 18-19", EvaluateByOnlineTd, true, true, false,
-     false},
-    {"fitted-td",
-     "batch regression on a fixed buffer with Ceres, target held per outer "
-     "step",
-     EvaluateByFittedTd, true, true, true, false},
-    {"lstd", "closed form, linear features", EvaluateByLstd, true, true, true,
-     true},
+    {.name = "exact",
+     .description = "sparse LU of V^pi",
+     .run = EvaluateExactly},
+    {.name = "td",
+     .description = "online TD(0), eq. 18-19",
+     .run = EvaluateByOnlineTd,
+     .uses_features = true,
+     .draws_samples = true},
+    {.name = "fitted-td",
+     .description = "batch regression on a fixed buffer with Ceres, target "
+                    "held per outer step",
+     .run = EvaluateByFittedTd,
+     .uses_features = true,
+     .draws_samples = true,
+     .takes_expected = true},
+    {.name = "lstd",
+     .description = "closed form, linear features",
+     .run = EvaluateByLstd,
+     .uses_features = true,
+     .draws_samples = true,
+     .takes_expected = true,
+     .linear_features = true},
 };
 
 }  // namespace

@@ -36,13 +36,13 @@ using EvaluationFunction = TdResult (*)(const Mdp& mdp,
 
 // One way to compute or learn V^pi.
 struct EvaluationMethod {
-  const char* name;         // the --method value, kebab-case
-  const char* description;  // for --help
-  EvaluationFunction run;
-  bool uses_features;    // learns f(s; theta) rather than computing V^pi
-  bool draws_samples;    // learns from samples (unless `expected` below)
-  bool takes_expected;   // can learn from the expected transitions instead
-  bool linear_features;  // needs linear features
+  const char* name = nullptr;         // the --method value, kebab-case
+  const char* description = nullptr;  // for --help
+  EvaluationFunction run = nullptr;
+  bool uses_features = false;   // learns f(s; theta) rather than computing V^pi
+  bool draws_samples = false;   // learns from samples (unless `expected` below)
+  bool takes_expected = false;  // can learn from the expected transitions
+  bool linear_features = false;  // needs linear features
 };
 
 // Every evaluation method, the only list of them.

@@ -28,19 +28,19 @@ using PlannerFunction = PlanningResult (*)(const Mdp& mdp,
 // offer it, run it and say what it did. PlanningOptions::algorithm is Plan()'s
 // own choice among the planners of bellman::planning; `run` ignores it.
 struct Planner {
-  const char* name;         // the --algorithm value, kebab-case
-  const char* description;  // for --help, at most 50 characters
-  PlannerFunction run;
+  const char* name = nullptr;         // the --algorithm value, kebab-case
+  const char* description = nullptr;  // for --help, at most 50 characters
+  PlannerFunction run = nullptr;
   // What Summary::iterations counts, plural: "sweeps", "improvement steps".
-  const char* iteration_unit;
+  const char* iteration_unit = nullptr;
   // What PlanningOptions::tolerance bounds ("sup-norm change of a sweep",
   // "Bellman residual"), or null where the planner stops on another rule. A
   // planner stopping on the tolerance converges geometrically, so that a
   // progress line can estimate its count.
-  const char* tolerance_meaning;
-  bool uses_max_iterations;
-  bool uses_evaluation_sweeps;  // PlanningOptions::evaluation_sweeps
-  bool needs_lp_solver;         // PlannerLp::solver must be set
+  const char* tolerance_meaning = nullptr;
+  bool uses_max_iterations = false;
+  bool uses_evaluation_sweeps = false;  // PlanningOptions::evaluation_sweeps
+  bool needs_lp_solver = false;         // PlannerLp::solver must be set
 };
 
 // Every planning algorithm, the only list of them: solve's --help, parsing,

@@ -49,6 +49,10 @@ struct CellKind {
   // are filled with a colour the values' palette does not use, and the key
   // says so. At most one kind is, as the palettes leave one such colour.
   bool always_visible = false;
+  // A cell the agent is meant to reach (the lake's goals): a command warns
+  // when no such cell can be reached from the start. A layout without goal
+  // kinds counts its terminal states as the goals.
+  bool goal = false;
 };
 
 // How one action is drawn.

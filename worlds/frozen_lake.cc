@@ -38,7 +38,8 @@ GridLayout LakeGridLayout(const LakeMap& map) {
        .name = "goal",
        .legend = "goal (terminal)",
        .fill = {0.99, 0.80, 0.22},
-       .mark = CellMark::kBorder}};
+       .mark = CellMark::kBorder,
+       .goal = true}};
   static const char* const kGlyphs[kNumLakeActions] = {"←", "↓", "→", "↑"};
   static constexpr char kAscii[kNumLakeActions] = {'<', 'v', '>', '^'};
   std::vector<ActionArrow> arrows;

@@ -7,6 +7,7 @@
 
 #include "bellman/mdp/analysis.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/stopwatch.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/tools/cli/command_line.h"
@@ -20,12 +21,43 @@ namespace po = boost::program_options;
 
 namespace {
 
+// A grid's goal kinds ("goal G"), or empty where it declares none.
+std::vector<std::string> GoalKinds(const GridLayout& grid) {
+  std::vector<std::string> goals;
+  for (const CellKind& kind : grid.kinds) {
+    if (kind.goal) goals.push_back(kind.name + " " + kind.symbol);
+  }
+  return goals;
+}
+
+// Where the agent starts, in a warning: "the start S" when every start state
+// is a cell of one kind other than the ground, else "the start distribution".
+std::string StartWords(const Mdp& mdp) {
+  const std::optional<GridLayout>& grid = mdp.grid();
+  const CellKind* start_kind = nullptr;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (mdp.start_distribution()[s] == 0.0) continue;
+    const CellKind* kind = grid ? &grid->kind_of_state(s) : nullptr;
+    if (kind == nullptr || (start_kind != nullptr && kind != start_kind)) {
+      return "the start distribution";
+    }
+    start_kind = kind;
+  }
+  if (start_kind == nullptr || start_kind == &grid->ground()) {
+    return "the start distribution";
+  }
+  return "the " + start_kind->name + " " + start_kind->symbol;
+}
+
 // The warning of LoadModel's contract, or nothing.
 void WarnIfNoGoalReachable(const LoadedModel& model) {
   const Mdp& mdp = model.mdp;
   const std::optional<GridLayout>& grid = mdp.grid();
+  const std::vector<std::string> goal_kinds =
+      grid ? GoalKinds(*grid) : std::vector<std::string>{};
   const auto is_goal = [&](int s) {
-    return grid ? grid->cells[s] == 'G' : mdp.is_terminal(s);
+    return goal_kinds.empty() ? mdp.is_terminal(s)
+                              : grid->kind_of_state(s).goal;
   };
   bool has_goal = false;
   for (int s = 0; s < mdp.num_states() && !has_goal; ++s) {
@@ -37,10 +69,10 @@ void WarnIfNoGoalReachable(const LoadedModel& model) {
     if (reached[s] && is_goal(s)) return;
   }
   ClearProgressForWarning();
-  std::cerr << "bellman: warning: " << model.name
-            << (grid ? ": no goal G can be reached from the start S"
-                     : ": no terminal state can be reached from the start "
-                       "distribution")
+  std::cerr << "bellman: warning: " << model.name << ": no "
+            << (goal_kinds.empty() ? "terminal state"
+                                   : JoinNamesWithOr(goal_kinds))
+            << " can be reached from " << StartWords(mdp)
             << "; the values count only the rewards on the way\n";
 }
 
