@@ -27,8 +27,9 @@ int Run() {
     bellman::IrlResult irl = bellman::SolveIrl(
         lake, expert.policy, options, *bellman::CreateLpSolver(backend));
     std::printf("%s: %s; |R|_1 %.4g, %d states with R != 0, expert %s\n",
-                backend.c_str(), irl.summary.message.c_str(), irl.reward_l1_norm,
-                irl.nonzeros, irl.expert_optimal ? "optimal" : "NOT optimal");
+                backend.c_str(), irl.summary.message.c_str(),
+                irl.reward_l1_norm, irl.nonzeros,
+                irl.expert_optimal ? "optimal" : "NOT optimal");
     ok = ok && irl.solved() && irl.expert_optimal;
     results.push_back(std::move(irl));
   }
