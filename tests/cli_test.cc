@@ -23,6 +23,7 @@ namespace bellman {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 TEST_F(CliTest, DefaultSolveDrawsTheCourseGrids) {
@@ -33,6 +34,26 @@ TEST_F(CliTest, DefaultSolveDrawsTheCourseGrids) {
   EXPECT_THAT(result.out, HasSubstr("Policy (S start, H hole, G goal)\n"));
   EXPECT_THAT(result.out, HasSubstr("value-iteration: converged in"));
   EXPECT_EQ(result.err, "");
+}
+
+// Grids up to 40 columns are drawn as text; a wider one gets a note instead,
+// the same in every command that draws grids.
+TEST_F(CliTest, GridsWiderThanFortyColumnsAreNotDrawn) {
+  const CommandResult drawn = Run("solve --random-size 40 --map-seed 3");
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+  EXPECT_THAT(drawn.out, HasSubstr("Values\n"));
+  EXPECT_THAT(drawn.out, Not(HasSubstr("too large to draw")));
+  for (const std::string& command :
+       {"solve --random-size 41 --map-seed 3",
+        "evaluate --random-size 41 --map-seed 3 --method exact"}) {
+    const CommandResult wide = Run(command);
+    ASSERT_EQ(wide.exit_code, 0) << command << ": " << wide.err;
+    EXPECT_THAT(wide.out,
+                HasSubstr("(a 41x41 grid is too large to draw as text; "
+                          "--format json gives every value)\n\n"))
+        << command;
+    EXPECT_THAT(wide.out, Not(HasSubstr("Values\n"))) << command;
+  }
 }
 
 // The JSON answer is the library's answer: same values, policy and iteration

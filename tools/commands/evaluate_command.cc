@@ -254,10 +254,7 @@ std::string EvaluateText(const LoadedModel& model,
                                                      assessment.exact_values)) +
             "\n";
   } else if (mdp.grid()) {
-    text += internal::StrFormat(
-        "(a %dx%d grid is too large to draw as text; --format json gives "
-        "every value)\n\n",
-        mdp.grid()->rows, mdp.grid()->cols);
+    text += TooWideToDrawNote(*mdp.grid(), "every value");
   } else {
     text += "state            f(s)       V^pi(s)\n";
     const char* format =

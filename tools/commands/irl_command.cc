@@ -205,10 +205,7 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
     text += "Expert policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, setting.expert, ascii) + "\n";
   } else if (mdp.grid()) {
-    text += internal::StrFormat(
-        "(a %dx%d grid is too large to draw as text; --format json gives "
-        "the reward and the policies)\n\n",
-        mdp.grid()->rows, mdp.grid()->cols);
+    text += TooWideToDrawNote(*mdp.grid(), "the reward and the policies");
   } else {
     text += PolicyTable(mdp, run, setting.expert) + "\n";
   }

@@ -85,10 +85,7 @@ std::string SolveText(const LoadedModel& model, const PlanningOptions& options,
     text += "Policy (" + PolicyGridKey(*mdp.grid()) + ")\n" +
             RenderPolicyGrid(mdp, result.policy, ascii) + "\n";
   } else if (mdp.grid()) {
-    text += internal::StrFormat(
-        "(a %dx%d grid is too large to draw as text; --format json "
-        "gives every value)\n\n",
-        mdp.grid()->rows, mdp.grid()->cols);
+    text += TooWideToDrawNote(*mdp.grid(), "every value");
   } else {
     text += RenderValueTable(mdp, result.values, result.policy) + "\n";
   }

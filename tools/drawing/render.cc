@@ -60,6 +60,13 @@ std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
   return text;
 }
 
+std::string TooWideToDrawNote(const GridLayout& grid,
+                              const std::string& json_gives) {
+  return internal::StrFormat(
+      "(a %dx%d grid is too large to draw as text; --format json gives %s)\n\n",
+      grid.rows, grid.cols, json_gives.c_str());
+}
+
 std::string PolicyGridKey(const GridLayout& grid) {
   std::string key;
   for (const CellKind& kind : std::span(grid.kinds).subspan(1)) {

@@ -29,6 +29,12 @@ std::string RenderValueGrid(const GridLayout& grid,
 std::string RenderPolicyGrid(const Mdp& mdp, const DeterministicPolicy& policy,
                              bool ascii);
 
+// What a command writes in place of a grid too wide to draw as text:
+// "(a 64x64 grid is too large to draw as text; --format json gives
+// <json_gives>)" and a blank line.
+std::string TooWideToDrawNote(const GridLayout& grid,
+                              const std::string& json_gives);
+
 // What the symbols of a policy grid mean, every kind but the ground: "S start,
 // H hole, G goal" on the lake.
 std::string PolicyGridKey(const GridLayout& grid);
