@@ -41,9 +41,13 @@ inline std::string JsonDataFile(const std::string& name) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // A parameterised test's name has a '/': kept, it would make dir_ a
+    // subfolder, and TearDown would leave its parent behind.
+    std::string test_name =
+        ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(test_name.begin(), test_name.end(), '/', '_');
     dir_ = std::filesystem::temp_directory_path() /
-           ("bellman_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("bellman_cli_" + std::to_string(::getpid()) + "_" + test_name);
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -591,12 +591,20 @@ Mdp LpRewardModel(const Mdp& mdp, std::span<const double> reward,
 Replanning Replan(const Mdp& model, const DeterministicPolicy& expert,
                   double gamma, double tolerance) {
   PlanningOptions options;
+  options.algorithm = PlanningAlgorithm::kPolicyIteration;
   options.gamma = gamma;
-  options.tolerance = kReplanTolerance;
-  options.max_iterations = 10000000;
   options.tie_tolerance = tolerance;
   Replanning replanning;
   replanning.plan = Plan(model, options);
+  // Policy iteration's policy kept its action on a tie; agreement is judged
+  // against the documented rule, ties to the lowest action, and the bounds
+  // follow the policy returned.
+  PlanningResult& plan = replanning.plan;
+  if (plan.summary.answered()) {
+    plan.policy = PolicyFromValueFunction(model, plan.values, gamma, tolerance);
+    internal::SetCertifiedBounds(model, plan.values, plan.policy, gamma,
+                                 plan.summary.bellman_residual, plan.summary);
+  }
   replanning.agreement =
       ComparePolicies(model, expert, replanning.plan.policy,
                       replanning.plan.values, gamma, tolerance);

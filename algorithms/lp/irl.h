@@ -230,13 +230,15 @@ Mdp RewardOnArrivalModel(const Mdp& mdp, std::span<const double> reward);
 // a non-terminal state is that of the absorbing model. gamma in [0, 1).
 Mdp LpRewardModel(const Mdp& mdp, std::span<const double> reward, double gamma);
 
-// Re-planning on a recovered reward in one model: value iteration run to a
-// sup-norm change of kReplanTolerance (the course's 1e-3 leaves errors of
-// 1e-2, far above the Q-gaps that decide agreement), ties within `tolerance`
-// to the lowest action; and the expert's agreement with the new policy:
+// Re-planning on a recovered reward in one model: policy iteration, whose
+// evaluations are exact, so the values are V* to rounding at any gamma (value
+// iteration to a change of 1e-11 took 10^7 sweeps near gamma = 1 and still
+// stopped short; the course's 1e-3 leaves errors of 1e-2, far above the
+// Q-gaps that decide agreement), then the greedy policy of those values
+// with ties within `tolerance` to the lowest action; and the expert's
+// agreement with the new policy:
 // exact (same action) and within ties (the expert's action is among the
 // greedy ones of the new values), over non-terminal states.
-inline constexpr double kReplanTolerance = 1e-11;
 struct Replanning {
   PlanningResult plan;
   PolicyAgreement agreement;
@@ -246,8 +248,8 @@ Replanning Replan(const Mdp& model, const DeterministicPolicy& expert,
 
 // Both re-runs the course text asks about, on `mdp`'s transitions. They plan
 // on reward / options.rmax, which changes no policy and no agreement (both are
-// invariant to a positive scale of the reward) and keeps kReplanTolerance and
-// the tie tolerance meaningful for any rmax: the plans' values are in units of
+// invariant to a positive scale of the reward) and keeps the tie tolerance
+// meaningful for any rmax: the plans' values are in units of
 // rmax.
 struct IrlReplanning {
   Replanning course_rerun;  // RewardOnArrivalModel

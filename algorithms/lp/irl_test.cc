@@ -640,6 +640,48 @@ TEST(IrlModelTest, LpRewardModelIsTheAbsorbingModel) {
   }
 }
 
+// Near gamma = 1 re-planning must still reach V*: its values against a dense
+// solve of the re-planned policy's equations, written here, and that policy
+// against every one-step deviation (a fixed point of T_pi that no action
+// improves is V*).
+TEST(IrlModelTest, ReplanningReachesVStarNearGammaOne) {
+  const Mdp mdp = BuildFrozenLake(FrozenLake4x4Map());
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  std::vector<double> reward(S);
+  for (int s = 0; s < S; ++s) reward[s] = std::sin(1.0 + s);
+  const double gamma = 1.0 - 1e-6;
+  const Mdp model = RewardOnArrivalModel(mdp, reward);
+  const Replanning replanning =
+      Replan(model, CourseExpert(mdp), gamma, kDefaultTieTolerance);
+  ASSERT_TRUE(replanning.plan.summary.converged())
+      << replanning.plan.summary.message;
+  const DeterministicPolicy& policy = replanning.plan.policy;
+  const DenseTransitions t = model.ToDense();
+  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(S, S);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(S);
+  for (int s = 0; s < S; ++s) {
+    if (mdp.is_terminal(s)) continue;
+    r[s] = model.expected_reward(s, policy[s]);
+    for (int next = 0; next < S; ++next) {
+      m(s, next) -= gamma * t(s, policy[s], next);
+    }
+  }
+  const Eigen::VectorXd v = m.fullPivLu().solve(r);
+  // The condition number of I - gamma P_pi is at most about 2 / (1 - gamma):
+  // 2e6 ulps of the values' scale.
+  const double tolerance = 1e-8 * std::max(1.0, v.cwiseAbs().maxCoeff());
+  for (int s = 0; s < S; ++s) {
+    EXPECT_NEAR(replanning.plan.values[s], v[s], tolerance) << "state " << s;
+    if (mdp.is_terminal(s)) continue;
+    for (int a = 0; a < A; ++a) {
+      double q = model.expected_reward(s, a);
+      for (int next = 0; next < S; ++next) q += gamma * t(s, a, next) * v[next];
+      EXPECT_LE(q, v[s] + tolerance) << "state " << s << " action " << a;
+    }
+  }
+}
+
 // Why the two re-runs differ only through the terminal states: with
 // R(G) = 0, V*_lp(s) = R(s) + gamma V*_arrival(s) (the LP's model pays R(s)
 // one step earlier, undiscounted), so both have the same greedy actions; a

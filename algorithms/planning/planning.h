@@ -116,7 +116,9 @@ struct PlanningOptions {
 
 struct PlanningResult {
   std::vector<double> values;  // by state; 0 on terminal states
-  DeterministicPolicy policy;  // greedy in `values`, ties to the lowest action
+  // Greedy in `values`, ties to the lowest action; policy iteration's is the
+  // policy it evaluated last, which on a tie kept its earlier action.
+  DeterministicPolicy policy;
   Summary summary;
   // finite-horizon only (values = stage_values[0], policy =
   // stage_policies[0]): FiniteHorizonResult's stages.

@@ -217,7 +217,7 @@ std::string RunText(const Setting& setting, const IrlRun& run, bool ascii) {
       result.reward_l1_norm,
       internal::Counted(result.nonzeros, "state").c_str());
   text += internal::StrFormat(
-      "Re-planned on R by value iteration, agreement with the expert "
+      "Re-planned on R by policy iteration, agreement with the expert "
       "(exact / within ties):\n"
       "  course re-run (R(s') paid on arrival, a terminal's once): %s / %s\n"
       "  the LP's own model (R(s) in every state, terminals' forever): %s / "
@@ -413,7 +413,7 @@ int RunIrl(const std::vector<std::string>& args) {
           args, options, "Usage: bellman irl [options]",
           "Recovers a reward R(s) under which the expert's policy is optimal, "
           "by Ng &\nRussell's linear program (the course's section 3.3); "
-          "re-plans on it by value\niteration and compares the new policy "
+          "re-plans on it by policy\niteration and compares the new policy "
           "with the expert's. docs/irl.md explains\nthe model and the "
           "output.",
           variables)) {
