@@ -27,7 +27,7 @@ file(GLOB_RECURSE python_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOUR
 # instrumented builds (libFuzzer's coverage sections).
 pybind11_add_module(bellman_python MODULE NO_EXTRAS
                     bindings/module.cc bindings/models.cc bindings/planning.cc
-                    bindings/learning.cc)
+                    bindings/learning.cc bindings/toolbox.cc)
 set_target_properties(bellman_python PROPERTIES
                       OUTPUT_NAME _bellman
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})

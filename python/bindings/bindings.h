@@ -15,6 +15,7 @@ namespace py = pybind11;
 void BindModels(py::module_& module);
 void BindPlanning(py::module_& module);
 void BindLearning(py::module_& module);
+void BindToolbox(py::module_& module);
 
 // A read-only numpy view of `data`, which `owner` (a Python object wrapping the
 // C++ object that holds the memory) keeps alive: no copy.

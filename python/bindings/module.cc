@@ -20,4 +20,5 @@ PYBIND11_MODULE(_bellman, module) {
   bellman::python::BindModels(module);
   bellman::python::BindPlanning(module);
   bellman::python::BindLearning(module);
+  bellman::python::BindToolbox(module);
 }
