@@ -216,6 +216,142 @@ class Kernel {
   int threads_;
 };
 
+// numpy's legacy generator (numpy.random's global RandomState), continued
+// from its state: MT19937 with numpy's conversions, so that a run here draws
+// what pymdptoolbox's calls to numpy.random draw, one for one.
+class NumpyLegacyRandom {
+ public:
+  static constexpr int kKeys = 624;
+
+  NumpyLegacyRandom(uint32_t* key, int position)
+      : key_(key), position_(position) {}
+
+  int position() const { return position_; }
+
+  uint32_t Next32() {
+    if (position_ >= kKeys) Regenerate();
+    uint32_t y = key_[position_++];
+    y ^= y >> 11;
+    y ^= (y << 7) & 0x9d2c5680u;
+    y ^= (y << 15) & 0xefc60000u;
+    y ^= y >> 18;
+    return y;
+  }
+
+  // numpy.random.random(): 53 bits from two draws.
+  double NextDouble() {
+    const int32_t high = static_cast<int32_t>(Next32() >> 5);
+    const int32_t low = static_cast<int32_t>(Next32() >> 6);
+    return (high * 67108864.0 + low) / 9007199254740992.0;
+  }
+
+  // numpy.random.randint(0, n), n >= 1: the legacy masked rejection (no
+  // draw at all when n = 1).
+  int Below(int n) {
+    const uint32_t largest = static_cast<uint32_t>(n - 1);
+    if (largest == 0) return 0;
+    uint32_t mask = largest;
+    for (int shift = 1; shift < 32; shift *= 2) mask |= mask >> shift;
+    uint32_t value;
+    do {
+      value = Next32() & mask;
+    } while (value > largest);
+    return static_cast<int>(value);
+  }
+
+ private:
+  void Regenerate() {
+    constexpr int kShift = 397;
+    constexpr uint32_t kMatrix = 0x9908b0dfu;
+    const auto twist = [&](int i, int next, int far) {
+      const uint32_t y = (key_[i] & 0x80000000u) | (key_[next] & 0x7fffffffu);
+      key_[i] = key_[far] ^ (y >> 1) ^ ((y & 1u) != 0 ? kMatrix : 0u);
+    };
+    for (int i = 0; i < kKeys; ++i) {
+      twist(i, (i + 1) % kKeys, (i + kShift) % kKeys);
+    }
+    position_ = 0;
+  }
+
+  uint32_t* key_;
+  int position_;
+};
+
+// pymdptoolbox's Q-learning, step for step: a random start, then n_iter
+// steps, a new random start every 100; the greedy action (the first maximal
+// Q) with probability 1 - 1/log(n + 2), else a random one; the next state
+// by walking the row's running sum up to a uniform draw (the last state when
+// it never reaches it); Q(s,a) += (r + gamma max Q(s', .) - Q(s,a)) /
+// sqrt(n + 2). Q (S x A, row-major) is updated in place, and so is numpy's
+// state (`key`, 624 words, and the returned position). Returns |dQ| of each
+// step.
+std::pair<py::array_t<double>, int> QLearning(
+    const Mdp& mdp, double gamma, int num_steps, Values& q_s_a,
+    py::array_t<uint32_t, py::array::c_style>& key, int position) {
+  const int num_states = mdp.num_states();
+  const int num_actions = mdp.num_actions();
+  if (q_s_a.ndim() != 2 || q_s_a.shape(0) != num_states ||
+      q_s_a.shape(1) != num_actions) {
+    throw InvalidInput(internal::StrFormat("Q: need shape (S, A) = (%d, %d)",
+                                           num_states, num_actions));
+  }
+  if (key.ndim() != 1 || key.shape(0) != NumpyLegacyRandom::kKeys ||
+      position < 0 || position > NumpyLegacyRandom::kKeys) {
+    throw InvalidInput(
+        "numpy's random state: need 624 keys and a position "
+        "in [0, 624]");
+  }
+  if (num_steps < 0) throw InvalidInput("Q-learning: negative step count");
+  py::array_t<double> changes(num_steps);
+  double* change = changes.mutable_data();
+  double* q = q_s_a.mutable_data();
+  NumpyLegacyRandom random(key.mutable_data(), position);
+  const internal::CsrView view(mdp);
+  const double* rewards = mdp.rewards().data();
+  const auto best_action = [&](int s) {
+    int best = 0;
+    for (int a = 1; a < num_actions; ++a) {
+      if (q[s * num_actions + a] > q[s * num_actions + best]) best = a;
+    }
+    return best;
+  };
+  {
+    py::gil_scoped_release released;
+    int s = random.Below(num_states);
+    for (int n = 1; n <= num_steps; ++n) {
+      if (n % 100 == 0) s = random.Below(num_states);
+      const int a = random.NextDouble() < 1.0 - 1.0 / std::log(n + 2.0)
+                        ? best_action(s)
+                        : random.Below(num_actions);
+      const double u = random.NextDouble();
+      int next = num_states - 1;
+      // A draw that reaches no column (u = 0, or a row summing to just below
+      // u) ends in the last state, possibly outside the row's transitions;
+      // its reward is then r(s,a).
+      const int64_t row = view.row(s, a);
+      double reward = view.expected_rewards[row];
+      double reached = 0.0;
+      for (int32_t k = view.offsets[row]; u > 0.0 && k < view.offsets[row + 1];
+           ++k) {
+        reached += view.probabilities[k];
+        if (!(reached < u)) {
+          next = view.next_states[k];
+          reward = rewards[k];
+          break;
+        }
+      }
+      const double delta = reward +
+                           gamma * q[next * num_actions + best_action(next)] -
+                           q[s * num_actions + a];
+      const double step = (1.0 / std::sqrt(n + 2.0)) * delta;
+      q[s * num_actions + a] = q[s * num_actions + a] + step;
+      change[n - 1] = std::abs(step);
+      s = next;
+    }
+  }
+  return {changes, random.position()};
+}
+
 py::tuple RangeTuple(const ChangeRange& range) {
   return py::make_tuple(range.largest, range.smallest);
 }
@@ -250,6 +386,10 @@ void BindToolbox(py::module_& module) {
       .def("evaluate_exactly", &Kernel::EvaluateExactly,
            py::arg("policy").noconvert(), py::arg("gamma"))
       .def("column_minima", &Kernel::ColumnMinima);
+  module.def("_toolbox_q_learning", &QLearning, py::arg("mdp"),
+             py::arg("gamma"), py::arg("num_steps"),
+             py::arg("q_s_a").noconvert(), py::arg("key").noconvert(),
+             py::arg("position"));
 }
 
 }  // namespace bellman::python

@@ -362,6 +362,67 @@ def test_q_learning_shapes_and_checks():
         mdp.QLearning(P * 0.5, R, 0.96)
 
 
+def reference_q_learning(P, reward, gamma, steps):
+    """pymdptoolbox's documented Q-learning with numpy's global generator:
+    restart every 100 steps, greedy with probability 1 - 1/log(n + 2), the
+    next state where the row's running sum reaches a uniform draw, step
+    1/sqrt(n + 2)."""
+    A, S, _ = P.shape
+    Q = np.zeros((S, A))
+    changes = []
+    s = np.random.randint(0, S)
+    for n in range(1, steps + 1):
+        if n % 100 == 0:
+            s = np.random.randint(0, S)
+        if np.random.random() < 1 - 1 / math.log(n + 2):
+            a = Q[s].argmax()
+        else:
+            a = np.random.randint(0, A)
+        u, total, t = np.random.random(), 0.0, -1
+        while total < u and t < S - 1:
+            t += 1
+            total += P[a, s, t]
+        dq = (reward(s, a, t) + gamma * Q[t].max() - Q[s, a]) / math.sqrt(
+            n + 2)
+        Q[s, a] += dq
+        changes.append(abs(dq))
+        s = t
+    # Only whole blocks of 100 steps count.
+    return Q, [np.mean(changes[k:k + 100])
+               for k in range(0, steps - steps % 100, 100)]
+
+
+@pytest.mark.parametrize("convention", ["s", "sa", "ass", "sparse"])
+def test_q_learning_is_pymdptoolbox_draw_for_draw(convention):
+    # Probabilities that sum to 1 exactly (multiples of 1/8), so that the
+    # model's rows are P's to the bit.
+    rng = np.random.default_rng(12)
+    P = rng.integers(0, 3, size=(3, 7, 7)).astype(float)
+    P[:, :, 0] += 1
+    P = np.floor(P / P.sum(axis=2, keepdims=True) * 8)
+    P[:, :, 0] += 8 - P.sum(axis=2)
+    P /= 8
+    R_ass = rng.uniform(-1, 1, size=(3, 7, 7))
+    R, reward = {
+        "s": (R_ass[0, :, 0], lambda s, a, t: R_ass[0, s, 0]),
+        "sa": (R_ass[:, :, 0].T, lambda s, a, t: R_ass[a, s, 0]),
+        "ass": (R_ass, lambda s, a, t: R_ass[a, s, t]),
+        "sparse": ([sp.csr_matrix(m) for m in R_ass],
+                   lambda s, a, t: R_ass[a, s, t]),
+    }[convention]
+    np.random.seed(5)
+    Q, means = reference_q_learning(P, reward, 0.9, 12345)
+    after = np.random.random()
+    np.random.seed(5)
+    ql = mdp.QLearning(P, R, 0.9, n_iter=12345)
+    ql.run()
+    np.testing.assert_allclose(ql.Q, Q, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(ql.mean_discrepancy, means, rtol=1e-12)
+    assert len(ql.mean_discrepancy) == 123
+    # numpy's global state moved on exactly as far as the reference moved it.
+    assert np.random.random() == after
+
+
 def test_bad_arguments_raise_as_pymdptoolbox_does():
     P, R = example.small()
     with pytest.raises(AssertionError):

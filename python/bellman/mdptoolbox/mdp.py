@@ -22,8 +22,9 @@ attributes (``V``, ``policy``, ``iter``, ``time``, ``average_reward``, ``P``,
   ``average_reward`` is the gain plus the smallest change.
 - ``FiniteHorizon``: N backward backups; ``V`` is (S, N+1), ``policy`` (S, N).
 - ``LP``: V* by Bellman's LP planner, then one backup (V and policy from it).
-- ``QLearning``: pymdptoolbox's Q-learning, drawing from numpy's global
-  random state in its order.
+- ``QLearning``: pymdptoolbox's Q-learning, run in C++ on numpy's global
+  random state (its MT19937 continued there and handed back), drawing what
+  pymdptoolbox draws, in its order: the same Q for the same seed.
 
 Ties go to the first maximal action, as numpy's argmax breaks them. After
 ``run()``, ``V`` and ``policy`` are tuples except in ``FiniteHorizon``.
@@ -52,9 +53,11 @@ _MSG_STOP_EPSILON_OPTIMAL_VALUE = ("Iterating stopped, epsilon-optimal value "
                                    "function found.")
 _MSG_STOP_UNCHANGING_POLICY = "Iterating stopped, unchanging policy found."
 
-# Sweeps run on every core (PlanningOptions::threads 0); the results do not
-# depend on the thread count.
-_THREADS = 0
+# The sweeps' threads, read when a model is first run (pymdptoolbox's
+# classes take no such argument): 0 is every core, as `bellman solve
+# --threads 0`; the numbers do not depend on it. On a machine whose cores are
+# busy with other work, 1 avoids waiting for a time slice each sweep.
+threads = 0
 
 
 def _computeDimensions(transition):
@@ -141,7 +144,7 @@ class MDP(object):
                                              dtype=_np.float64).reshape(self.S)
             model = _from_arrays(list(self.P), rewards_a_s.T)
             self._kernel_model = _bellman._ToolboxKernel(
-                model, rewards_a_s.ravel(), _THREADS)
+                model, rewards_a_s.ravel(), threads)
             self._bellman_model = model
         return self._kernel_model
 
@@ -443,8 +446,10 @@ class QLearning(MDP):
     """Q-learning over ``n_iter`` (>= 10000) simulated steps, as
     pymdptoolbox runs it: a new random start every 100 steps, the greedy
     action with probability 1 - 1/log(n + 2), step size 1/sqrt(n + 2). Draws
-    come from numpy's global random state, in pymdptoolbox's order. ``Q``
-    is (S, A); ``mean_discrepancy`` the mean |dQ| of each 100 steps."""
+    come from numpy's global random state, in pymdptoolbox's order, and
+    leave it where pymdptoolbox leaves it. ``Q`` is (S, A);
+    ``mean_discrepancy`` the mean |dQ| of each 100 steps. ``R`` may also be
+    r(s,a,s') (A, S, S) or A sparse matrices."""
 
     def __init__(self, transitions, reward, discount, n_iter=10000,
                  skip_check=False):
@@ -463,63 +468,34 @@ class QLearning(MDP):
         self.V = None
         self.policy = None
 
-    def _cumulative_rows(self):
-        """For each action, a CSR view of P with each row's running sums: the
-        next state drawn by u is the first column whose sum reaches u."""
-        rows = []
-        for a in range(self.A):
-            csr = _sp.csr_matrix(self.P[a], dtype=_np.float64)
-            csr.sort_indices()
-            sums = _np.empty_like(csr.data)
-            for s in range(self.S):
-                begin, end = csr.indptr[s], csr.indptr[s + 1]
-                # cumsum adds left to right, as a running total does.
-                sums[begin:end] = _np.cumsum(csr.data[begin:end])
-            rows.append((csr.indptr, csr.indices, sums))
-        return rows
-
-    def _reward_of(self):
-        """r(s, a, s') for R of any of pymdptoolbox's conventions."""
+    def _model_with_rewards(self):
+        """P with R's r(s,a,s') on each transition, for the simulation."""
         R = self.R
+        if _sp.issparse(R):
+            R = R.toarray()
         ndim = getattr(R, "ndim", None)
-        if ndim == 2:
-            return lambda s, a, t: R[s, a]
-        if ndim == 1 and getattr(R, "dtype", None) != object:
-            return lambda s, a, t: R[s]
-        if ndim is None and len(R) != self.A:
-            return lambda s, a, t: R[s]
-        return lambda s, a, t: R[a][s, t]
+        per_action = not (ndim in (2, 3) or (ndim == 1 and R.dtype != object))
+        if per_action and len(R) == self.A and len(
+                getattr(R[0], "shape", ())) == 2:
+            R = [R[a] for a in range(self.A)]
+        elif per_action:
+            R = _np.asarray(R)
+        return _from_arrays(list(self.P), R)
 
     def run(self):
-        discrepancy = []
         self.time = _time.time()
-        rows = self._cumulative_rows()
-        reward = self._reward_of()
-        last = self.S - 1
-        s = _np.random.randint(0, self.S)
-        for n in range(1, self.max_iter + 1):
-            if (n % 100) == 0:
-                s = _np.random.randint(0, self.S)
-            if _np.random.random() < (1 - (1 / _math.log(n + 2))):
-                a = int(self.Q[s, :].argmax())
-            else:
-                a = _np.random.randint(0, self.A)
-            u = _np.random.random()
-            indptr, indices, sums = rows[a]
-            begin, end = indptr[s], indptr[s + 1]
-            k = begin + int(_np.searchsorted(sums[begin:end], u))
-            # u = 0 reaches no column; nor does a row whose sum rounds below
-            # u: both end in the last state.
-            s_new = int(indices[k]) if (u > 0 and k < end) else last
-            r = reward(s, a, s_new)
-            delta = r + self.discount * self.Q[s_new, :].max() - self.Q[s, a]
-            dQ = (1 / _math.sqrt(n + 2)) * delta
-            self.Q[s, a] = self.Q[s, a] + dQ
-            s = s_new
-            discrepancy.append(_np.absolute(dQ))
-            if len(discrepancy) == 100:
-                self.mean_discrepancy.append(_np.mean(discrepancy))
-                discrepancy = []
+        if not isinstance(self.Q, _np.ndarray) or not (
+                self.Q.flags.c_contiguous and self.Q.dtype == _np.float64):
+            self.Q = _np.array(self.Q, dtype=_np.float64, order="C")
+        state = _np.random.get_state()
+        key = _np.array(state[1], dtype=_np.uint32)
+        changes, position = _bellman._toolbox_q_learning(
+            self._model_with_rewards(), float(self.discount), self.max_iter,
+            self.Q, key, int(state[2]))
+        _np.random.set_state((state[0], key, position) + tuple(state[3:]))
+        blocks = len(changes) // 100
+        self.mean_discrepancy.extend(
+            changes[:blocks * 100].reshape(blocks, 100).mean(axis=1))
         self.V = self.Q.max(axis=1)
         self.policy = self.Q.argmax(axis=1)
         self._endRun()
