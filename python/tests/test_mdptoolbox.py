@@ -128,7 +128,8 @@ def test_policy_iteration_is_the_policy_of_v_star(eval_type):
     # (I - gamma P_pi) V = R_pi, here solved by numpy.
     policy = np.array(pi.policy)
     P_pi = P[policy, np.arange(30)]
-    exact = np.linalg.solve(np.eye(30) - gamma * P_pi, R[np.arange(30), policy])
+    exact = np.linalg.solve(np.eye(30) - gamma * P_pi,
+                            R[np.arange(30), policy])
     tolerance = 1e-10 if pi.eval_type == "matrix" else 2e-4
     np.testing.assert_allclose(pi.V, exact, atol=tolerance)
     Q = backup(P, R, exact, gamma)
@@ -296,7 +297,8 @@ def test_reward_conventions_give_the_same_answer():
     R_ass = np.repeat(R_sa.T[:, :, None], 12, axis=2)
     results = []
     for transitions, reward in (
-            (P, R_sa), (P, R_ass), (list(P), [sp.csr_matrix(m) for m in R_ass]),
+            (P, R_sa), (P, R_ass),
+            (list(P), [sp.csr_matrix(m) for m in R_ass]),
             ({a: np.asmatrix(P[a]) for a in range(3)}, R_sa)):
         vi = mdp.ValueIteration(transitions, reward, 0.9)
         vi.run()

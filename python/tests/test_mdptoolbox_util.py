@@ -146,7 +146,8 @@ def test_check_names_the_disagreement():
         (P, np.ones((2, 2, 3)), "square with respect to states"),
         ([P[0], np.eye(3)], R, "S x S matrix"),
         (P, [np.eye(2), np.eye(3)], "S x S matrix"),
-        (P, np.ones(5), "number of states must agree in P and R: P has 2, R 5"),
+        (P, np.ones(5),
+         "number of states must agree in P and R: P has 2, R 5"),
         (P, np.ones((2, 2, 2, 2)), "reward matrix R"),
     ]
     for transitions, rewards, words in cases:

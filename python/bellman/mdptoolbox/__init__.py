@@ -6,7 +6,7 @@ Code written for pymdptoolbox runs unchanged with::
     P, R = mdptoolbox.example.forest()
     vi = mdptoolbox.mdp.ValueIteration(P, R, 0.96)
     vi.run()
-    vi.V, vi.policy, vi.iter        # pymdptoolbox's numbers, its iteration count
+    vi.V, vi.policy, vi.iter    # pymdptoolbox's numbers and iteration count
 
 The modules are pymdptoolbox's: ``mdp`` (the algorithms), ``example``
 (forest, rand, small), ``util`` (check and helpers) and ``error`` (the

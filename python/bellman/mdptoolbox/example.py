@@ -133,7 +133,8 @@ def rand(S, A, is_sparse=False, mask=None):
             assert mask.shape in ((S, S), (A, S, S)), (
                 "'mask' must have dimensions S×S or A×S×S.")
         except AttributeError:
-            raise TypeError("'mask' must be a numpy array or matrix.") from None
+            raise TypeError(
+                "'mask' must be a numpy array or matrix.") from None
     mask_row = _mask_rows(mask, S, A)
     if is_sparse:
         return _rand_sparse(S, A, mask_row)

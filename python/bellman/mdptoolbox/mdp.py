@@ -41,8 +41,8 @@ import numpy as _np
 import scipy.sparse as _sp
 
 from bellman import _bellman
-from bellman._models import from_arrays as _from_arrays
-from bellman._planning import solve as _solve
+from bellman import from_arrays as _from_arrays
+from bellman import solve as _solve
 from bellman.mdptoolbox import util as _util
 
 _MSG_STOP_MAX_ITER = ("Iterating stopped due to maximum number of iterations "
