@@ -76,6 +76,7 @@ class Kernel {
     double* out = next.mutable_data();
     int32_t* actions = policy.mutable_data();
     const double* in = v.data();
+    if (in == out) throw InvalidInput("greedy: v and next must not overlap");
     py::gil_scoped_release released;
     // A zero tie tolerance and no kept action: an action replaces the best so
     // far only when strictly larger.
@@ -147,7 +148,9 @@ class Kernel {
     return {values, changes};
   }
 
-  // V^pi by one sparse LU solve of (I - gamma P_pi) V = r_pi.
+  // V^pi by one sparse LU solve of (I - gamma P_pi) V = r_pi, with the
+  // model's r(s,a) (P times the rewards it was built with: the toolbox's up
+  // to rounding, which a linear solve's own rounding exceeds anyway).
   py::array_t<double> EvaluateExactly(const Actions& policy,
                                       double gamma) const {
     CheckStates(policy, "policy");
@@ -302,6 +305,9 @@ std::pair<py::array_t<double>, int> QLearning(
         "in [0, 624]");
   }
   if (num_steps < 0) throw InvalidInput("Q-learning: negative step count");
+  if (num_states == 0 || num_actions == 0) {
+    throw InvalidInput("Q-learning: the model has no states or no actions");
+  }
   py::array_t<double> changes(num_steps);
   double* change = changes.mutable_data();
   double* q = q_s_a.mutable_data();
