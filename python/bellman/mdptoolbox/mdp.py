@@ -30,8 +30,12 @@ Ties go to the first maximal action, as numpy's argmax breaks them. After
 ``run()``, ``V`` and ``policy`` are tuples except in ``FiniteHorizon``.
 Every state is an ordinary state: a row of P that sums to 1 is all it
 needs, absorbing self-loops and all-zero rewards included. The model is
-built once from P (bellman.from_arrays: zero copies for scipy.sparse CSR
-input, no Python loop per state); each iteration is one C++ call.
+built once from P (bellman.from_arrays, no Python loop per state); each
+iteration is one C++ call, on ``threads`` threads (module attribute, 0:
+every core; the numbers do not depend on it). Unlike pymdptoolbox, rewards
+must be finite (the model builder refuses NaN and infinities, naming the
+place), and with ``skip_check`` a row of P that is not a distribution is
+refused by the builder rather than computed with.
 """
 
 import math as _math
