@@ -445,3 +445,27 @@ def test_bad_arguments_raise_as_pymdptoolbox_does():
                        r"probabilities sum to 0.5"):
         mdp.ValueIteration(np.array([[[1, 0], [0.5, 0]], [[1, 0], [0, 1]]]),
                            R, 0.9, skip_check=True)
+
+
+def test_thread_count_does_not_change_the_numbers(monkeypatch):
+    # Above the sweeps' threshold for threads (20,000 stored transitions).
+    num_states = 4000
+    rng = np.random.default_rng(14)
+    P = []
+    for a in range(3):
+        columns = rng.integers(0, num_states, size=(num_states, 3))
+        weights = rng.random((num_states, 3)) + 0.1
+        P.append(sp.csr_matrix(
+            (weights.ravel() / np.repeat(weights.sum(axis=1), 3),
+             columns.ravel(), np.arange(0, 3 * num_states + 1, 3)),
+            shape=(num_states, num_states)))
+    R = rng.uniform(-1, 1, size=(num_states, 3))
+    answers = []
+    for threads in (1, 2):
+        monkeypatch.setattr(mdp, "threads", threads)
+        vi = mdp.ValueIteration(P, R, 0.95, skip_check=True)
+        vi.run()
+        pim = mdp.PolicyIterationModified(P, R, 0.95, skip_check=True)
+        pim.run()
+        answers.append((vi.V, vi.policy, vi.iter, pim.V, pim.iter))
+    assert answers[0] == answers[1]
