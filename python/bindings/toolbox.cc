@@ -353,6 +353,12 @@ std::pair<py::array_t<double>, int> QLearning(
       q[s * num_actions + a] = q[s * num_actions + a] + step;
       change[n - 1] = std::abs(step);
       s = next;
+      // Every 2^16 steps, a pending Ctrl-C ends the run (Q keeps the steps
+      // made; numpy's state is left as it was).
+      if ((n & 0xffff) == 0) {
+        py::gil_scoped_acquire acquired;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      }
     }
   }
   return {changes, random.position()};

@@ -3,6 +3,10 @@
 numpy, sharing no code with the facade."""
 
 import math
+import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -469,3 +473,21 @@ def test_thread_count_does_not_change_the_numbers(monkeypatch):
         pim.run()
         answers.append((vi.V, vi.policy, vi.iter, pim.V, pim.iter))
     assert answers[0] == answers[1]
+
+
+def test_ctrl_c_stops_q_learning():
+    P, R = example.forest(S=50)
+    np.random.seed(0)
+    state = np.random.get_state()
+    ql = mdp.QLearning(P, R, 0.9, n_iter=10**9)  # minutes of work
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        ql.run()
+    timer.join()
+    assert time.monotonic() - started < 30
+    # numpy's state is left as it was.
+    first = np.random.random()
+    np.random.set_state(state)
+    assert first == np.random.random()
