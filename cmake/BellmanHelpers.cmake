@@ -89,6 +89,12 @@ function(bellman_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                                         GTest::gmock)
+  # GoogleTest's and Eigen's templates make a test file take 15-20 s at -O3
+  # and about half that at -O1; the code under test is in the libraries,
+  # which keep the build type's flags.
+  if(PROJECT_IS_TOP_LEVEL AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "BELLMAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

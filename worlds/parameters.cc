@@ -98,8 +98,9 @@ ParameterValues CheckedValues(const std::vector<Parameter>& parameters,
     }
     const ParameterValue& value = given.Value(name);
     if (value.index() != declared->value.index()) {
-      throw InvalidInput(owner + ": --" + name + " takes a " +
-                         declared->TypeName() + " value");
+      const std::string type = declared->TypeName();
+      throw InvalidInput(owner + ": --" + name + " takes " +
+                         (type == "integer" ? "an " : "a ") + type + " value");
     }
     const double* real = std::get_if<double>(&value);
     const int* integer = std::get_if<int>(&value);

@@ -152,6 +152,22 @@ TEST(WorldRegistryListTest, OptionsOfTheSameNameAreDeclaredAlike) {
   }
 }
 
+// The article follows the type's name: "an integer", "a real".
+TEST(WorldRegistryListTest, WrongTypeMessageNamesTheDeclaredType) {
+  const std::vector<Parameter> declared = {{.name = "steps", .value = 3},
+                                           {.name = "slip", .value = 0.5}};
+  ParameterValues given;
+  given.Set("steps", 2.5);
+  EXPECT_THAT([&] { CheckedValues(declared, given, "world 'w'"); },
+              ::testing::ThrowsMessage<InvalidInput>(::testing::StrEq(
+                  "world 'w': --steps takes an integer value")));
+  given = ParameterValues();
+  given.Set("slip", 1);
+  EXPECT_THAT([&] { CheckedValues(declared, given, "world 'w'"); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::StrEq("world 'w': --slip takes a real value")));
+}
+
 TEST(WorldRegistryListTest, BuildRefusesOptionsTheWorldDoesNotDeclare) {
   ParameterValues given;
   given.Set("slip", 0.1);
