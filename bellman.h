@@ -24,6 +24,7 @@
 
 // The model.
 #include "bellman/mdp/analysis.h"
+#include "bellman/mdp/csr_arrays.h"
 #include "bellman/mdp/grid_layout.h"
 #include "bellman/mdp/mdp.h"
 #include "bellman/mdp/mdp_builder.h"

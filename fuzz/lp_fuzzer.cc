@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <iterator>
 #include <limits>
 #include <memory>
@@ -19,6 +18,7 @@
 #include "bellman/backends/lp_problem.h"
 #include "bellman/backends/lp_registry.h"
 #include "bellman/backends/lp_solver.h"
+#include "bellman/fuzz/fuzz_bytes.h"
 #include "bellman/mdp/base/error.h"
 
 namespace {
@@ -55,29 +55,7 @@ constexpr double kValues[] = {0,
                               -kInf,
                               std::numeric_limits<double>::quiet_NaN()};
 
-// Reads the input a byte at a time; after its end, every byte is 0.
-class Bytes {
- public:
-  Bytes(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  uint8_t Next() { return position_ < size_ ? data_[position_++] : 0; }
-  // A value of the table, or (for 255) the next 8 bytes as a double.
-  double Value() {
-    const uint8_t index = Next();
-    if (index == 255) {
-      uint64_t bits = 0;
-      for (int i = 0; i < 8; ++i) bits = bits << 8 | Next();
-      double value;
-      std::memcpy(&value, &bits, sizeof value);
-      return value;
-    }
-    return kValues[index % (sizeof kValues / sizeof kValues[0])];
-  }
-
- private:
-  const uint8_t* data_;
-  size_t size_;
-  size_t position_ = 0;
-};
+using Bytes = bellman::fuzz::FuzzBytes;
 
 // Two values, the smaller first. Held by value: std::minmax of two
 // temporaries returns references to them, which die with the statement.
@@ -91,7 +69,7 @@ std::pair<double, double> OrderedPair(Bytes& bytes) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace bellman;
-  Bytes bytes(data, size);
+  Bytes bytes(data, size, kValues);
   const int num_cols = 1 + bytes.Next() % 6;
   const int num_rows = bytes.Next() % 7;
   const uint8_t flags = bytes.Next();

@@ -29,7 +29,8 @@ else
 fi
 
 declare -A dictionary=([lake_map]=lake_map [mdp_json]=json [gym_json]=json
-                       [policy]=json [cli]=cli [lp]=lp [cassandra]=cassandra [csv]=csv)
+                       [policy]=json [cli]=cli [lp]=lp [cassandra]=cassandra [csv]=csv
+                       [csr_arrays]=csr_arrays)
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp"

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from bellman import _arguments as arguments
 from bellman import _bellman
 
 
@@ -33,13 +34,22 @@ def evaluate(mdp, policy, method="exact", *, gamma=0.9, features=None,
 
 
 def irl(mdp, expert, *, gamma=0.9, rmax=1.0, l1=0.5, formulation="auto",
-        lp_backend=None):
+        lp_backend=None, lp_method=None, lp_iteration_limit=None,
+        lp_time_limit=None):
     """A reward R(s) under which the deterministic policy ``expert`` is
     optimal, by Ng & Russell's LP (docs/irl.md) with penalty ``l1`` on
     ||R||_1 and |R(s)| <= ``rmax``; ``formulation`` "dense" (the course's),
-    "sparse" or "auto"."""
-    return _bellman._irl(mdp, _policy_array(expert), float(gamma),
-                         float(rmax), float(l1), formulation, lp_backend)
+    "sparse" or "auto". The ``lp_*`` options are ``solve``'s."""
+    a = arguments
+    return _bellman._irl(
+        a.model(mdp), _policy_array(expert), a.real(gamma, "gamma"),
+        a.real(rmax, "rmax"), a.real(l1, "l1"),
+        a.text(formulation, "formulation"),
+        a.optional(a.text, lp_backend, "lp_backend"),
+        a.optional(a.text, lp_method, "lp_method"),
+        a.optional(a.bounded_integer, lp_iteration_limit,
+                   "lp_iteration_limit"),
+        a.optional(a.real, lp_time_limit, "lp_time_limit"))
 
 
 def irl_threshold(mdp, expert, *, gamma=0.9, rmax=1.0, formulation="auto",
@@ -64,3 +74,113 @@ def irl_path(mdp, expert, l1_values=None, *, points=12, **options):
             0.0, irl_threshold(mdp, expert, **threshold_options), points)
     l1_values = np.asarray(l1_values, dtype=np.float64)
     return l1_values, [irl(mdp, expert, l1=l1, **options) for l1 in l1_values]
+
+
+def pg(mdp, *, horizon=100, gamma=1.0, episodes=40, iterations=12000,
+       step_size=0.1, step_decay=0.0, estimator="baseline", baseline="exact",
+       ascent="natural", probability_floor=0.02, step_limit=0.3,
+       exact_every=100, seed=1, initial_theta=None, state_baseline=None):
+    """Policy gradient, as ``bellman pg`` trains: a softmax policy (one
+    parameter per state and action) from ``initial_theta`` ((S, A); default
+    0, the uniform policy) by ``iterations`` gradient steps over a
+    ``horizon``, each from ``episodes`` sampled episodes (seeded).
+
+    ``estimator``: "full-return", "reward-to-go" or "baseline" (the course's
+    eq. 3, 5 and 10); ``baseline`` of eq. 10: "exact" (V_t of the current
+    policy), "td" (LSTD on the previous step's episodes), "none", or
+    "state-values" with ``state_baseline`` (S values, fixed). ``ascent``:
+    "plain", "per-visit" or "natural" (which divides by max(pi(a|s),
+    ``probability_floor``)). Step n ascends by step_size / (1 + step_decay
+    n), each parameter by at most ``step_limit`` (0: no limit). The curve's
+    exact J is computed every ``exact_every`` steps (0: never).
+
+    Returns ``theta`` and ``policy`` ((S, A) views), the learned policy's
+    ``exact_objective``, the finite-horizon ``optimum`` and the ``gap``, the
+    ``learning_curve`` (a structured array) and the ``summary``. A step size
+    that makes theta overflow raises ValueError, as the command exits. The
+    GIL is released; Ctrl-C stops it (KeyboardInterrupt)."""
+    a = arguments
+    if initial_theta is not None:
+        initial_theta = a.real_array(initial_theta, "initial_theta")
+    if state_baseline is not None:
+        state_baseline = a.real_array(state_baseline, "state_baseline")
+    result = _bellman._pg(
+        a.model(mdp), a.bounded_integer(horizon, "horizon"),
+        a.real(gamma, "gamma"), a.bounded_integer(episodes, "episodes"),
+        a.bounded_integer(iterations, "iterations"),
+        a.real(step_size, "step_size"), a.real(step_decay, "step_decay"),
+        a.text(estimator, "estimator"), a.text(baseline, "baseline"),
+        a.text(ascent, "ascent"),
+        a.real(probability_floor, "probability_floor"),
+        a.real(step_limit, "step_limit"),
+        a.bounded_integer(exact_every, "exact_every"), a.seed(seed),
+        initial_theta, state_baseline)
+    if not result.summary.converged:
+        summary = result.summary
+        raise ValueError(f"{summary.algorithm} {summary.message} (step_size "
+                         f"{step_size}, step_limit {step_limit})")
+    return result
+
+
+def pg_names():
+    """The names ``pg`` takes: (estimators, baselines, ascents)."""
+    return _bellman._pg_names()
+
+
+def simulate(mdp, policy=None, *, gamma=0.9, episodes=1000, max_steps=1000,
+             confidence=0.95, seed=1):
+    """Monte-Carlo episodes of ``policy`` ((S,) actions or (S, A)
+    probabilities; default the optimal policy by value iteration at
+    ``gamma``) from the start distribution, as ``bellman simulate`` runs
+    them: the success rate (episodes entering a goal, or a terminal state
+    where the model declares no goals, within ``max_steps``) and the mean
+    discounted return, each with its ``confidence`` interval, against the
+    exact values from the model."""
+    a = arguments
+    if policy is not None:
+        policy = _policy_array(policy)
+    return _bellman._simulate(
+        a.model(mdp), policy, a.real(gamma, "gamma"),
+        a.bounded_integer(episodes, "episodes", 2, 2**31),
+        a.bounded_integer(max_steps, "max_steps", 1),
+        a.real(confidence, "confidence"), a.seed(seed))
+
+
+def control_methods():
+    """The methods ``learn`` takes."""
+    return _bellman._control_methods()
+
+
+def learn(mdp, method="q-learning", *, gamma=0.9, steps=1000000,
+          max_episode_steps=100, start="rho", initial_q=0.0, seed=1,
+          curve_points=50, epsilon_decay="linear", epsilon_start=1.0,
+          epsilon_end=0.1, epsilon_steps=None, learning_rate="visits",
+          alpha=1.0, alpha_power=0.8, alpha_offset=0.0):
+    """Model-free control, as ``bellman learn``: Q learned from ``steps``
+    sampled transitions by ``method`` (``control_methods()``: Q-learning,
+    SARSA, expected SARSA) acting epsilon-greedily, with episodes starting
+    at ``start`` ("rho" or "exploring"). Exploration: ``epsilon_decay``
+    "constant", "linear" or "exponential" from ``epsilon_start`` to
+    ``epsilon_end`` over ``epsilon_steps`` (default half the run); the rate
+    ``learning_rate`` "constant" (alpha), "visits" (alpha / (n(s,a) +
+    offset)^power) or "steps" (alpha / (t + offset)^power).
+
+    Returns ``q``, ``visits`` and ``optimal_q`` ((S, A) views; Q* from
+    planning), the greedy ``policy`` and its exact ``greedy_value``, the
+    ``curve`` (structured: step, epsilon, greedy_value, q_error) and the
+    ``summary``. The GIL is released; Ctrl-C stops it."""
+    a = arguments
+    return _bellman._learn(
+        a.model(mdp), a.text(method, "method"), a.real(gamma, "gamma"),
+        a.bounded_integer(steps, "steps", 1, 2**62),
+        a.bounded_integer(max_episode_steps, "max_episode_steps", 1),
+        a.text(start, "start"), a.real(initial_q, "initial_q"), a.seed(seed),
+        a.bounded_integer(curve_points, "curve_points", 0),
+        a.text(epsilon_decay, "epsilon_decay"),
+        a.real(epsilon_start, "epsilon_start"),
+        a.real(epsilon_end, "epsilon_end"),
+        0.0 if epsilon_steps is None else a.real(epsilon_steps,
+                                                 "epsilon_steps"),
+        a.text(learning_rate, "learning_rate"), a.real(alpha, "alpha"),
+        a.real(alpha_power, "alpha_power"),
+        a.real(alpha_offset, "alpha_offset"))

@@ -14,6 +14,7 @@ import warnings
 import numpy as np
 import scipy.sparse
 
+from bellman import _arguments as arguments
 from bellman import _bellman
 
 
@@ -46,20 +47,6 @@ def read_model(**options):
     return mdp, discount
 
 
-def _real_array(value, name):
-    """``value`` as a C-ordered float64 array; dtypes that are not real
-    numbers (object, complex, strings) raise ValueError naming ``name``."""
-    try:
-        array = np.asarray(value)
-    except ValueError as error:  # ragged nested lists
-        raise ValueError(f"{name}: not a rectangular array ({error})") from None
-    if array.dtype == bool or not (np.issubdtype(array.dtype, np.floating)
-                                   or np.issubdtype(array.dtype, np.integer)):
-        raise ValueError(f"{name} must hold real numbers, got dtype "
-                         f"{array.dtype}")
-    return np.ascontiguousarray(array, dtype=np.float64)
-
-
 def _csr_rows(P, name):
     """The transition matrices of ``P`` as one scipy CSR matrix per action:
     P is a (A, S, S) array or a sequence of A (S, S) matrices, dense or
@@ -68,7 +55,7 @@ def _csr_rows(P, name):
         raise ValueError(f"{name}: give one sparse (S, S) matrix per action, "
                          f"not one sparse matrix of shape {P.shape}")
     if isinstance(P, np.ndarray) or not _is_sequence(P):
-        dense = _real_array(P, name)
+        dense = arguments.real_array(P, name)
         if dense.ndim != 3 or dense.shape[1] != dense.shape[2]:
             raise ValueError(f"{name} must have shape (A, S, S), got "
                              f"{dense.shape}")
@@ -87,7 +74,7 @@ def _csr_rows(P, name):
                 raise ValueError(f"{name}[{a}] must hold real numbers, got "
                                  f"dtype {csr.dtype}")
         else:
-            dense = _real_array(matrix, f"{name}[{a}]")
+            dense = arguments.real_array(matrix, f"{name}[{a}]")
             if dense.ndim != 2:
                 raise ValueError(f"{name}[{a}] must have shape (S, S), got "
                                  f"{dense.shape}")
@@ -115,7 +102,7 @@ def _entry_rewards(R, rows, name):
     num_states = rows[0].shape[0]
     per_action = _is_sequence(R) and any(scipy.sparse.issparse(m) for m in R)
     if not per_action:
-        R = _real_array(R, name)
+        R = arguments.real_array(R, name)
     rewards = []
     for a, csr in enumerate(rows):
         states = np.repeat(np.arange(num_states), np.diff(csr.indptr))
@@ -162,6 +149,9 @@ def _states(states, num_states, what):
         if isinstance(s, (bool, np.bool_)) or not isinstance(
                 s, (numbers.Integral, np.integer)):
             raise ValueError(f"{what} states must be integers, got {s!r}")
+        if not 0 <= s < num_states:
+            raise ValueError(f"{what} state {int(s)} out of range [0, "
+                             f"{num_states})")
         result.append(int(s))
     return result
 
@@ -186,7 +176,7 @@ def from_arrays(P, R, *, terminal=None, start=None, state_names=None,
         for csr, reward in zip(rows, rewards)
     ]
     if start is not None:
-        start = _real_array(start, "start")
+        start = arguments.real_array(start, "start")
     return _bellman._build_from_rows(
         num_states, actions, _states(terminal, num_states, "terminal"), start,
         _names(state_names, num_states, "state"),
@@ -200,7 +190,7 @@ def from_transitions(num_states, num_actions, transitions, *, terminal=None,
     """A model from the rows (s, a, s', p, r) of Bellman's JSON format, as an
     (N, 5) array or a list of 5-tuples, in any order; outcomes of the same
     (s, a, s') merge as in the format (docs: 'MDP files')."""
-    table = _real_array(transitions, "transitions")
+    table = arguments.real_array(transitions, "transitions")
     if table.ndim != 2 or table.shape[1] != 5:
         raise ValueError(f"transitions must have shape (N, 5): rows of s, a, "
                          f"s', p, r; got {table.shape}")
@@ -219,7 +209,7 @@ def from_transitions(num_states, num_actions, transitions, *, terminal=None,
     if terminal is not None:
         document["terminal"] = _states(terminal, num_states, "terminal")
     if start is not None:
-        document["start"] = _real_array(start, "start").tolist()
+        document["start"] = arguments.real_array(start, "start").tolist()
     if state_names is not None:
         document["state_names"] = _names(state_names, num_states, "state")
     if action_names is not None:

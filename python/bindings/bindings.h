@@ -4,7 +4,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <optional>
 #include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bellman/backends/lp_solver.h"
 
 // The pieces of the extension module bellman._bellman, one function per file,
 // called in order by module.cc.
@@ -16,15 +22,28 @@ void BindModels(py::module_& module);
 void BindPlanning(py::module_& module);
 void BindLearning(py::module_& module);
 
-// A read-only numpy view of `data`, which `owner` (a Python object wrapping the
-// C++ object that holds the memory) keeps alive: no copy.
+// The LP options of `bellman solve` and `bellman irl` as keyword arguments
+// (None: the backend's default). Throws InvalidInput naming the argument.
+LpOptions ToLpOptions(const std::optional<std::string>& method,
+                      std::optional<int> iteration_limit,
+                      std::optional<double> time_limit);
+
+// A read-only numpy array over `data`, of `shape` (C order), which `owner` (a
+// Python object that keeps the memory alive) holds: no copy.
 template <typename T>
-py::array_t<T> ReadOnlyView(std::span<const T> data, py::handle owner) {
-  py::array_t<T> view({static_cast<py::ssize_t>(data.size())}, {sizeof(T)},
-                      data.data(), owner);
+py::array_t<T> ReadOnlyArray(const T* data, std::vector<py::ssize_t> shape,
+                             py::handle owner) {
+  py::array_t<T> view(std::move(shape), data, owner);
   py::detail::array_proxy(view.ptr())->flags &=
       ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return view;
+}
+
+// A read-only 1-D numpy view of `data`, kept alive by `owner`.
+template <typename T>
+py::array_t<T> ReadOnlyView(std::span<const T> data, py::handle owner) {
+  return ReadOnlyArray(data.data(), {static_cast<py::ssize_t>(data.size())},
+                       owner);
 }
 
 // A vector member of `Owner` (the C++ object behind `self`) as a read-only
@@ -33,6 +52,29 @@ template <auto kMember, typename Owner>
 auto MemberView(py::object self) {
   const auto& array = self.cast<const Owner&>().*kMember;
   return ReadOnlyView(std::span(array.data(), array.size()), self);
+}
+
+// `data` as a 2-D read-only (size / columns, columns) view kept alive by
+// `owner`; `columns` > 0 divides the size.
+template <typename T>
+py::array_t<T> MatrixView(std::span<const T> data, int columns,
+                          py::handle owner) {
+  return ReadOnlyArray(
+      data.data(), {static_cast<py::ssize_t>(data.size() / columns), columns},
+      owner);
+}
+
+// A vector handed over to numpy without a copy: the array owns it (a capsule
+// frees it with the array), and it is writable, as any fresh result is.
+template <typename T>
+py::array_t<T> Adopted(std::vector<T>&& data,
+                       std::vector<py::ssize_t> shape = {}) {
+  auto* held = new std::vector<T>(std::move(data));
+  py::capsule owner(held, [](void* pointer) {
+    delete static_cast<std::vector<T>*>(pointer);
+  });
+  if (shape.empty()) shape = {static_cast<py::ssize_t>(held->size())};
+  return py::array_t<T>(std::move(shape), held->data(), owner);
 }
 
 }  // namespace bellman::python

@@ -2,18 +2,26 @@
 // backend, and every evaluation method of the registry.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bellman/algorithms/evaluation_methods.h"
+#include "bellman/algorithms/learning/control.h"
+#include "bellman/algorithms/learning/policy_gradient.h"
+#include "bellman/algorithms/learning/simulation.h"
 #include "bellman/algorithms/lp/irl.h"
 #include "bellman/backends/lp_registry.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/mdp/policy.h"
 #include "bellman/python/bindings/bindings.h"
+#include "bellman/tools/cli/model_source.h"
+#include "bellman/tools/cli/policy_source.h"
 
 namespace bellman::python {
 namespace {
@@ -82,12 +90,18 @@ IrlOptions ToIrlOptions(double gamma, double rmax, double l1,
 std::shared_ptr<IrlResult> Irl(const Mdp& mdp, const Actions& expert,
                                double gamma, double rmax, double l1,
                                const std::string& formulation,
-                               const std::optional<std::string>& lp_backend) {
+                               const std::optional<std::string>& lp_backend,
+                               const std::optional<std::string>& lp_method,
+                               std::optional<int> lp_iteration_limit,
+                               std::optional<double> lp_time_limit) {
   const IrlOptions options = ToIrlOptions(gamma, rmax, l1, formulation);
   const DeterministicPolicy policy = ToDeterministic(mdp, expert);
   const std::unique_ptr<LpSolver> solver = Backend(lp_backend);
+  const LpOptions lp =
+      ToLpOptions(lp_method, lp_iteration_limit, lp_time_limit);
   py::gil_scoped_release released;
-  return std::make_shared<IrlResult>(SolveIrl(mdp, policy, options, *solver));
+  return std::make_shared<IrlResult>(
+      SolveIrl(mdp, policy, options, *solver, lp));
 }
 
 // The l1 weight above which the LP's answer is R = 0 (NaN where none was
@@ -138,6 +152,162 @@ std::shared_ptr<TdResult> Evaluate(const Mdp& mdp, const py::array& policy,
   return std::make_shared<TdResult>(RunEvaluation(method, mdp, pi, inputs));
 }
 
+// From a thread that released the GIL, between steps: a pending Ctrl-C ends
+// the run by that exception.
+void CheckPythonSignals() {
+  py::gil_scoped_acquire acquired;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+// What pg() returns: the training's result with the finite-horizon optimum
+// it is judged against.
+struct PolicyGradientRun : PolicyGradientResult {
+  double optimum = 0.0;
+  int num_actions = 0;
+};
+
+struct PolicyGradientArguments {
+  PolicyGradientOptions options;
+  std::string estimator;
+  std::string baseline;
+  std::string ascent;
+};
+
+std::shared_ptr<PolicyGradientRun> TrainPg(
+    const Mdp& mdp, PolicyGradientArguments arguments,
+    std::optional<Reals> initial_theta, std::optional<Reals> state_baseline) {
+  PolicyGradientOptions& options = arguments.options;
+  options.estimator = ParseGradientEstimator(arguments.estimator);
+  options.baseline = ParseBaselineSource(arguments.baseline);
+  options.ascent = ParseAscent(arguments.ascent);
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  std::vector<double> baseline_s;
+  if (state_baseline) {
+    if (options.baseline != BaselineSource::kStateValues) {
+      throw InvalidInput(
+          "state_baseline applies only with baseline='state-values'");
+    }
+    if (state_baseline->ndim() != 1 || state_baseline->shape(0) != S) {
+      throw InvalidInput(internal::StrFormat(
+          "state_baseline needs one value for each of the %d states", S));
+    }
+    baseline_s.assign(state_baseline->data(), state_baseline->data() + S);
+    options.state_baseline = baseline_s;
+  } else if (options.baseline == BaselineSource::kStateValues) {
+    throw InvalidInput("baseline='state-values' needs state_baseline");
+  }
+  std::vector<double> theta_s_a;
+  if (initial_theta) {
+    if (initial_theta->ndim() != 2 || initial_theta->shape(0) != S ||
+        initial_theta->shape(1) != A) {
+      throw InvalidInput(internal::StrFormat(
+          "initial_theta needs shape (S, A) = (%d, %d)", S, A));
+    }
+    theta_s_a.assign(initial_theta->data(),
+                     initial_theta->data() + static_cast<size_t>(S) * A);
+  }
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  options.progress_every = 1;
+  options.on_progress = [](int, double) { CheckPythonSignals(); };
+  auto run = std::make_shared<PolicyGradientRun>();
+  run->num_actions = A;
+  py::gil_scoped_release released;
+  run->optimum =
+      ComputeFiniteHorizonOptimum(mdp, options.horizon, options.gamma)
+          .objective;
+  static_cast<PolicyGradientResult&>(*run) =
+      TrainPolicyGradient(mdp, options, theta_s_a);
+  // As `bellman pg`: the learned policy's J is the answer, even where the
+  // curve recorded none.
+  if (run->summary.answered() && std::isnan(run->exact_objective)) {
+    run->exact_objective = ComputeExactPolicyGradient(
+                               mdp, run->policy, options.horizon, options.gamma)
+                               .objective;
+  }
+  return run;
+}
+
+// What simulate() returns.
+struct SimulationRun : SimulationResult {
+  std::string policy_source;
+  std::string success;
+};
+
+std::shared_ptr<SimulationRun> Simulate(const Mdp& mdp,
+                                        std::optional<py::array> policy,
+                                        const SimulationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  auto run = std::make_shared<SimulationRun>();
+  run->success = "entering " + GoalWords(mdp);
+  StochasticPolicy pi(0, 0);
+  if (policy) {
+    pi = ToStochastic(mdp, *policy);
+    run->policy_source = "given";
+  } else {
+    if (options.gamma == 1.0) {
+      throw InvalidInput(
+          "gamma=1 needs a policy: the default policy is planned by value "
+          "iteration, which needs gamma < 1");
+    }
+    py::gil_scoped_release released;
+    ChosenPolicy chosen = ChoosePolicy("", mdp, options.gamma);
+    run->policy_source = chosen.source;
+    pi = std::move(chosen.policy.probabilities);
+  }
+  py::gil_scoped_release released;
+  static_cast<SimulationResult&>(*run) =
+      SimulatePolicy(mdp, pi, GoalStates(mdp), options);
+  return run;
+}
+
+// What learn() returns: the control run with Q* beside it.
+struct ControlRun : ControlResult {
+  std::vector<double> optimal_q_s_a;
+  int num_actions = 0;
+};
+
+struct ControlArguments {
+  ControlOptions options;
+  std::string method;
+  std::string start;
+  std::string epsilon_decay;
+  std::string learning_rate;
+};
+
+std::shared_ptr<ControlRun> Learn(const Mdp& mdp, ControlArguments arguments) {
+  ControlOptions& options = arguments.options;
+  options.method = ParseControlMethod(arguments.method);
+  options.start = ParseEpisodeStart(arguments.start);
+  options.epsilon.decay = ParseEpsilonDecay(arguments.epsilon_decay);
+  options.learning_rate.rule = ParseLearningRateRule(arguments.learning_rate);
+  // As `bellman learn`: the ramp's default is half of the run.
+  if (options.epsilon.steps == 0.0) {
+    options.epsilon.steps = std::max(1.0, 0.5 * options.steps);
+  }
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  options.on_progress = [](int64_t) { CheckPythonSignals(); };
+  auto run = std::make_shared<ControlRun>();
+  run->num_actions = mdp.num_actions();
+  py::gil_scoped_release released;
+  run->optimal_q_s_a = OptimalQValues(mdp, options.gamma);
+  options.reference_q_s_a = run->optimal_q_s_a;
+  static_cast<ControlResult&>(*run) = LearnControl(mdp, options);
+  return run;
+}
+
+// A vector member laid out state-major as an (S, columns) read-only view.
+template <auto kMember, typename Owner>
+auto StateMatrixView(py::object self) {
+  const Owner& owner = self.cast<const Owner&>();
+  const auto& array = owner.*kMember;
+  return MatrixView(std::span(array.data(), array.size()), owner.num_actions,
+                    self);
+}
+
 }  // namespace
 
 void BindLearning(py::module_& module) {
@@ -177,9 +347,195 @@ V^pi computed or learned: `values` f(s; theta) (0 on terminal states),
       .def_readonly("samples", &TdResult::samples)
       .def_readonly("summary", &TdResult::summary);
 
+  PYBIND11_NUMPY_DTYPE(LearningCurvePoint, iteration, estimated_objective,
+                       exact_objective);
+  py::class_<PolicyGradientRun, std::shared_ptr<PolicyGradientRun>>(
+      module, "PolicyGradientResult", R"doc(
+What pg() returns: `theta` (S, A) the final softmax parameters and `policy`
+(S, A) pi = softmax(theta), read-only views of memory the result owns;
+`exact_objective` the learned policy's exact J, `optimum` the finite-horizon
+optimum J* and `gap` J* - J; `learning_curve` a structured array (fields
+iteration, estimated_objective, exact_objective; NaN where not recorded), a
+view too; and the `summary`.
+)doc")
+      .def_property_readonly(
+          "theta",
+          StateMatrixView<&PolicyGradientResult::theta_s_a, PolicyGradientRun>)
+      .def_property_readonly(
+          "policy",
+          [](py::object self) {
+            const auto& run = self.cast<const PolicyGradientRun&>();
+            const StochasticPolicy& pi = run.policy;
+            return MatrixView(std::span(pi.row(0).data(),
+                                        static_cast<size_t>(pi.num_states()) *
+                                            pi.num_actions()),
+                              pi.num_actions(), self);
+          })
+      .def_readonly("exact_objective", &PolicyGradientRun::exact_objective)
+      .def_readonly("optimum", &PolicyGradientRun::optimum)
+      .def_property_readonly("gap",
+                             [](const PolicyGradientRun& run) {
+                               return run.optimum - run.exact_objective;
+                             })
+      .def_property_readonly(
+          "learning_curve",
+          MemberView<&PolicyGradientResult::learning_curve, PolicyGradientRun>)
+      .def_readonly("summary", &PolicyGradientRun::summary);
+
+  py::class_<SimulationRun, std::shared_ptr<SimulationRun>>(
+      module, "SimulationResult", R"doc(
+What simulate() returns: the success rate and the mean return with their
+intervals (`success_rate`, `success_lower`, `success_upper`; `mean_return`,
+`return_lower`, `return_upper`) against the exact values from the model
+(`exact_success_probability`, `exact_truncated_value`, `exact_value`,
+`truncation_bound`); `success` says what counts as one.
+)doc")
+      .def_readonly("episodes", &SimulationRun::episodes)
+      .def_readonly("successes", &SimulationRun::successes)
+      .def_property_readonly(
+          "success_rate",
+          [](const SimulationRun& run) { return run.success_rate.value; })
+      .def_property_readonly(
+          "success_lower",
+          [](const SimulationRun& run) { return run.success_rate.lower; })
+      .def_property_readonly(
+          "success_upper",
+          [](const SimulationRun& run) { return run.success_rate.upper; })
+      .def_readonly("exact_success_probability",
+                    &SimulationRun::exact_success_probability)
+      .def_property_readonly(
+          "mean_return",
+          [](const SimulationRun& run) { return run.mean_return.value; })
+      .def_property_readonly(
+          "return_lower",
+          [](const SimulationRun& run) { return run.mean_return.lower; })
+      .def_property_readonly(
+          "return_upper",
+          [](const SimulationRun& run) { return run.mean_return.upper; })
+      .def_readonly("return_standard_deviation",
+                    &SimulationRun::return_standard_deviation)
+      .def_readonly("exact_truncated_value",
+                    &SimulationRun::exact_truncated_value)
+      .def_readonly("exact_value", &SimulationRun::exact_value)
+      .def_readonly("truncation_bound", &SimulationRun::truncation_bound)
+      .def_readonly("mean_steps", &SimulationRun::mean_steps)
+      .def_readonly("truncated", &SimulationRun::truncated)
+      .def_readonly("policy_source", &SimulationRun::policy_source)
+      .def_readonly("success", &SimulationRun::success);
+
+  PYBIND11_NUMPY_DTYPE(ControlCurvePoint, step, epsilon, greedy_value, q_error);
+  py::class_<ControlRun, std::shared_ptr<ControlRun>>(module, "ControlResult",
+                                                      R"doc(
+What learn() returns: `q` (S, A) the learned Q, `visits` (S, A) the updates
+of each pair, `optimal_q` (S, A) Q* from planning, `policy` greedy in Q,
+`greedy_value` its exact rho . V^pi, `curve` a structured array (fields step,
+epsilon, greedy_value, q_error), all read-only views; `episodes` started and
+the `summary`.
+)doc")
+      .def_property_readonly("q",
+                             StateMatrixView<&ControlResult::q_s_a, ControlRun>)
+      .def_property_readonly(
+          "visits", StateMatrixView<&ControlResult::visits_s_a, ControlRun>)
+      .def_property_readonly(
+          "optimal_q", StateMatrixView<&ControlRun::optimal_q_s_a, ControlRun>)
+      .def_property_readonly(
+          "policy", MemberView<&ControlResult::greedy_policy, ControlRun>)
+      .def_readonly("greedy_value", &ControlRun::greedy_value)
+      .def_property_readonly("curve",
+                             MemberView<&ControlResult::curve, ControlRun>)
+      .def_readonly("episodes", &ControlRun::episodes)
+      .def_readonly("summary", &ControlRun::summary);
+
+  module.def(
+      "_pg",
+      [](const Mdp& mdp, int horizon, double gamma, int episodes,
+         int iterations, double step_size, double step_decay,
+         std::string estimator, std::string baseline, std::string ascent,
+         double probability_floor, double step_limit, int exact_every,
+         uint64_t seed, std::optional<Reals> initial_theta,
+         std::optional<Reals> state_baseline) {
+        PolicyGradientArguments arguments;
+        PolicyGradientOptions& options = arguments.options;
+        options.horizon = horizon;
+        options.gamma = gamma;
+        options.episodes_per_step = episodes;
+        options.iterations = iterations;
+        options.step_size = step_size;
+        options.step_decay = step_decay;
+        options.probability_floor = probability_floor;
+        options.step_limit = step_limit;
+        options.exact_objective_every = exact_every;
+        options.seed = seed;
+        arguments.estimator = std::move(estimator);
+        arguments.baseline = std::move(baseline);
+        arguments.ascent = std::move(ascent);
+        return TrainPg(mdp, std::move(arguments), std::move(initial_theta),
+                       std::move(state_baseline));
+      },
+      py::arg("mdp"), py::arg("horizon"), py::arg("gamma"), py::arg("episodes"),
+      py::arg("iterations"), py::arg("step_size"), py::arg("step_decay"),
+      py::arg("estimator"), py::arg("baseline"), py::arg("ascent"),
+      py::arg("probability_floor"), py::arg("step_limit"),
+      py::arg("exact_every"), py::arg("seed"), py::arg("initial_theta"),
+      py::arg("state_baseline"));
+  module.def("_pg_names", [] {
+    return py::make_tuple(GradientEstimatorNames(), BaselineSourceNames(),
+                          AscentNames());
+  });
+  module.def(
+      "_simulate",
+      [](const Mdp& mdp, std::optional<py::array> policy, double gamma,
+         int64_t episodes, int max_steps, double confidence, uint64_t seed) {
+        SimulationOptions options;
+        options.gamma = gamma;
+        options.episodes = episodes;
+        options.max_steps = max_steps;
+        options.confidence = confidence;
+        options.seed = seed;
+        return Simulate(mdp, std::move(policy), options);
+      },
+      py::arg("mdp"), py::arg("policy"), py::arg("gamma"), py::arg("episodes"),
+      py::arg("max_steps"), py::arg("confidence"), py::arg("seed"));
+  module.def(
+      "_learn",
+      [](const Mdp& mdp, std::string method, double gamma, int64_t steps,
+         int max_episode_steps, std::string start, double initial_q,
+         uint64_t seed, int curve_points, std::string epsilon_decay,
+         double epsilon_start, double epsilon_end, double epsilon_steps,
+         std::string learning_rate, double alpha, double alpha_power,
+         double alpha_offset) {
+        ControlArguments arguments;
+        ControlOptions& options = arguments.options;
+        options.gamma = gamma;
+        options.steps = steps;
+        options.max_episode_steps = max_episode_steps;
+        options.initial_q = initial_q;
+        options.seed = seed;
+        options.curve_points = curve_points;
+        options.epsilon.start = epsilon_start;
+        options.epsilon.end = epsilon_end;
+        options.epsilon.steps = epsilon_steps;
+        options.learning_rate.scale = alpha;
+        options.learning_rate.power = alpha_power;
+        options.learning_rate.offset = alpha_offset;
+        arguments.method = std::move(method);
+        arguments.start = std::move(start);
+        arguments.epsilon_decay = std::move(epsilon_decay);
+        arguments.learning_rate = std::move(learning_rate);
+        return Learn(mdp, std::move(arguments));
+      },
+      py::arg("mdp"), py::arg("method"), py::arg("gamma"), py::arg("steps"),
+      py::arg("max_episode_steps"), py::arg("start"), py::arg("initial_q"),
+      py::arg("seed"), py::arg("curve_points"), py::arg("epsilon_decay"),
+      py::arg("epsilon_start"), py::arg("epsilon_end"),
+      py::arg("epsilon_steps"), py::arg("learning_rate"), py::arg("alpha"),
+      py::arg("alpha_power"), py::arg("alpha_offset"));
+  module.def("_control_methods", &ControlMethodNames);
+
   module.def("_irl", &Irl, py::arg("mdp"), py::arg("expert"), py::arg("gamma"),
              py::arg("rmax"), py::arg("l1"), py::arg("formulation"),
-             py::arg("lp_backend"));
+             py::arg("lp_backend"), py::arg("lp_method"),
+             py::arg("lp_iteration_limit"), py::arg("lp_time_limit"));
   module.def("_irl_threshold", &IrlThresholdOf, py::arg("mdp"),
              py::arg("expert"), py::arg("gamma"), py::arg("rmax"),
              py::arg("formulation"), py::arg("lp_backend"));

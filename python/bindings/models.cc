@@ -11,8 +11,8 @@
 
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
+#include "bellman/mdp/csr_arrays.h"
 #include "bellman/mdp/mdp.h"
-#include "bellman/mdp/mdp_builder.h"
 #include "bellman/python/bindings/bindings.h"
 #include "bellman/worlds/mdp_json.h"
 #include "bellman/worlds/model_file.h"
@@ -34,132 +34,51 @@ struct ActionRows {
   Reals rewards;
 };
 
-// Checks what the builder cannot see: that the arrays of action `a` form a CSR
-// matrix of S rows at all. A malformed indptr would otherwise read outside the
-// arrays.
-void CheckCsr(const ActionRows& rows, int a, int num_states,
-              const std::string& context) {
-  const auto fail = [&](const std::string& what) {
-    throw InvalidInput(internal::StrFormat("%s[%d]: ", context.c_str(), a) +
-                       what);
-  };
+// The arrays of one action as spans, once they are known to be 1-D (the
+// only shape a span cannot check).
+CsrActionArrays Spans(const ActionRows& rows, int a,
+                      const std::string& context) {
   if (rows.indptr.ndim() != 1 || rows.indices.ndim() != 1 ||
       rows.probabilities.ndim() != 1 || rows.rewards.ndim() != 1) {
-    fail("indptr, indices, data and rewards must be 1-dimensional");
+    throw InvalidInput(internal::StrFormat(
+        "%s[%d]: indptr, indices, data and rewards must be 1-dimensional",
+        context.c_str(), a));
   }
-  if (rows.indptr.shape(0) != num_states + 1) {
-    fail(internal::StrFormat("indptr has %zd entries, not S + 1 = %d",
-                             rows.indptr.shape(0), num_states + 1));
-  }
-  const int64_t* indptr = rows.indptr.data();
-  const int64_t entries = rows.indices.shape(0);
-  if (rows.probabilities.shape(0) != entries ||
-      rows.rewards.shape(0) != entries) {
-    fail(internal::StrFormat(
-        "indices, data and rewards differ in length (%lld, %zd, %zd)",
-        static_cast<long long>(entries), rows.probabilities.shape(0),
-        rows.rewards.shape(0)));
-  }
-  if (indptr[0] != 0 || indptr[num_states] != entries) {
-    fail(internal::StrFormat(
-        "indptr must run from 0 to the %lld entries, got %lld to %lld",
-        static_cast<long long>(entries), static_cast<long long>(indptr[0]),
-        static_cast<long long>(indptr[num_states])));
-  }
-  for (int s = 0; s < num_states; ++s) {
-    if (indptr[s + 1] < indptr[s]) {
-      fail(internal::StrFormat("indptr decreases at state %d", s));
-    }
-  }
-}
-
-// A terminal state takes no outcomes; the only ones it may list are its
-// absorbing self-loop with reward 0, which dense arrays cannot leave out.
-void CheckTerminalRow(const MdpBuilder& builder, const ActionRows& rows, int s,
-                      int a, const std::string& context) {
-  const int64_t* indptr = rows.indptr.data();
-  double sum = 0.0;
-  for (int64_t k = indptr[s]; k < indptr[s + 1]; ++k) {
-    const double p = rows.probabilities.data()[k];
-    if (p == 0.0) continue;
-    const int64_t next = rows.indices.data()[k];
-    const double r = rows.rewards.data()[k];
-    if (next != s || r != 0.0) {
-      throw InvalidInput(internal::StrFormat(
-          "%s: state %d is terminal but action %d leads to state %lld with "
-          "probability %s and reward %s; a terminal state only stays put, for "
-          "nothing",
-          context.c_str(), s, a, static_cast<long long>(next),
-          internal::FormatNumber(p).c_str(),
-          internal::FormatNumber(r).c_str()));
-    }
-    sum += p;
-  }
-  if (indptr[s + 1] > indptr[s]) builder.CheckRowSum(s, a, sum);
+  return {{rows.indptr.data(), static_cast<size_t>(rows.indptr.shape(0))},
+          {rows.indices.data(), static_cast<size_t>(rows.indices.shape(0))},
+          {rows.probabilities.data(),
+           static_cast<size_t>(rows.probabilities.shape(0))},
+          {rows.rewards.data(), static_cast<size_t>(rows.rewards.shape(0))}};
 }
 
 std::shared_ptr<Mdp> BuildFromRows(
     int num_states, const std::vector<ActionRows>& actions,
-    const std::vector<int>& terminal, std::optional<Reals> start,
+    std::vector<int64_t> terminal, std::optional<Reals> start,
     std::vector<std::string> state_names, std::vector<std::string> action_names,
     double row_sum_tolerance, const std::string& context) {
-  const int num_actions = static_cast<int>(actions.size());
-  MdpBuilder builder(num_states, num_actions);
-  builder.SetContext(context);
-  builder.SetRowSumTolerance(row_sum_tolerance);
-  std::vector<uint8_t> is_terminal(num_states, 0);
-  for (int s : terminal) {
-    builder.SetTerminal(s);  // checks the range
-    is_terminal[s] = 1;
+  CsrModel model;
+  model.num_states = num_states;
+  model.context = context;
+  model.row_sum_tolerance = row_sum_tolerance;
+  for (size_t a = 0; a < actions.size(); ++a) {
+    model.actions.push_back(Spans(actions[a], static_cast<int>(a), context));
   }
-  int64_t entries = 0;
-  for (int a = 0; a < num_actions; ++a) {
-    CheckCsr(actions[a], a, num_states, context);
-    entries += actions[a].indices.shape(0);
-  }
+  model.terminal = std::move(terminal);
   if (start) {
-    if (start->ndim() != 1 || start->shape(0) != num_states) {
-      throw InvalidInput(
-          internal::StrFormat("%s: the start distribution needs S = %d entries",
-                              context.c_str(), num_states));
+    if (start->ndim() != 1) {
+      throw InvalidInput(internal::StrFormat(
+          "%s: the start distribution must be 1-dimensional, got %zd "
+          "dimensions",
+          context.c_str(), start->ndim()));
     }
-    builder.SetStartDistribution(
-        std::vector<double>(start->data(), start->data() + num_states));
+    model.start.assign(start->data(), start->data() + start->shape(0));
   }
-  if (!state_names.empty()) builder.SetStateNames(std::move(state_names));
-  if (!action_names.empty()) builder.SetActionNames(std::move(action_names));
-  {
-    // Only C++ memory is touched from here on: the arrays are held by
-    // `actions`, whose Python objects the caller keeps.
-    py::gil_scoped_release released;
-    builder.Reserve(entries);
-    // Action-major, state by state: the builder's row order, its fast path.
-    for (int a = 0; a < num_actions; ++a) {
-      const ActionRows& rows = actions[a];
-      const int64_t* indptr = rows.indptr.data();
-      const int64_t* indices = rows.indices.data();
-      const double* probabilities = rows.probabilities.data();
-      const double* rewards = rows.rewards.data();
-      for (int s = 0; s < num_states; ++s) {
-        if (is_terminal[s]) {
-          CheckTerminalRow(builder, rows, s, a, context);
-          continue;
-        }
-        for (int64_t k = indptr[s]; k < indptr[s + 1]; ++k) {
-          if (indices[k] < 0 || indices[k] >= num_states) {
-            throw InvalidInput(internal::StrFormat(
-                "%s: state %d, action %d: next state %lld out of range [0, "
-                "%d)",
-                context.c_str(), s, a, static_cast<long long>(indices[k]),
-                num_states));
-          }
-          builder.AddTransition(s, a, static_cast<int>(indices[k]),
-                                probabilities[k], rewards[k]);
-        }
-      }
-    }
-    return std::make_shared<Mdp>(std::move(builder).Build());
-  }
+  model.state_names = std::move(state_names);
+  model.action_names = std::move(action_names);
+  // Only C++ memory is touched from here on: the arrays are held by
+  // `actions`, whose Python objects the caller keeps.
+  py::gil_scoped_release released;
+  return std::make_shared<Mdp>(BuildMdpFromCsr(model));
 }
 
 // Python's name of an option, "hole_probability", for the command line's
