@@ -32,7 +32,7 @@ set_target_properties(bellman_python PROPERTIES
                       OUTPUT_NAME _bellman
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(bellman_python PRIVATE bellman::algorithms bellman::worlds
-                      bellman::backends bellman::cli)
+                      bellman::backends bellman::report)
 
 # The pure-Python files are copied beside the extension whenever they change, so
 # that the build tree's package is complete.

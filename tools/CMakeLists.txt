@@ -11,6 +11,7 @@ endif()
 add_subdirectory(process)
 add_subdirectory(drawing)
 add_subdirectory(cli)
+add_subdirectory(report)
 add_subdirectory(commands)
 
 # bellman::tools: the shell that finds a subcommand and turns what it throws into a

@@ -42,6 +42,7 @@ from bellman._learning import (
     learn,
     pg,
     pg_names,
+    report,
     simulate,
 )
 from bellman._models import (
@@ -83,6 +84,7 @@ __all__ = [
     "planners",
     "q_values",
     "read_model",
+    "report",
     "simulate",
     "solve",
     "transition_matrices",

@@ -1,4 +1,8 @@
-"""Inverse RL and policy evaluation."""
+"""Inverse RL, policy evaluation, policy gradient, simulation, model-free
+control and the course study's report."""
+
+import os
+import pathlib
 
 import numpy as np
 
@@ -184,3 +188,27 @@ def learn(mdp, method="q-learning", *, gamma=0.9, steps=1000000,
         a.text(learning_rate, "learning_rate"), a.real(alpha, "alpha"),
         a.real(alpha_power, "alpha_power"),
         a.real(alpha_offset, "alpha_offset"))
+
+
+def report(mdp, out="bellman-report", *, name="model", gamma=0.9, seed=1,
+           pg_iterations=12000, pictures="png", threads=0):
+    """The course study of ``mdp``, written as ``bellman report`` writes it:
+    the folder ``out`` gets report.md, the same as report.html, every
+    number in results.json and the pictures (``pictures`` "png" or "svg").
+    Planning by every planner, inverse RL on every LP backend with its l1
+    path, TD evaluation against the exact V^pi, and policy gradient
+    (``pg_iterations`` steps per estimator; fewer for a quick look), at
+    discount ``gamma`` with samples seeded by ``seed``; ``name`` heads the
+    report. A report already in ``out`` is replaced, anything else there is
+    refused (ValueError), and an error or Ctrl-C leaves no half-written
+    folder. Returns the folder's path."""
+    a = arguments
+    if isinstance(out, os.PathLike):
+        out = os.fspath(out)
+    folder = _bellman._report(
+        a.model(mdp), a.text(out, "out"), a.text(name, "name"),
+        a.real(gamma, "gamma"), a.seed(seed),
+        a.bounded_integer(pg_iterations, "pg_iterations", 1),
+        a.text(pictures, "pictures"),
+        a.bounded_integer(threads, "threads", 0))
+    return pathlib.Path(folder)

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bellman/algorithms/evaluation_methods.h"
@@ -15,6 +17,7 @@
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/learning/simulation.h"
 #include "bellman/algorithms/lp/irl.h"
+#include "bellman/algorithms/study.h"
 #include "bellman/backends/lp_registry.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
@@ -22,6 +25,8 @@
 #include "bellman/python/bindings/bindings.h"
 #include "bellman/tools/cli/model_source.h"
 #include "bellman/tools/cli/policy_source.h"
+#include "bellman/tools/process/atomic_file.h"
+#include "bellman/tools/report/study_report.h"
 
 namespace bellman::python {
 namespace {
@@ -299,6 +304,50 @@ std::shared_ptr<ControlRun> Learn(const Mdp& mdp, ControlArguments arguments) {
   return run;
 }
 
+// The course study of `mdp` (RunStudy, as `bellman report` runs it) written
+// into the folder `out`: the command's own report. The folder is checked
+// before the study and written only after it, so that the signal handlers
+// that keep a half-written folder from staying behind are installed only
+// while it is written, and Python's own hears Ctrl-C during the study.
+std::string Report(const Mdp& mdp, const std::string& out,
+                   const std::string& name, double gamma, uint64_t seed,
+                   int pg_iterations, const std::string& pictures,
+                   int threads) {
+  if (!(gamma >= 0.0 && gamma < 1.0)) {
+    throw InvalidInput("gamma must be in [0, 1), got " +
+                       internal::FormatNumber(gamma));
+  }
+  if (pictures != "png" && pictures != "svg") {
+    throw InvalidInput("pictures must be png or svg, got '" + pictures + "'");
+  }
+  const std::filesystem::path target = CheckedReportTarget(out, "out");
+  StudyOptions options;
+  options.gamma = gamma;
+  options.seed = seed;
+  options.pg_iterations = pg_iterations;
+  options.threads = threads;
+  options.on_stage_start = [](std::string_view) { CheckPythonSignals(); };
+  options.on_training = [](int, int, std::string_view, int, int) {
+    CheckPythonSignals();
+  };
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  py::gil_scoped_release released;
+  std::vector<std::unique_ptr<LpSolver>> backends;
+  std::vector<const LpSolver*> solvers;
+  for (const std::string& backend : AvailableLpBackends()) {
+    backends.push_back(CreateLpSolver(backend));
+    solvers.push_back(backends.back().get());
+  }
+  const StudyResult study = RunStudy(mdp, options, solvers);
+  PendingFolder folder(target.string());
+  WriteStudyReport(
+      mdp, name, gamma, study,
+      pictures == "png" ? PictureFormat::kPng : PictureFormat::kSvg, folder);
+  folder.Keep();
+  return target.string();
+}
+
 // A vector member laid out state-major as an (S, columns) read-only view.
 template <auto kMember, typename Owner>
 auto StateMatrixView(py::object self) {
@@ -531,6 +580,9 @@ the `summary`.
       py::arg("epsilon_steps"), py::arg("learning_rate"), py::arg("alpha"),
       py::arg("alpha_power"), py::arg("alpha_offset"));
   module.def("_control_methods", &ControlMethodNames);
+  module.def("_report", &Report, py::arg("mdp"), py::arg("out"),
+             py::arg("name"), py::arg("gamma"), py::arg("seed"),
+             py::arg("pg_iterations"), py::arg("pictures"), py::arg("threads"));
 
   module.def("_irl", &Irl, py::arg("mdp"), py::arg("expert"), py::arg("gamma"),
              py::arg("rmax"), py::arg("l1"), py::arg("formulation"),

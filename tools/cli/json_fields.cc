@@ -11,12 +11,15 @@ nlohmann::json NumberOrNull(double value) {
 }
 
 nlohmann::json ModelJson(const LoadedModel& model) {
-  const Mdp& mdp = model.mdp;
+  return ModelJson(model.mdp, model.name);
+}
+
+nlohmann::json ModelJson(const Mdp& mdp, const std::string& name) {
   std::vector<std::string> action_names;
   for (int a = 0; a < mdp.num_actions(); ++a)
     action_names.push_back(mdp.action_name(a));
   nlohmann::json json = {
-      {"world", model.name},
+      {"world", name},
       {"num_states", mdp.num_shown_states()},
       {"num_actions", mdp.num_actions()},
       {"action_names", action_names},

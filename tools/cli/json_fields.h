@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "bellman/tools/cli/model_source.h"
@@ -17,6 +18,8 @@ nlohmann::json NumberOrNull(double value);
 // num_states, num_actions, action_names, and for grid worlds grid {rows, cols,
 // cells}.
 nlohmann::json ModelJson(const LoadedModel& model);
+// The same for a model called `name` that no command line loaded.
+nlohmann::json ModelJson(const Mdp& mdp, const std::string& name);
 
 // The entries of the world's own states (Mdp::num_shown_states) in an array
 // that has `per_state` entries per state, state-major (1 for values and
