@@ -33,8 +33,13 @@ def evaluate(mdp, policy, method="exact", *, gamma=0.9, features=None,
     drawn with ``seed``; ``expected=True`` has the batch methods learn from
     the model's expected transitions instead. Options a method does not read
     raise ValueError."""
-    return _bellman._evaluate(mdp, _policy_array(policy), method, float(gamma),
-                              features, samples, seed, bool(expected))
+    a = arguments
+    return _bellman._evaluate(
+        a.model(mdp), _policy_array(policy), a.text(method, "method"),
+        a.real(gamma, "gamma"), a.optional(a.text, features, "features"),
+        a.optional(lambda value, name: a.bounded_integer(
+            value, name, -2**63, 2**63 - 1), samples, "samples"),
+        a.optional(a.seed, seed, "seed"), a.flag(expected, "expected"))
 
 
 def irl(mdp, expert, *, gamma=0.9, rmax=1.0, l1=0.5, formulation="auto",

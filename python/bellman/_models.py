@@ -67,12 +67,12 @@ def _csr_rows(P, name):
     rows = []
     for a, matrix in enumerate(matrices):
         if scipy.sparse.issparse(matrix):
-            csr = scipy.sparse.csr_matrix(matrix)
-            if csr.dtype == bool or not (
-                    np.issubdtype(csr.dtype, np.floating)
-                    or np.issubdtype(csr.dtype, np.integer)):
+            if matrix.dtype == bool or not (
+                    np.issubdtype(matrix.dtype, np.floating)
+                    or np.issubdtype(matrix.dtype, np.integer)):
                 raise ValueError(f"{name}[{a}] must hold real numbers, got "
-                                 f"dtype {csr.dtype}")
+                                 f"dtype {matrix.dtype}")
+            csr = scipy.sparse.csr_matrix(matrix)
         else:
             dense = arguments.real_array(matrix, f"{name}[{a}]")
             if dense.ndim != 2:
@@ -254,10 +254,14 @@ def from_gym(environment_or_table, *, row_sum_tolerance=1e-9):
                              f"{type(actions).__name__}")
         plain_actions = {}
         for a, outcomes in actions.items():
+            if not _is_sequence(outcomes):
+                raise ValueError(f"P[{s}][{a}] must be a list of outcomes "
+                                 f"(p, s', r, terminated), got "
+                                 f"{type(outcomes).__name__}")
             plain_outcomes = []
             for k, outcome in enumerate(outcomes):
                 place = f"P[{s}][{a}][{k}]"
-                if len(outcome) != 4:
+                if not _is_sequence(outcome) or len(outcome) != 4:
                     raise ValueError(f"{place} must be (p, s', r, "
                                      f"terminated), got {outcome!r}")
                 p, next_state, reward, terminated = outcome
@@ -273,8 +277,9 @@ def from_gym(environment_or_table, *, row_sum_tolerance=1e-9):
                 ])
             plain_actions[_table_key(a)] = plain_outcomes
         plain[_table_key(s)] = plain_actions
-    return _bellman._parse_gym_json(json.dumps(plain), "P",
-                                    float(row_sum_tolerance))
+    return _bellman._parse_gym_json(json.dumps(plain), "Gymnasium table",
+                                    arguments.real(row_sum_tolerance,
+                                                   "row_sum_tolerance"))
 
 
 def transition_matrices(mdp):
@@ -287,7 +292,12 @@ def transition_matrices(mdp):
     for a in range(mdp.num_actions):
         begin, end = offsets[a * S], offsets[(a + 1) * S]
         indptr = np.asarray(offsets[a * S:(a + 1) * S + 1]) - begin
-        matrices.append(scipy.sparse.csr_matrix(
-            (mdp.probabilities[begin:end], mdp.next_states[begin:end],
-             indptr), shape=(S, S), copy=False))
+        # The constructor copies even with copy=False; the arrays set on an
+        # empty matrix are kept as they are (already canonical: sorted, no
+        # duplicates, 32-bit indices).
+        matrix = scipy.sparse.csr_matrix((S, S), dtype=np.float64)
+        matrix.data = mdp.probabilities[begin:end]
+        matrix.indices = mdp.next_states[begin:end]
+        matrix.indptr = indptr
+        matrices.append(matrix)
     return matrices

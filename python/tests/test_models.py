@@ -296,3 +296,110 @@ R: 0 : 0 : * : * 1.0
         mdp, discount = bellman.read_model(mdp=str(path))
         assert discount is None
         assert mdp.num_states == 2
+
+
+class TestHostileInput:
+    """Every entry point's bad input is a ValueError naming the place."""
+
+    P = np.array([[[0.5, 0.5], [0.0, 1.0]]])
+    R = np.zeros((2, 1))
+
+    @pytest.mark.parametrize("call, pattern", [
+        (lambda P, R: bellman.from_arrays(np.where(P == 1, np.inf, P), R),
+         r"state 1, action 0, next state 1: probability inf"),
+        (lambda P, R: bellman.from_arrays(P, np.full((2, 1), -np.inf)),
+         r"reward -inf is not finite"),
+        (lambda P, R: bellman.from_arrays(P, R, terminal=[2]),
+         r"terminal state 2 out of range \[0, 2\)"),
+        (lambda P, R: bellman.from_arrays(P, R, terminal=[2**70]),
+         r"terminal state \d+ out of range"),
+        (lambda P, R: bellman.from_arrays(P, R, terminal=[0.5]),
+         r"terminal states must be integers"),
+        (lambda P, R: bellman.from_arrays(P, R, start=[1.0]),
+         r"start distribution has 1 entries, not S = 2"),
+        (lambda P, R: bellman.from_arrays(P, R, start=[np.nan, 1.0]),
+         r"start probability of state 0 is nan"),
+        (lambda P, R: bellman.from_arrays(
+            [scipy.sparse.csr_matrix(np.eye(2)).astype(complex)], R),
+         r"P\[0\] must hold real numbers, got dtype complex128"),
+        (lambda P, R: bellman.from_arrays(P, R, row_sum_tolerance="x"),
+         r"."),
+        (lambda P, R: bellman.from_gym({"a": {0: [(1.0, 0, 0.0, False)]}}),
+         r"state key \"a\" is not an index"),
+        (lambda P, R: bellman.from_gym({0.5: {0: [(1.0, 0, 0.0, False)]}}),
+         r"state key \"0.5\" is not an index"),
+        (lambda P, R: bellman.from_gym({0: {0: [(1.0, -1, 0.0, False)]}}),
+         r"P\[0\]\[0\]\[0\]: next state -1 out of range"),
+        (lambda P, R: bellman.from_gym({0: {0: [5]}}),
+         r"P\[0\]\[0\]\[0\] must be \(p, s', r, terminated\)"),
+        (lambda P, R: bellman.from_gym({0: {0: 5}}),
+         r"P\[0\]\[0\] must be a list of outcomes"),
+        (lambda P, R: bellman.from_gym({1: {0: [(1.0, 1, 0.0, False)]}}),
+         r"state key \"1\" out of range"),
+        (lambda P, R: bellman.solve(np.zeros(3)), r"expected a model"),
+        (lambda P, R: bellman.solve(bellman.load(), gamma="x"),
+         r"gamma takes a real number, got 'x'"),
+        (lambda P, R: bellman.solve(bellman.load(), max_iterations=2**40),
+         r"max_iterations must be in"),
+        (lambda P, R: bellman.evaluate(bellman.load(), np.zeros(64, int),
+                                       "td", seed="x"),
+         r"seed takes an integer"),
+        (lambda P, R: bellman.evaluate(bellman.load(), np.full(64, 2**62)),
+         r"policy: state 0: action \d+ out of range"),
+        (lambda P, R: bellman.simulate(bellman.load(),
+                                       np.full((64, 4), np.nan)),
+         r"state 0, action 0 has probability nan"),
+    ])
+    def test_value_error(self, call, pattern):
+        with pytest.raises(ValueError, match=pattern):
+            call(self.P, self.R)
+
+
+class TestZeroCopy:
+    """Every returned array is a read-only view of the result's memory."""
+
+    @staticmethod
+    def check_view(array, owner_type):
+        assert not array.flags.writeable
+        assert not array.flags.owndata
+        base = array.base
+        while isinstance(base, np.ndarray):
+            base = base.base
+        assert isinstance(base, owner_type), type(base)
+        # The same memory each time it is asked for: a view, not a copy.
+        return array.__array_interface__["data"][0]
+
+    def test_every_result_array(self):
+        lake = bellman.load(world="frozenlake4x4")
+        solution = bellman.solve(lake, q_values=True)
+        for name in ("values", "policy", "q_values", "action_gaps"):
+            first = self.check_view(getattr(solution, name), bellman.Solution)
+            assert first == getattr(solution, name).__array_interface__[
+                "data"][0]
+        self.check_view(solution.summary.change_history, bellman.Summary)
+        stages = bellman.solve(lake, "finite-horizon", horizon=3)
+        for stage in stages.stage_values + stages.stage_policies:
+            self.check_view(stage, bellman.Solution)
+        q = bellman.q_values(lake, solution.values)
+        self.check_view(q.q, bellman.QValues)
+        self.check_view(q.action_gaps, bellman.QValues)
+        for name in ("row_offsets", "next_states", "probabilities",
+                     "rewards", "expected_rewards", "terminal_flags",
+                     "start"):
+            self.check_view(getattr(lake, name), bellman.Mdp)
+        pg = bellman.pg(lake, horizon=5, iterations=3, episodes=2)
+        for name in ("theta", "policy", "learning_curve"):
+            self.check_view(getattr(pg, name), bellman.PolicyGradientResult)
+        learned = bellman.learn(lake, steps=1000, curve_points=1)
+        for name in ("q", "visits", "optimal_q", "policy", "curve"):
+            self.check_view(getattr(learned, name), bellman.ControlResult)
+        evaluation = bellman.evaluate(lake, solution.policy)
+        self.check_view(evaluation.values, bellman.EvaluationResult)
+        irl = bellman.irl(lake, solution.policy)
+        self.check_view(irl.reward, bellman.IrlResult)
+
+    def test_sparse_matrices_share_the_models_arrays(self):
+        lake = bellman.load(world="frozenlake4x4")
+        for matrix in bellman.transition_matrices(lake):
+            assert np.shares_memory(matrix.data, lake.probabilities)
+            assert np.shares_memory(matrix.indices, lake.next_states)
