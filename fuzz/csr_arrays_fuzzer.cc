@@ -63,8 +63,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       indptrs[a].push_back(indptrs[a].back() + (step < 250 ? step % 4 : -1));
     }
     indptrs[a].resize(Length(bytes, indptrs[a].size()), 0);
-    const size_t entries =
-        Length(bytes, indptrs[a].empty() ? 0 : indptrs[a].back());
+    // As many entries as the index pointer ends at, when that is a count.
+    const int64_t last = indptrs[a].empty() ? 0 : indptrs[a].back();
+    const size_t entries = Length(bytes, last > 0 ? last : 0);
     for (size_t k = 0; k < entries; ++k) {
       indices[a].push_back(static_cast<int64_t>(bytes.Next() % 11) - 1);
     }
