@@ -72,6 +72,7 @@
 // Learning from samples: TD, policy gradient, model-free control, and
 // Monte-Carlo simulation of a policy.
 #include "bellman/algorithms/learning/control.h"
+#include "bellman/algorithms/learning/estimator_comparison.h"
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/learning/simulation.h"
 #include "bellman/algorithms/learning/td.h"

@@ -22,6 +22,7 @@ views of memory the returned object owns.
 
 from bellman._bellman import (
     ControlResult,
+    EstimatorCheck,
     EvaluationResult,
     IrlResult,
     LpResult,
@@ -41,6 +42,7 @@ from bellman._learning import (
     irl_threshold,
     learn,
     pg,
+    pg_check,
     pg_names,
     report,
     simulate,
@@ -58,6 +60,7 @@ from bellman._planning import lp_backends, planners, q_values, solve
 
 __all__ = [
     "ControlResult",
+    "EstimatorCheck",
     "EvaluationResult",
     "IrlResult",
     "LpResult",
@@ -80,6 +83,7 @@ __all__ = [
     "load",
     "lp_backends",
     "pg",
+    "pg_check",
     "pg_names",
     "planners",
     "q_values",

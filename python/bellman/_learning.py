@@ -131,6 +131,22 @@ def pg(mdp, *, horizon=100, gamma=1.0, episodes=40, iterations=12000,
     return result
 
 
+def pg_check(mdp, *, horizon=100, gamma=1.0, episodes=1000, baseline="exact",
+             seed=1):
+    """``bellman pg --check``: the three estimators of the policy gradient
+    at the uniform policy (theta = 0), each on the same ``episodes`` sampled
+    episodes, against the exact gradient; ``baseline`` ("exact", "td",
+    "none") is eq. 10's. Returns an object with ``exact_gradient`` ((S, A)
+    view), ``exact_objective``, ``exact_gradient_norm``, ``estimators`` and,
+    per estimator name, ``estimate(name)``, ``error_norm(name)``,
+    ``relative_error(name)`` and ``total_variance(name)``."""
+    a = arguments
+    return _bellman._pg_check(
+        a.model(mdp), a.bounded_integer(horizon, "horizon"),
+        a.real(gamma, "gamma"), a.bounded_integer(episodes, "episodes"),
+        a.text(baseline, "baseline"), a.seed(seed))
+
+
 def pg_names():
     """The names ``pg`` takes: (estimators, baselines, ascents)."""
     return _bellman._pg_names()

@@ -14,6 +14,7 @@
 
 #include "bellman/algorithms/evaluation_methods.h"
 #include "bellman/algorithms/learning/control.h"
+#include "bellman/algorithms/learning/estimator_comparison.h"
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/learning/simulation.h"
 #include "bellman/algorithms/lp/irl.h"
@@ -234,6 +235,47 @@ std::shared_ptr<PolicyGradientRun> TrainPg(
   return run;
 }
 
+// What pg_check() returns: the comparison, with the actions to shape its
+// arrays by.
+struct EstimatorCheck : EstimatorComparison {
+  int num_actions = 0;
+};
+
+std::shared_ptr<EstimatorCheck> CheckEstimators(const Mdp& mdp, int horizon,
+                                                double gamma, int episodes,
+                                                const std::string& baseline,
+                                                uint64_t seed) {
+  PolicyGradientOptions options;
+  options.horizon = horizon;
+  options.gamma = gamma;
+  options.episodes_per_step = episodes;
+  options.baseline = ParseBaselineSource(baseline);
+  if (options.baseline == BaselineSource::kStateValues) {
+    throw InvalidInput(
+        "baseline='state-values' does not apply to pg_check, which has no "
+        "state values; use exact, td or none");
+  }
+  std::string error;
+  if (!options.IsValid(&error)) throw InvalidInput(error);
+  auto check = std::make_shared<EstimatorCheck>();
+  check->num_actions = mdp.num_actions();
+  py::gil_scoped_release released;
+  static_cast<EstimatorComparison&>(*check) = CompareGradientEstimators(
+      mdp, horizon, gamma, episodes, options.baseline, seed);
+  return check;
+}
+
+// The row of the estimator called `name`; InvalidInput listing the names
+// for another.
+const EstimatorComparison::Row& RowOf(const EstimatorComparison& comparison,
+                                      const std::string& name) {
+  const GradientEstimator estimator = ParseGradientEstimator(name);
+  for (const auto& row : comparison.rows) {
+    if (row.estimator == estimator) return row;
+  }
+  throw InvalidInput("no estimate of " + name);
+}
+
 // What simulate() returns.
 struct SimulationRun : SimulationResult {
   std::string policy_source;
@@ -430,6 +472,63 @@ view too; and the `summary`.
           "learning_curve",
           MemberView<&PolicyGradientResult::learning_curve, PolicyGradientRun>)
       .def_readonly("summary", &PolicyGradientRun::summary);
+
+  py::class_<EstimatorCheck, std::shared_ptr<EstimatorCheck>>(
+      module, "EstimatorCheck", R"doc(
+What pg_check() returns: the exact gradient at the uniform policy
+(`exact_gradient`, (S, A) view; `exact_objective`, `exact_gradient_norm`) and
+per estimator (`estimators`: their names) its `estimate(name)` (S, A) view,
+`error_norm(name)` ||g - grad J||, `relative_error(name)`, and
+`total_variance(name)`, the trace of one episode's covariance (the variance
+of the mean is that over `episodes`).
+)doc")
+      .def_property_readonly("exact_gradient",
+                             [](py::object self) {
+                               const auto& check =
+                                   self.cast<const EstimatorCheck&>();
+                               const auto& g = check.exact.gradient_s_a;
+                               return MatrixView(std::span(g.data(), g.size()),
+                                                 check.num_actions, self);
+                             })
+      .def_property_readonly(
+          "exact_objective",
+          [](const EstimatorCheck& check) { return check.exact.objective; })
+      .def_readonly("exact_gradient_norm", &EstimatorCheck::exact_gradient_norm)
+      .def_property_readonly(
+          "estimators",
+          [](const EstimatorCheck& check) {
+            std::vector<std::string> names;
+            for (const auto& row : check.rows) {
+              names.push_back(GradientEstimatorName(row.estimator));
+            }
+            return names;
+          })
+      .def_property_readonly("episodes",
+                             [](const EstimatorCheck& check) {
+                               return check.rows.front().estimate.episodes;
+                             })
+      .def("estimate",
+           [](py::object self, const std::string& name) {
+             const auto& check = self.cast<const EstimatorCheck&>();
+             const auto& mean = RowOf(check, name).estimate.mean_s_a;
+             return MatrixView(std::span(mean.data(), mean.size()),
+                               check.num_actions, self);
+           })
+      .def("error_norm",
+           [](const EstimatorCheck& check, const std::string& name) {
+             return RowOf(check, name).error_norm;
+           })
+      .def("relative_error",
+           [](const EstimatorCheck& check, const std::string& name) {
+             return RowOf(check, name).relative_error;
+           })
+      .def("total_variance",
+           [](const EstimatorCheck& check, const std::string& name) {
+             return RowOf(check, name).estimate.total_variance;
+           });
+  module.def("_pg_check", &CheckEstimators, py::arg("mdp"), py::arg("horizon"),
+             py::arg("gamma"), py::arg("episodes"), py::arg("baseline"),
+             py::arg("seed"));
 
   py::class_<SimulationRun, std::shared_ptr<SimulationRun>>(
       module, "SimulationResult", R"doc(

@@ -135,6 +135,35 @@ class TestPolicyGradient:
                                       printed["theta"])
         assert result.exact_objective == printed["exact_objective"]
 
+    @pytest.mark.parametrize("baseline", ["exact", "td", "none"])
+    def test_check_is_the_commands_and_the_baseline_lowers_the_variance(
+            self, baseline, tmp_path):
+        lake = bellman.load(world="frozenlake4x4")
+        check = bellman.pg_check(lake, horizon=20, episodes=300,
+                                 baseline=baseline, seed=2)
+        out = tmp_path / "check.json"
+        subprocess.run([cli(), "pg", "--world", "frozenlake4x4", "--check",
+                        "--check-episodes", "300", "--horizon", "20",
+                        "--baseline", baseline, "--seed", "2", "--format",
+                        "json", "--output", str(out)], check=True)
+        printed = json.loads(out.read_text())
+        np.testing.assert_array_equal(np.ravel(check.exact_gradient),
+                                      printed["exact_gradient"])
+        for row in printed["estimators"]:
+            name = row["estimator"]
+            np.testing.assert_array_equal(np.ravel(check.estimate(name)),
+                                          row["estimate"])
+            assert check.error_norm(name) == row["error_norm"]
+            assert check.total_variance(name) == row["total_variance"]
+        # The reward-to-go drops terms of zero mean from the full return
+        # (eq. 5), so on the same episodes its variance is no larger, up to
+        # sampling noise; the exact baseline lowers it further (eq. 10).
+        assert check.total_variance("reward-to-go") <= \
+            1.05 * check.total_variance("full-return")
+        if baseline == "exact":
+            assert check.total_variance("baseline") <= \
+                check.total_variance("reward-to-go")
+
     @pytest.mark.parametrize("options, pattern", [
         ({"estimator": "magic"}, r"magic"),
         ({"ascent": "sideways"}, r"sideways"),

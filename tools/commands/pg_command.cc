@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "bellman/algorithms/learning/estimator_comparison.h"
 #include "bellman/algorithms/learning/policy_gradient.h"
 #include "bellman/algorithms/planning/sampling.h"
 #include "bellman/mdp/base/error.h"
@@ -26,17 +27,6 @@ namespace {
 // The learning curve is printed at about this many points in text.
 constexpr int kCurveLines = 10;
 
-// The 2-norm, scaled by the largest entry so that gradients beyond 1e154,
-// whose squares overflow, still have one.
-double Norm(const std::vector<double>& v) {
-  double largest = 0.0;
-  for (const double x : v) largest = std::max(largest, std::abs(x));
-  if (largest == 0.0 || !std::isfinite(largest)) return largest;
-  double sum = 0.0;
-  for (const double x : v) sum += (x / largest) * (x / largest);
-  return largest * std::sqrt(sum);
-}
-
 std::vector<std::vector<double>> PolicyRows(const StochasticPolicy& policy) {
   std::vector<std::vector<double>> rows;
   for (int s = 0; s < policy.num_states(); ++s) {
@@ -54,20 +44,6 @@ std::string Cell(double value) {
   if (std::isinf(value)) return "overflow";
   if (std::isnan(value)) return "none";
   return internal::StrFormat("%.4g", value);
-}
-
-// --check: the exact V_t, or a TD baseline learned from episodes sampled
-// before (and independent of) those it is applied to.
-Baseline ChooseBaseline(BaselineSource baseline, int num_states,
-                        const ExactPolicyGradient& exact,
-                        const std::vector<double>& td_values_s) {
-  if (baseline == BaselineSource::kExact) {
-    return Baseline::TimeValues(exact.values_t_s, num_states);
-  }
-  if (baseline == BaselineSource::kTd) {
-    return Baseline::StateValues(td_values_s);
-  }
-  return Baseline();
 }
 
 // Only eq. 10 subtracts a baseline; the others ignore --baseline.
@@ -183,41 +159,20 @@ std::string Check(const LoadedModel& model,
   const std::string baseline_name = BaselineSourceName(options.baseline);
   const Stopwatch stopwatch;
   const Mdp& mdp = model.mdp;
-  const int S = mdp.num_states();
-  const StochasticPolicy policy(S, mdp.num_actions());
-  const ExactPolicyGradient exact =
-      ComputeExactPolicyGradient(mdp, policy, options.horizon, options.gamma);
-  Rng rng(options.seed);
-  std::vector<double> td_values_s;
-  std::vector<Episode> episodes;
-  if (options.baseline == BaselineSource::kTd) {
-    for (int k = 0; k < options.episodes_per_step; ++k) {
-      episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
-    }
-    td_values_s =
-        LearnTdBaseline(mdp, episodes, options.horizon, options.gamma);
-    episodes.clear();
-  }
-  for (int k = 0; k < options.episodes_per_step; ++k) {
-    episodes.push_back(SampleEpisode(mdp, policy, options.horizon, rng));
-  }
-  const Baseline baseline =
-      ChooseBaseline(options.baseline, S, exact, td_values_s);
-  const double exact_norm = Norm(exact.gradient_s_a);
+  const EstimatorComparison comparison = CompareGradientEstimators(
+      mdp, options.horizon, options.gamma, options.episodes_per_step,
+      options.baseline, options.seed);
+  const ExactPolicyGradient& exact = comparison.exact;
+  const double exact_norm = comparison.exact_gradient_norm;
   nlohmann::json rows = nlohmann::json::array();
   std::string table =
       internal::StrFormat("  %-13s %12s %12s %14s %14s\n", "estimator",
                           "|g - grad|", "relative", "total var", "var of mean");
-  for (const std::string& name : GradientEstimatorNames()) {
-    const GradientEstimate estimate = EstimatePolicyGradient(
-        mdp, policy, episodes, ParseGradientEstimator(name), baseline,
-        options.gamma);
-    std::vector<double> difference = estimate.mean_s_a;
-    for (size_t i = 0; i < difference.size(); ++i) {
-      difference[i] -= exact.gradient_s_a[i];
-    }
-    const double error = Norm(difference);
-    const double relative = exact_norm > 0.0 ? error / exact_norm : NAN;
+  for (const EstimatorComparison::Row& row : comparison.rows) {
+    const std::string name = GradientEstimatorName(row.estimator);
+    const GradientEstimate& estimate = row.estimate;
+    const double error = row.error_norm;
+    const double relative = row.relative_error;
     rows.push_back(
         {{"estimator", name},
          {"error_norm", NumberOrNull(error)},
