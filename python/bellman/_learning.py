@@ -24,22 +24,54 @@ def _policy_array(policy):
     return array
 
 
+# evaluate()'s tuning options: their checks, by name.
+_TUNING = {
+    "nu": arguments.text,
+    "horizon": arguments.bounded_integer,
+    "buffer_size": lambda value, name: arguments.bounded_integer(
+        value, name, -2**63, 2**63 - 1),
+    "batch": arguments.bounded_integer,
+    "step_size": arguments.real,
+    "step_schedule": arguments.text,
+    "step_decay": arguments.real,
+    "loss": arguments.text,
+    "loss_scale": arguments.real,
+    "tolerance": arguments.real,
+    "max_outer_iterations": arguments.bounded_integer,
+    "ridge": arguments.real,
+}
+
+
 def evaluate(mdp, policy, method="exact", *, gamma=0.9, features=None,
-             samples=None, seed=None, expected=False):
+             samples=None, seed=None, expected=False, **tuning):
     """V^pi of ``policy`` (an (S,) array of actions, or (S, A) of
     probabilities) by any method of ``evaluation_methods()``: computed
     exactly, or learned by TD with features ``features`` ("tabular",
     "poly:3", "rbf:4", "file:f.txt", "nn:16") from ``samples`` transitions
     drawn with ``seed``; ``expected=True`` has the batch methods learn from
-    the model's expected transitions instead. Options a method does not read
-    raise ValueError."""
+    the model's expected transitions instead.
+
+    The rest of ``bellman evaluate``'s options, as keywords: where samples
+    come from, ``nu`` ("uniform", "on-policy", "replay") with ``horizon``
+    and ``buffer_size``; online TD's ``batch``, ``step_size``,
+    ``step_schedule`` ("constant", "decaying") and ``step_decay``; fitted
+    TD's ``loss`` ("squared", "huber", "soft-l1"), ``loss_scale``,
+    ``tolerance`` and ``max_outer_iterations``; LSTD's ``ridge``. An option
+    the method does not read raises ValueError, as on the command line."""
     a = arguments
+    checked = {}
+    for name, value in tuning.items():
+        if name not in _TUNING:
+            raise ValueError(f"evaluate takes no option {name}; it takes "
+                             f"{', '.join(sorted(_TUNING))}")
+        checked[name] = _TUNING[name](value, name)
     return _bellman._evaluate(
         a.model(mdp), _policy_array(policy), a.text(method, "method"),
         a.real(gamma, "gamma"), a.optional(a.text, features, "features"),
         a.optional(lambda value, name: a.bounded_integer(
             value, name, -2**63, 2**63 - 1), samples, "samples"),
-        a.optional(a.seed, seed, "seed"), a.flag(expected, "expected"))
+        a.optional(a.seed, seed, "seed"), a.flag(expected, "expected"),
+        checked)
 
 
 def irl(mdp, expert, *, gamma=0.9, rmax=1.0, l1=0.5, formulation="auto",

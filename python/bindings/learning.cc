@@ -123,12 +123,37 @@ double IrlThresholdOf(const Mdp& mdp, const Actions& expert, double gamma,
   return IrlL1Threshold(mdp, policy, options, *solver).l1;
 }
 
+// The options of `bellman evaluate` beyond the method and its features, as
+// Python passes them (a dict of those given, their types already checked),
+// each refused where the command refuses it.
+class EvaluationTuning {
+ public:
+  EvaluationTuning(const EvaluationMethod& method, py::dict given)
+      : method_(method), given_(std::move(given)) {}
+
+  // The value of `name` if given and it applies (`applies`, else the reason
+  // `where` completes "applies only ...").
+  template <typename T>
+  std::optional<T> Take(const char* name, bool applies, const char* where) {
+    if (!given_.contains(name)) return std::nullopt;
+    if (!applies) {
+      throw InvalidInput(std::string(name) + " applies only " + where +
+                         ", not to method '" + method_.name + "'");
+    }
+    return given_[name].cast<T>();
+  }
+
+ private:
+  const EvaluationMethod& method_;
+  py::dict given_;
+};
+
 std::shared_ptr<TdResult> Evaluate(const Mdp& mdp, const py::array& policy,
                                    const std::string& method_name, double gamma,
                                    std::optional<std::string> features,
                                    std::optional<int64_t> samples,
-                                   std::optional<uint64_t> seed,
-                                   bool expected) {
+                                   std::optional<uint64_t> seed, bool expected,
+                                   py::dict tuning) {
   const EvaluationMethod& method = FindEvaluationMethod(method_name);
   EvaluationInputs inputs;
   inputs.online.gamma = gamma;
@@ -145,14 +170,87 @@ std::shared_ptr<TdResult> Evaluate(const Mdp& mdp, const py::array& policy,
                        std::string(method.name) + "'");
   }
   inputs.expected = expected;
-  if ((samples || seed) && !DrawsSamples(method, expected)) {
-    throw InvalidInput(std::string(samples ? "samples" : "seed") +
-                       " does not apply to method '" + method.name +
-                       "', which draws no samples" +
+  const bool sampled = DrawsSamples(method, expected);
+  if (samples && !sampled) {
+    throw InvalidInput(std::string("samples does not apply to method '") +
+                       method.name + "', which draws no samples" +
                        (expected ? " with expected=True" : ""));
+  }
+  // A network's initial weights are seeded too.
+  if (seed && !sampled &&
+      !(method.uses_features && !inputs.features.linear())) {
+    throw InvalidInput(std::string("seed does not apply to method '") +
+                       method.name + "', which draws no samples" +
+                       (expected ? " with expected=True" : "") +
+                       " and initialises no network");
   }
   if (samples) inputs.online.samples = *samples;
   if (seed) inputs.online.seed = *seed;
+
+  const std::string name = method.name;
+  EvaluationTuning take(method, std::move(tuning));
+  OnlineTdOptions& online = inputs.online;
+  const char* where_sampled =
+      "where samples are drawn (method td, or fitted-td and lstd without "
+      "expected=True)";
+  if (auto nu = take.Take<std::string>("nu", sampled, where_sampled)) {
+    online.state_distribution = ParseStateDistribution(*nu);
+  }
+  const bool episodes =
+      sampled && online.state_distribution != StateDistribution::kUniform;
+  if (auto horizon = take.Take<int>(
+          "horizon", episodes,
+          "where samples come from episodes (nu 'on-policy' or 'replay')")) {
+    online.horizon = *horizon;
+  }
+  if (auto size =
+          take.Take<int64_t>("buffer_size",
+                             name == "td" && online.state_distribution ==
+                                                 StateDistribution::kReplay,
+                             "with method td and nu 'replay'")) {
+    online.buffer_size = *size;
+  }
+  if (auto batch = take.Take<int>("batch", name == "td", "with method td")) {
+    online.batch_size = *batch;
+  }
+  if (auto step =
+          take.Take<double>("step_size", name == "td", "with method td")) {
+    online.step_size = *step;
+  }
+  if (auto schedule = take.Take<std::string>("step_schedule", name == "td",
+                                             "with method td")) {
+    online.schedule = ParseStepSchedule(*schedule);
+  }
+  if (auto decay = take.Take<double>(
+          "step_decay",
+          name == "td" && online.schedule == StepSchedule::kDecaying,
+          "with method td and step_schedule 'decaying'")) {
+    online.decay_updates = *decay;
+  }
+  FittedTdOptions& fitted = inputs.fitted;
+  if (auto loss = take.Take<std::string>("loss", name == "fitted-td",
+                                         "with method fitted-td")) {
+    fitted.loss = ParseRegressionLoss(*loss);
+  }
+  if (auto scale = take.Take<double>(
+          "loss_scale",
+          name == "fitted-td" && (fitted.loss == RegressionLoss::kHuber ||
+                                  fitted.loss == RegressionLoss::kSoftL1),
+          "with method fitted-td and loss 'huber' or 'soft-l1'")) {
+    fitted.loss_scale = *scale;
+  }
+  if (auto tolerance = take.Take<double>("tolerance", name == "fitted-td",
+                                         "with method fitted-td")) {
+    fitted.tolerance = *tolerance;
+  }
+  if (auto outer = take.Take<int>("max_outer_iterations", name == "fitted-td",
+                                  "with method fitted-td")) {
+    fitted.max_outer_iterations = *outer;
+  }
+  if (auto ridge =
+          take.Take<double>("ridge", name == "lstd", "with method lstd")) {
+    inputs.lstd.ridge = *ridge;
+  }
   const StochasticPolicy pi = ToStochastic(mdp, policy);
   py::gil_scoped_release released;
   return std::make_shared<TdResult>(RunEvaluation(method, mdp, pi, inputs));
@@ -692,7 +790,8 @@ the `summary`.
              py::arg("formulation"), py::arg("lp_backend"));
   module.def("_evaluate", &Evaluate, py::arg("mdp"), py::arg("policy"),
              py::arg("method"), py::arg("gamma"), py::arg("features"),
-             py::arg("samples"), py::arg("seed"), py::arg("expected"));
+             py::arg("samples"), py::arg("seed"), py::arg("expected"),
+             py::arg("tuning"));
   module.def("_evaluation_methods", &EvaluationMethodNames);
 }
 

@@ -1,7 +1,11 @@
 """Shared models and an independent reference for the module's tests."""
 
+import pathlib
+
 import numpy as np
 import pytest
+
+import bellman
 
 
 def random_model(num_states, num_actions, seed, terminal=()):
@@ -51,3 +55,14 @@ def two_state():
     R = np.array([[[0.0, 1.0], [0.0, 0.0]],
                   [[0.0, 0.0], [0.0, 0.0]]])
     return P, R
+
+
+def cli():
+    """The build tree's `bellman`, beside the package (build/python), for
+    tests that compare with the command's own output; they are skipped where
+    the package is installed without it."""
+    path = pathlib.Path(bellman.__file__).resolve().parents[2] / "tools" / \
+        "bellman"
+    if not path.exists():
+        pytest.skip("no bellman command beside the package")
+    return str(path)

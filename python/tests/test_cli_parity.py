@@ -2,23 +2,13 @@
 computations and against the command line's own output."""
 
 import json
-import pathlib
 import subprocess
 
 import numpy as np
 import pytest
 
 import bellman
-from conftest import optimal_values, random_model
-
-
-def cli():
-    """The build tree's `bellman`, beside the package (build/python)."""
-    path = pathlib.Path(bellman.__file__).resolve().parents[2] / "tools" / \
-        "bellman"
-    if not path.exists():
-        pytest.skip("no bellman command beside the package")
-    return str(path)
+from conftest import cli, optimal_values, random_model
 
 
 class TestQValues:

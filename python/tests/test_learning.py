@@ -1,10 +1,13 @@
 """evaluate() and irl() against computations written here with numpy."""
 
+import json
+import subprocess
+
 import numpy as np
 import pytest
 
 import bellman
-from conftest import random_model
+from conftest import cli, random_model
 
 
 def exact_value(P, R, policy_probabilities, gamma, terminal=()):
@@ -47,7 +50,55 @@ class TestEvaluate:
             result.values, exact_value(P, R, np.eye(2)[policy], 0.9),
             atol=1e-8)
 
+    @pytest.mark.parametrize("method, options, flags", [
+        ("td", {"nu": "on-policy", "horizon": 30, "batch": 2,
+                "step_size": 0.3, "step_schedule": "constant"},
+         ["--features", "tabular"]),
+        ("td", {"nu": "replay", "buffer_size": 500, "step_decay": 50.0},
+         ["--features", "tabular"]),
+        ("fitted-td", {"loss": "huber", "loss_scale": 0.5,
+                       "tolerance": 1e-6, "max_outer_iterations": 20},
+         ["--features", "poly:2"]),
+        ("lstd", {"ridge": 1e-3}, ["--features", "poly:2"]),
+    ])
+    def test_the_commands_options_give_the_commands_values(
+            self, method, options, flags, tmp_path):
+        lake = bellman.load(world="frozenlake4x4")
+        uniform = np.full((16, 4), 0.25)
+        features = flags[1]
+        result = bellman.evaluate(lake, uniform, method, features=features,
+                                  samples=2000, seed=5, **options)
+        out = tmp_path / "evaluate.json"
+        command = [cli(), "evaluate", "--world", "frozenlake4x4", "--method",
+                   method, "--policy-kind", "uniform", "--samples", "2000",
+                   "--seed", "5", "--format", "json", "--output", str(out)]
+        command += flags
+        for key, value in options.items():
+            command += ["--" + key.replace("_", "-"), str(value)]
+        # Exit 3: fitted TD stopped at its iteration limit, as here.
+        assert subprocess.run(command).returncode in (0, 3)
+        printed = json.loads(out.read_text())
+        np.testing.assert_allclose(result.values, printed["values"],
+                                   rtol=0, atol=1e-12)
+
     @pytest.mark.parametrize("arguments, pattern", [
+        ({"method": "exact", "ridge": 0.1}, r"ridge applies only with "
+                                            r"method lstd"),
+        ({"method": "td", "features": "tabular", "loss": "huber"},
+         r"loss applies only with method fitted-td"),
+        ({"method": "td", "features": "tabular", "horizon": 5},
+         r"horizon applies only where samples come from episodes"),
+        ({"method": "td", "features": "tabular", "nu": "replay",
+          "step_schedule": "constant", "step_decay": 3.0},
+         r"step_decay applies only with method td and step_schedule"),
+        ({"method": "lstd", "features": "tabular", "expected": True,
+          "nu": "uniform"}, r"nu applies only where samples are drawn"),
+        ({"method": "td", "features": "tabular", "nu": "sideways"},
+         r"sideways"),
+        ({"method": "td", "features": "tabular", "batch": 1.5},
+         r"batch takes an integer"),
+        ({"method": "td", "colour": "red"}, r"evaluate takes no option colour"),
+        ({"method": "exact", "seed": 3}, r"seed does not apply"),
         ({"policy": np.zeros(5, dtype=int)}, r"one action for each of the 12"),
         ({"policy": np.full(12, 2)}, r"policy: state 0: action 2 out of range"),
         ({"policy": np.full((12, 2), 0.7)}, r"state 0"),
