@@ -94,11 +94,19 @@ def irl(mdp, expert, *, gamma=0.9, rmax=1.0, l1=0.5, formulation="auto",
 
 
 def irl_threshold(mdp, expert, *, gamma=0.9, rmax=1.0, formulation="auto",
-                  lp_backend=None):
-    """The l1 weight above which ``irl``'s answer is R = 0."""
-    threshold = _bellman._irl_threshold(mdp, _policy_array(expert),
-                                        float(gamma), float(rmax),
-                                        formulation, lp_backend)
+                  lp_backend=None, lp_method=None, lp_iteration_limit=None,
+                  lp_time_limit=None):
+    """The l1 weight above which ``irl``'s answer is R = 0; the options are
+    ``irl``'s."""
+    a = arguments
+    threshold = _bellman._irl_threshold(
+        a.model(mdp), _policy_array(expert), a.real(gamma, "gamma"),
+        a.real(rmax, "rmax"), a.text(formulation, "formulation"),
+        a.optional(a.text, lp_backend, "lp_backend"),
+        a.optional(a.text, lp_method, "lp_method"),
+        a.optional(a.bounded_integer, lp_iteration_limit,
+                   "lp_iteration_limit"),
+        a.optional(a.real, lp_time_limit, "lp_time_limit"))
     if not np.isfinite(threshold):
         raise ValueError("no l1 threshold found: the LP did not solve")
     return threshold

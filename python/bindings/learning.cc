@@ -114,13 +114,18 @@ std::shared_ptr<IrlResult> Irl(const Mdp& mdp, const Actions& expert,
 // found), for choosing the points of a path.
 double IrlThresholdOf(const Mdp& mdp, const Actions& expert, double gamma,
                       double rmax, const std::string& formulation,
-                      const std::optional<std::string>& lp_backend) {
+                      const std::optional<std::string>& lp_backend,
+                      const std::optional<std::string>& lp_method,
+                      std::optional<int> lp_iteration_limit,
+                      std::optional<double> lp_time_limit) {
   const IrlOptions options =
       ToIrlOptions(gamma, rmax, IrlOptions().l1, formulation);
   const DeterministicPolicy policy = ToDeterministic(mdp, expert);
   const std::unique_ptr<LpSolver> solver = Backend(lp_backend);
+  const LpOptions lp =
+      ToLpOptions(lp_method, lp_iteration_limit, lp_time_limit);
   py::gil_scoped_release released;
-  return IrlL1Threshold(mdp, policy, options, *solver).l1;
+  return IrlL1Threshold(mdp, policy, options, *solver, lp).l1;
 }
 
 // The options of `bellman evaluate` beyond the method and its features, as
@@ -787,7 +792,9 @@ the `summary`.
              py::arg("lp_iteration_limit"), py::arg("lp_time_limit"));
   module.def("_irl_threshold", &IrlThresholdOf, py::arg("mdp"),
              py::arg("expert"), py::arg("gamma"), py::arg("rmax"),
-             py::arg("formulation"), py::arg("lp_backend"));
+             py::arg("formulation"), py::arg("lp_backend"),
+             py::arg("lp_method"), py::arg("lp_iteration_limit"),
+             py::arg("lp_time_limit"));
   module.def("_evaluate", &Evaluate, py::arg("mdp"), py::arg("policy"),
              py::arg("method"), py::arg("gamma"), py::arg("features"),
              py::arg("samples"), py::arg("seed"), py::arg("expected"),

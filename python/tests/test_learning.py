@@ -167,6 +167,25 @@ class TestIrl:
         assert above.reward_l1_norm <= 1e-7
         assert below.reward_l1_norm > 1e-3
 
+    def test_the_lp_options_reach_every_lp_of_the_path(self):
+        lake = bellman.load(world="frozenlake4x4")
+        expert = np.asarray(bellman.solve(lake, "policy-iteration").policy)
+        backend = bellman.lp_backends()[0]
+        plain = bellman.irl_path(lake, expert, points=3, lp_backend=backend)
+        dual = bellman.irl_path(lake, expert, points=3, lp_backend=backend,
+                                lp_method="dual-simplex")
+        # The optimum does not depend on the simplex that finds it.
+        np.testing.assert_allclose(plain[0], dual[0], rtol=1e-7)
+        for a, b in zip(plain[1], dual[1]):
+            assert a.objective == pytest.approx(b.objective, abs=1e-7)
+        # No iterations allowed: the LP stops at its limit, unsolved.
+        stopped = bellman.irl(lake, expert, lp_iteration_limit=0)
+        assert not stopped.solved
+        with pytest.raises(ValueError, match=r"lp_time_limit must be >= 0"):
+            bellman.irl(lake, expert, lp_time_limit=-1.0)
+        with pytest.raises(ValueError, match=r"LP method"):
+            bellman.irl(lake, expert, lp_method="guess")
+
     def test_a_policy_out_of_range(self):
         with pytest.raises(ValueError, match=r"action 9 out of range"):
             bellman.irl(bellman.load(world="frozenlake4x4"), np.full(16, 9))

@@ -104,6 +104,16 @@ def test_returned_arrays_are_views_that_keep_the_solution():
     ({"algorithm": "value-iteration", "lp_backend": "glpk"},
      r"lp_backend does not apply"),
     ({"algorithm": "lp", "lp_backend": "cplex"}, r"cplex"),
+    ({"algorithm": "value-iteration", "lp_method": "barrier"},
+     r"lp_method does not apply to algorithm 'value-iteration'"),
+    ({"algorithm": "lp", "lp_iteration_limit": -1},
+     r"lp_iteration_limit must be >= 0"),
+    ({"algorithm": "lp", "lp_time_limit": float("nan")},
+     r"lp_time_limit must be >= 0"),
+    ({"algorithm": "lp", "lp_method": "guess"}, r"LP method"),
+    ({"algorithm": "value-iteration", "max_iterations": 2.0},
+     r"max_iterations takes an integer"),
+    ({"algorithm": 7}, r"algorithm takes a name"),
     ({"gamma": 1.5}, r"gamma must be in \[0, 1\), got 1\.5"),
     ({"algorithm": "finite-horizon"}, r"needs a horizon"),
     ({"algorithm": "value-iteration", "horizon": 3},
@@ -137,6 +147,19 @@ def test_ctrl_c_interrupts_a_long_solve():
                       max_iterations=10**9)
     timer.join()
     assert time.monotonic() - started < 10
+
+
+def test_ctrl_c_interrupts_policy_gradient_and_learning():
+    lake = bellman.load(world="frozenlake8x8")
+    for run in (lambda: bellman.pg(lake, iterations=10**8, exact_every=0),
+                lambda: bellman.learn(lake, steps=10**12, curve_points=0)):
+        timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        timer.start()
+        started = time.monotonic()
+        with pytest.raises(KeyboardInterrupt):
+            run()
+        timer.join()
+        assert time.monotonic() - started < 10
 
 
 def test_the_gil_is_released_while_solving():
