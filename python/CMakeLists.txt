@@ -81,4 +81,11 @@ if(BELLMAN_BUILD_TESTS)
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_test_environment}")
+  # The Python benchmark on a 16 x 16 lake, under a second: that it runs and its
+  # two sweeps agree (it asserts so), not its figures.
+  add_test(NAME python_bench_smoke
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python/vi_sweep.py 16
+                   --quick)
+  set_tests_properties(python_bench_smoke PROPERTIES
+                       ENVIRONMENT "${python_test_environment}")
 endif()
