@@ -180,8 +180,8 @@ def from_arrays(P, R, *, terminal=None, start=None, state_names=None,
     return _bellman._build_from_rows(
         num_states, actions, _states(terminal, num_states, "terminal"), start,
         _names(state_names, num_states, "state"),
-        _names(action_names, len(rows), "action"), float(row_sum_tolerance),
-        "P")
+        _names(action_names, len(rows), "action"),
+        arguments.real(row_sum_tolerance, "row_sum_tolerance"), "P")
 
 
 def from_transitions(num_states, num_actions, transitions, *, terminal=None,
@@ -190,6 +190,8 @@ def from_transitions(num_states, num_actions, transitions, *, terminal=None,
     """A model from the rows (s, a, s', p, r) of Bellman's JSON format, as an
     (N, 5) array or a list of 5-tuples, in any order; outcomes of the same
     (s, a, s') merge as in the format (docs: 'MDP files')."""
+    num_states = arguments.integer(num_states, "num_states")
+    num_actions = arguments.integer(num_actions, "num_actions")
     table = arguments.real_array(transitions, "transitions")
     if table.ndim != 2 or table.shape[1] != 5:
         raise ValueError(f"transitions must have shape (N, 5): rows of s, a, "
@@ -214,8 +216,9 @@ def from_transitions(num_states, num_actions, transitions, *, terminal=None,
         document["state_names"] = _names(state_names, num_states, "state")
     if action_names is not None:
         document["action_names"] = _names(action_names, num_actions, "action")
-    return _bellman._parse_mdp_json(json.dumps(document), "transitions",
-                                    float(row_sum_tolerance))
+    return _bellman._parse_mdp_json(
+        json.dumps(document), "transitions",
+        arguments.real(row_sum_tolerance, "row_sum_tolerance"))
 
 
 def _table_key(key):
