@@ -64,17 +64,14 @@ py::array_t<T> MatrixView(std::span<const T> data, int columns,
       owner);
 }
 
-// A vector handed over to numpy without a copy: the array owns it (a capsule
-// frees it with the array), and it is writable, as any fresh result is.
-template <typename T>
-py::array_t<T> Adopted(std::vector<T>&& data,
-                       std::vector<py::ssize_t> shape = {}) {
-  auto* held = new std::vector<T>(std::move(data));
-  py::capsule owner(held, [](void* pointer) {
-    delete static_cast<std::vector<T>*>(pointer);
-  });
-  if (shape.empty()) shape = {static_cast<py::ssize_t>(held->size())};
-  return py::array_t<T>(std::move(shape), held->data(), owner);
+// A state-major vector member of `Owner` (index s * A + a, with A the
+// owner's num_actions) as an (S, A) read-only view that keeps `self` alive.
+template <auto kMember, typename Owner>
+auto StateMatrixView(py::object self) {
+  const Owner& owner = self.cast<const Owner&>();
+  const auto& array = owner.*kMember;
+  return MatrixView(std::span(array.data(), array.size()), owner.num_actions,
+                    self);
 }
 
 }  // namespace bellman::python

@@ -493,15 +493,6 @@ std::string Report(const Mdp& mdp, const std::string& out,
   return target.string();
 }
 
-// A vector member laid out state-major as an (S, columns) read-only view.
-template <auto kMember, typename Owner>
-auto StateMatrixView(py::object self) {
-  const Owner& owner = self.cast<const Owner&>();
-  const auto& array = owner.*kMember;
-  return MatrixView(std::span(array.data(), array.size()), owner.num_actions,
-                    self);
-}
-
 }  // namespace
 
 void BindLearning(py::module_& module) {

@@ -198,17 +198,15 @@ std::shared_ptr<QValueTable> QValuesOf(const Mdp& mdp, const Reals& values,
   return table;
 }
 
-// A state-major vector member as an (S, A) read-only view; empty when the
-// vector is (None).
+// A state-major vector member as an (S, A) read-only view, or None when it
+// is empty (not asked for).
 template <auto kMember, typename Owner>
 py::object StateMatrixOrNone(py::object self) {
-  const Owner& owner = self.cast<const Owner&>();
-  const std::vector<double>& array = owner.*kMember;
-  if (array.empty()) return py::none();
-  return MatrixView(std::span(array.data(), array.size()), owner.num_actions,
-                    self);
+  if ((self.cast<const Owner&>().*kMember).empty()) return py::none();
+  return StateMatrixView<kMember, Owner>(self);
 }
 
+// A vector member as a read-only view, or None when it is empty.
 template <auto kMember, typename Owner>
 py::object ViewOrNone(py::object self) {
   if ((self.cast<const Owner&>().*kMember).empty()) return py::none();
