@@ -12,6 +12,8 @@
 // bellman/mdp/base/name_table.h (the names of enum values),
 // bellman/mdp/huge_pages.h (transparent huge pages for big arrays),
 // bellman/worlds/text_fields.h (the text formats' numbers and quotes),
+// bellman/worlds/binary_io.h (the binary formats' bytes; its ByteSink comes
+// with binary_format.h),
 // bellman/algorithms/planning/backup.h (the inner loop of a Bellman backup),
 // bellman/algorithms/planning/sweeps.h (the threaded sweeps over the model) and
 // bellman/algorithms/planning/iteration_settings.h (the checks the Options
@@ -30,6 +32,7 @@
 #include "bellman/mdp/policy.h"
 
 // Worlds and model files.
+#include "bellman/worlds/binary_format.h"
 #include "bellman/worlds/cassandra_format.h"
 #include "bellman/worlds/csv_format.h"
 #include "bellman/worlds/frozen_lake.h"
@@ -38,6 +41,7 @@
 #include "bellman/worlds/model_file.h"
 #include "bellman/worlds/model_sources.h"
 #include "bellman/worlds/parameters.h"
+#include "bellman/worlds/petsc_binary.h"
 #include "bellman/worlds/world_registry.h"
 
 // Linear programs and their solvers (a backend's own header only when the

@@ -15,7 +15,7 @@ build_dir=${BELLMAN_FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${1:-30}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli lp cassandra csv); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli lp cassandra csv binary); fi
 
 fuzzers=()
 for target in "${targets[@]}"; do fuzzers+=("${target}_fuzzer"); done
@@ -29,7 +29,8 @@ else
 fi
 
 declare -A dictionary=([lake_map]=lake_map [mdp_json]=json [gym_json]=json
-                       [policy]=json [cli]=cli [lp]=lp [cassandra]=cassandra [csv]=csv)
+                       [policy]=json [cli]=cli [lp]=lp [cassandra]=cassandra [csv]=csv
+                       [binary]=binary)
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp"

@@ -83,8 +83,8 @@ TEST_F(CliConvertTest, ObservationsLineAfterTransitionsIsRefused) {
 // Each format written from a lake and read back solves to the lake's values.
 TEST_F(CliConvertTest, SolvingAConvertedLakeGivesTheLakesValues) {
   const nlohmann::json lake = Solve("--world frozenlake4x4");
-  for (const std::string& name :
-       std::vector<std::string>{"lake.json", "lake.mdp", "lake.csv"}) {
+  for (const std::string& name : std::vector<std::string>{
+           "lake.json", "lake.mdp", "lake.csv", "lake.bmdp", "lake.petsc"}) {
     const CommandResult converted =
         Run("convert --world frozenlake4x4 --output " + Path(name) +
             (name == "lake.mdp" ? " --gamma 0.9" : ""));
@@ -111,7 +111,7 @@ TEST_F(CliConvertTest, RoundTripsThroughEveryFormat) {
                 .exit_code,
             0);
   for (const std::string& via :
-       std::vector<std::string>{"cassandra", "csv", "json"}) {
+       std::vector<std::string>{"cassandra", "csv", "json", "bmdp"}) {
     const std::string extension = via == "cassandra" ? ".mdp" : "." + via;
     const std::string middle = Path("via_" + via + extension);
     const std::string gamma = via == "cassandra" ? " --gamma 0.95" : "";
@@ -138,15 +138,71 @@ TEST_F(CliConvertTest, RefusalsLeaveTheOutputAsItWas) {
             "bellman convert: error: frozenlake4x4 declares no discount, "
             "which a Cassandra file needs: give --gamma\n");
   EXPECT_EQ(error("--mdp " + Path("walk.mdp")),
-            "bellman convert: error: --to is needed: json, cassandra or csv "
-            "(an --output whose extension is .json, .mdp, .pomdp or .csv "
-            "chooses it)\n");
+            "bellman convert: error: --to is needed: json, cassandra, csv, "
+            "bmdp or petsc (an --output whose extension is .json, .mdp, "
+            ".pomdp, .csv, .bmdp or .petsc chooses it)\n");
   EXPECT_EQ(error("--mdp " + Path("walk.mdp") + " --to xml"),
-            "bellman convert: error: --to must be json, cassandra or csv, got "
-            "'xml'\n");
+            "bellman convert: error: --to must be json, cassandra, csv, bmdp "
+            "or petsc, got 'xml'\n");
   EXPECT_EQ(error("--mdp " + Path("walk.mdp") + " --to csv --gamma 0.5"),
             "bellman convert: error: --gamma applies only with --to "
-            "cassandra; the csv format has no discount\n");
+            "cassandra, bmdp or petsc; the csv format has no discount\n");
+  EXPECT_EQ(
+      error("--mdp " + Path("walk.mdp") + " --to petsc -o " + Path("old.mdp")),
+      "bellman convert: error: the PETSc format's sidecar is a file "
+      "STEM.petsc, beside STEM.P and STEM.r; got '" +
+          Path("old.mdp") + "'\n");
+}
+
+// JSON -> bmdp -> JSON is the identity on the JSON text, a file's discount
+// travels in the header, and solving the binary file gives the JSON's
+// answer.
+TEST_F(CliConvertTest, TheBinaryFormatKeepsEverything) {
+  Write("walk.mdp", kWalkMdp);
+  ASSERT_EQ(
+      Run("convert --mdp " + Path("walk.mdp") + " -o " + Path("walk.bmdp"))
+          .exit_code,
+      0);
+  const nlohmann::json from_text = Solve("--mdp " + Path("walk.mdp"));
+  const nlohmann::json from_binary = Solve("--mdp " + Path("walk.bmdp"));
+  EXPECT_EQ(from_binary["gamma"], 0.95);
+  EXPECT_EQ(from_binary["values"], from_text["values"]);
+  ASSERT_EQ(Run("convert --mdp " + Path("walk.bmdp") + " --to cassandra -o " +
+                Path("back.mdp"))
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      Run("convert --mdp " + Path("back.mdp") + " -o " + Path("back.bmdp"))
+          .exit_code,
+      0);
+  EXPECT_EQ(ReadFile(Path("back.bmdp")), ReadFile(Path("walk.bmdp")));
+}
+
+// PETSc's files keep r(s,a), not r(s,a,s'): the walk's values survive, and
+// the files written from the files read back are the same bytes.
+TEST_F(CliConvertTest, ThePetscFilesRoundTrip) {
+  Write("walk.mdp", kWalkMdp);
+  const CommandResult converted =
+      Run("convert --mdp " + Path("walk.mdp") + " -o " + Path("walk.petsc"));
+  ASSERT_EQ(converted.exit_code, 0) << converted.err;
+  EXPECT_THAT(converted.err, HasSubstr("which the PETSc files keep as their "
+                                       "expectation r(s,a)"));
+  const nlohmann::json from_text = Solve("--mdp " + Path("walk.mdp"));
+  const nlohmann::json from_petsc = Solve("--mdp " + Path("walk.petsc"));
+  EXPECT_EQ(from_petsc["gamma"], 0.95);
+  ASSERT_EQ(from_petsc["values"].size(), from_text["values"].size());
+  for (size_t s = 0; s < from_text["values"].size(); ++s) {
+    EXPECT_NEAR(from_petsc["values"][s].get<double>(),
+                from_text["values"][s].get<double>(), 1e-12);
+  }
+  ASSERT_EQ(
+      Run("convert --mdp " + Path("walk.petsc") + " -o " + Path("again.petsc"))
+          .exit_code,
+      0);
+  EXPECT_EQ(ReadFile(Path("again.P")), ReadFile(Path("walk.P")));
+  EXPECT_EQ(ReadFile(Path("again.r")), ReadFile(Path("walk.r")));
+  EXPECT_THAT(ReadFile(Path("again.petsc")),
+              HasSubstr("\"matrix\": \"again.P\""));
 }
 
 TEST_F(CliConvertTest, HelpTeachesTheFormats) {

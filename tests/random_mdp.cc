@@ -58,4 +58,13 @@ Mdp PayingCorridor(int n, double reward) {
   return std::move(builder).Build();
 }
 
+Mdp StorageExample() {
+  MdpBuilder builder(2, 2);
+  builder.AddTransition(0, 0, 0, 0.25, 0.0);
+  builder.AddTransition(0, 0, 1, 0.75, 1.0);
+  builder.AddTransition(0, 1, 1, 1.0, -1.0);
+  builder.SetTerminal(1);
+  return std::move(builder).Build();
+}
+
 }  // namespace bellman::testing

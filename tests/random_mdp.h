@@ -22,6 +22,11 @@ Mdp Corridor(int n);
 // gamma = 1, which overflows a double for a reward near its largest.
 Mdp PayingCorridor(int n, double reward);
 
+// The MDP drawn in mdp/mdp.h: S = 2, A = 2, state 1 terminal; from state 0
+// action 0 stays with 0.25 (reward 0) or moves with 0.75 (reward 1), action
+// 1 moves surely (reward -1). The file formats' worked examples.
+Mdp StorageExample();
+
 }  // namespace bellman::testing
 
 #endif  // BELLMAN_TESTS_RANDOM_MDP_H_

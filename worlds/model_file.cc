@@ -5,9 +5,11 @@
 #include <cstdlib>
 
 #include "bellman/mdp/base/strings.h"
+#include "bellman/worlds/binary_format.h"
 #include "bellman/worlds/cassandra_format.h"
 #include "bellman/worlds/csv_format.h"
 #include "bellman/worlds/mdp_json.h"
+#include "bellman/worlds/petsc_binary.h"
 
 namespace bellman {
 
@@ -23,6 +25,8 @@ ModelFormat FormatOfPath(const std::string& path) {
   if (extension == "mdp" || extension == "pomdp")
     return ModelFormat::kCassandra;
   if (extension == "csv") return ModelFormat::kCsv;
+  if (extension == "bmdp") return ModelFormat::kBinary;
+  if (extension == "petsc") return ModelFormat::kPetsc;
   return ModelFormat::kJson;
 }
 
@@ -32,10 +36,19 @@ const char* FormatName(ModelFormat format) {
       return "cassandra";
     case ModelFormat::kCsv:
       return "csv";
+    case ModelFormat::kBinary:
+      return "bmdp";
+    case ModelFormat::kPetsc:
+      return "petsc";
     case ModelFormat::kJson:
       break;
   }
   return "json";
+}
+
+bool FormatKeepsDiscount(ModelFormat format) {
+  return format == ModelFormat::kCassandra || format == ModelFormat::kBinary ||
+         format == ModelFormat::kPetsc;
 }
 
 ModelFile ReadModelFile(const std::string& path, double row_sum_tolerance) {
@@ -44,6 +57,10 @@ ModelFile ReadModelFile(const std::string& path, double row_sum_tolerance) {
       return ReadCassandra(path, row_sum_tolerance);
     case ModelFormat::kCsv:
       return ReadMdpCsv(path, row_sum_tolerance);
+    case ModelFormat::kBinary:
+      return ReadBinaryMdp(path, row_sum_tolerance);
+    case ModelFormat::kPetsc:
+      return ReadPetscMdp(path, row_sum_tolerance);
     case ModelFormat::kJson:
       break;
   }

@@ -32,12 +32,18 @@ struct ModelFile {
 
 // The file formats --mdp reads, chosen by the file's extension in any case:
 // .mdp and .pomdp are the Cassandra text format (worlds/cassandra_format.h),
-// .csv the CSV of s,a,s',p,r rows (worlds/csv_format.h), and any other name
-// Bellman's JSON format (worlds/mdp_json.h).
-enum class ModelFormat { kJson, kCassandra, kCsv };
+// .csv the CSV of s,a,s',p,r rows (worlds/csv_format.h), .bmdp Bellman's
+// binary format (worlds/binary_format.h), .petsc the sidecar of PETSc
+// binary files (worlds/petsc_binary.h), and any other name Bellman's JSON
+// format (worlds/mdp_json.h).
+enum class ModelFormat { kJson, kCassandra, kCsv, kBinary, kPetsc };
 ModelFormat FormatOfPath(const std::string& path);
-// "json", "cassandra", "csv": the names `bellman convert --to` takes.
+// "json", "cassandra", "csv", "bmdp", "petsc": the names `bellman convert
+// --to` takes.
 const char* FormatName(ModelFormat format);
+// Whether the format holds a discount (Cassandra's `discount:`, the binary
+// formats' header and sidecar).
+bool FormatKeepsDiscount(ModelFormat format);
 
 // Reads the file at `path` in the format its extension names. Throws
 // InvalidInput as each reader does (ProbabilitySumError for a row outside

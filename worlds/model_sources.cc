@@ -99,7 +99,9 @@ const std::vector<ModelSource>& ModelSources() {
       FileFormat("mdp", "FILE",
                  "any finite MDP, by the file's extension (any case): .mdp or "
                  ".pomdp the Cassandra text format, .csv rows s,a,s',p,r, "
-                 "else Bellman's JSON (README: 'Worlds and files')",
+                 ".bmdp Bellman's binary format, .petsc the sidecar of PETSc "
+                 "binary files, else Bellman's JSON (README: 'Worlds and "
+                 "files')",
                  ReadModelFile),
       FileFormat("gym", "FILE.json",
                  "a Gymnasium P table dumped to JSON: {\"s\": {\"a\": [[p, "

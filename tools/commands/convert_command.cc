@@ -1,5 +1,6 @@
 #include <boost/program_options.hpp>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,37 +11,39 @@
 #include "bellman/tools/commands/commands.h"
 #include "bellman/tools/process/atomic_file.h"
 #include "bellman/tools/process/progress.h"
+#include "bellman/worlds/binary_format.h"
 #include "bellman/worlds/cassandra_format.h"
 #include "bellman/worlds/csv_format.h"
 #include "bellman/worlds/mdp_json.h"
 #include "bellman/worlds/model_file.h"
+#include "bellman/worlds/petsc_binary.h"
 
 namespace bellman {
 namespace po = boost::program_options;
 
 namespace {
 
-constexpr const char* kFormats[] = {"json", "cassandra", "csv"};
+constexpr ModelFormat kFormats[] = {ModelFormat::kJson, ModelFormat::kCassandra,
+                                    ModelFormat::kCsv, ModelFormat::kBinary,
+                                    ModelFormat::kPetsc};
+constexpr const char* kFormatList = "json, cassandra, csv, bmdp or petsc";
 
 ModelFormat ParseTargetFormat(const std::string& to,
                               const std::string& output) {
   if (to.empty()) {
     if (output.empty() || output == "-" ||
         output.find('.') == std::string::npos) {
-      throw InvalidInput(
-          "--to is needed: json, cassandra or csv (an --output whose "
-          "extension is .json, .mdp, .pomdp or .csv chooses it)");
+      throw InvalidInput(std::string("--to is needed: ") + kFormatList +
+                         " (an --output whose extension is .json, .mdp, "
+                         ".pomdp, .csv, .bmdp or .petsc chooses it)");
     }
     return FormatOfPath(output);
   }
-  for (const char* name : kFormats) {
-    if (to == name) {
-      return to == "json"        ? ModelFormat::kJson
-             : to == "cassandra" ? ModelFormat::kCassandra
-                                 : ModelFormat::kCsv;
-    }
+  for (const ModelFormat format : kFormats) {
+    if (to == FormatName(format)) return format;
   }
-  throw InvalidInput("--to must be json, cassandra or csv, got '" + to + "'");
+  throw InvalidInput(std::string("--to must be ") + kFormatList + ", got '" +
+                     to + "'");
 }
 
 }  // namespace
@@ -53,12 +56,13 @@ int RunConvert(const std::vector<std::string>& args) {
   po::options_description conversion = OptionGroup("Conversion");
   conversion.add_options()(
       "to", po::value(&to)->value_name("FORMAT"),
-      "json, cassandra or csv; default: the --output file's extension")(
+      "json, cassandra, csv, bmdp or petsc; default: the --output file's "
+      "extension")(
       "output,o", po::value(&output)->default_value(output)->value_name("FILE"),
       "the file to write, complete or not at all; - is standard output")(
       "gamma", po::value(&gamma)->value_name("X"),
-      "the discount a Cassandra file declares (default: the source file's "
-      "own; needed when it has none)");
+      "the discount a Cassandra, bmdp or petsc file declares (default: the "
+      "source file's own; Cassandra needs one)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source)).add(conversion);
   po::variables_map variables;
@@ -79,10 +83,16 @@ int RunConvert(const std::vector<std::string>& args) {
           "  actions: go\n  start: here\n  T: go : here : there 1.0\n"
           "  T: go : there : there 1.0\n  R: go : here : there : * 1.0\n"
           "csv (.csv):\n"
-          "  s,a,s',p,r\n  start,here,1\n  here,go,there,1,1\n\n"
+          "  s,a,s',p,r\n  start,here,1\n  here,go,there,1,1\n"
+          "bmdp (.bmdp): Bellman's binary format, the model's own arrays, "
+          "read whole\n  or in ranges of states (docs/formats.md)\n"
+          "petsc (.petsc): PETSc's binary Mat and Vec, STEM.P (P, row s*A + "
+          "a) and\n  STEM.r (r(s,a)), beside the JSON sidecar STEM.petsc "
+          "that --mdp reads\n\n"
           "A terminal state is listed in json, a self-loop with reward 0 in "
-          "cassandra,\nand a state without rows in csv. Only cassandra keeps "
-          "a discount; a\n.pomdp file's observations are dropped (the "
+          "cassandra,\nand a state without rows in csv. Cassandra, bmdp and "
+          "petsc keep a discount; a\n.pomdp file's observations are dropped "
+          "(the "
           "underlying MDP). A built-in world\nor a lake map converts too; its "
           "grid is not kept. The README's 'Worlds and\nfiles' has each format "
           "in full.",
@@ -96,35 +106,68 @@ int RunConvert(const std::vector<std::string>& args) {
     throw InvalidInput("--gamma must be in [0, 1], got " +
                        internal::FormatNumber(gamma));
   }
-  if (gamma_given && format != ModelFormat::kCassandra) {
-    throw InvalidInput(std::string("--gamma applies only with --to cassandra; "
-                                   "the ") +
-                       FormatName(format) + " format has no discount");
+  if (gamma_given && !FormatKeepsDiscount(format)) {
+    throw InvalidInput(
+        std::string("--gamma applies only with --to cassandra, bmdp or "
+                    "petsc; the ") +
+        FormatName(format) + " format has no discount");
   }
   OutputFiles outputs;
-  outputs.Add("--output", output);
+  if (format == ModelFormat::kPetsc) {
+    // Three files, all or none: the sidecar that --mdp reads, and the two
+    // PETSc files beside it.
+    const PetscPaths paths = PetscPathsOf(output);
+    outputs.Add("--output", paths.sidecar);
+    outputs.Add("--output's matrix", paths.matrix);
+    outputs.Add("--output's rewards", paths.rewards);
+  } else {
+    outputs.Add("--output", output);
+  }
   const LoadedModel model = LoadModel(source);
+  const std::optional<double> discount =
+      gamma_given ? std::optional<double>(gamma) : model.discount;
   std::vector<std::string> warnings;
-  std::string text;
   switch (format) {
     case ModelFormat::kCassandra: {
-      if (!gamma_given && !model.discount) {
+      if (!discount) {
         throw InvalidInput(model.name +
                            " declares no discount, which a Cassandra file "
                            "needs: give --gamma");
       }
-      text = WriteCassandra(model.mdp, gamma_given ? gamma : *model.discount,
-                            &warnings);
+      outputs.Set("--output", WriteCassandra(model.mdp, *discount, &warnings));
       break;
     }
     case ModelFormat::kCsv:
-      text = WriteMdpCsv(model.mdp, &warnings);
+      outputs.Set("--output", WriteMdpCsv(model.mdp, &warnings));
       break;
     case ModelFormat::kJson:
-      text = WriteMdpJson(model.mdp);
+      outputs.Set("--output", WriteMdpJson(model.mdp));
       break;
+    case ModelFormat::kBinary:
+      outputs.SetWriter("--output", [&](const ByteSink& sink) {
+        WriteBinaryMdp(model.mdp, discount, sink);
+      });
+      break;
+    case ModelFormat::kPetsc: {
+      const PetscPaths paths = PetscPathsOf(output);
+      outputs.Set("--output", WritePetscSidecar(model.mdp, discount, paths));
+      outputs.SetWriter("--output's matrix", [&](const ByteSink& sink) {
+        WritePetscMatrix(model.mdp, sink);
+      });
+      outputs.SetWriter("--output's rewards", [&](const ByteSink& sink) {
+        WritePetscRewards(model.mdp, sink);
+      });
+      if (!RowsPayOneReward(model.mdp)) {
+        warnings.push_back(
+            model.name +
+            " pays rewards that depend on the next state, which the PETSc "
+            "files keep as their expectation r(s,a) (the same values and "
+            "policies)");
+      }
+      break;
+    }
   }
-  if (model.discount && format != ModelFormat::kCassandra) {
+  if (model.discount && !FormatKeepsDiscount(format)) {
     warnings.push_back(internal::StrFormat(
         "the discount %s of %s is not written: the %s format has none (give "
         "--gamma %s to the commands that read it)",
@@ -142,7 +185,6 @@ int RunConvert(const std::vector<std::string>& args) {
   for (const std::string& warning : warnings) {
     std::cerr << "bellman: warning: " << warning << "\n";
   }
-  outputs.Set("--output", std::move(text));
   outputs.Write();
   return kExitOk;
 }

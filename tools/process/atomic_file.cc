@@ -346,6 +346,7 @@ struct OutputFiles::Output {
   std::string option;
   std::string path;  // as given
   std::string contents;
+  Writer writer;  // when set, in place of `contents`
   bool set = false;
 
   // Filled by Resolve().
@@ -369,6 +370,14 @@ struct OutputFiles::Output {
                          std::strerror(error));
     }
     FailWriting(path, error);
+  }
+  // Hands the bytes to `sink`, in one piece or the writer's.
+  void Emit(const std::function<void(std::string_view)>& sink) const {
+    if (writer) {
+      writer(sink);
+    } else {
+      sink(contents);
+    }
   }
   bool SameFileAs(const Output& other) const {
     return status.st_dev == other.status.st_dev &&
@@ -445,7 +454,9 @@ struct OutputFiles::Output {
       // as any other file the user creates.
       fchmod(fd, 0666 & ~CurrentUmask());
     }
-    if (const int error = WriteAll(fd, contents); error != 0) Fail(error);
+    Emit([&](std::string_view piece) {
+      if (const int error = WriteAll(fd, piece); error != 0) Fail(error);
+    });
     if (fsync(fd) != 0) Fail(errno);
     if (const int error = temporary->Close(); error != 0) Fail(error);
     return temporary;
@@ -459,7 +470,10 @@ struct OutputFiles::Output {
                 O_WRONLY | O_NOCTTY | O_CLOEXEC | (descriptor ? O_APPEND : 0));
     } while (fd < 0 && errno == EINTR);
     if (fd < 0) Fail(errno);
-    const int write_error = WriteAll(fd, contents);
+    int write_error = 0;
+    Emit([&](std::string_view piece) {
+      if (write_error == 0) write_error = WriteAll(fd, piece);
+    });
     // After EINTR the descriptor is closed all the same (Linux).
     const int close_error = close(fd) == 0 || errno == EINTR ? 0 : errno;
     if (write_error != 0) Fail(write_error);
@@ -472,8 +486,9 @@ struct OutputFiles::Output {
   void WriteStandardOutput() const {
     const PipeSignalHeld held;
     errno = 0;
-    std::cout.write(contents.data(),
-                    static_cast<std::streamsize>(contents.size()));
+    Emit([](std::string_view piece) {
+      std::cout.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    });
     std::cout.flush();
     if (!std::cout) Fail(errno != 0 ? errno : EIO);
   }
@@ -515,6 +530,12 @@ const std::string& OutputFiles::path(const std::string& option) const {
 void OutputFiles::Set(const std::string& option, std::string contents) {
   Output& output = outputs_[IndexOf(option)];
   output.contents = std::move(contents);
+  output.set = true;
+}
+
+void OutputFiles::SetWriter(const std::string& option, Writer write) {
+  Output& output = outputs_[IndexOf(option)];
+  output.writer = std::move(write);
   output.set = true;
 }
 

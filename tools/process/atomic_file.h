@@ -1,6 +1,7 @@
 #ifndef BELLMAN_TOOLS_PROCESS_ATOMIC_FILE_H_
 #define BELLMAN_TOOLS_PROCESS_ATOMIC_FILE_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -79,6 +80,12 @@ class OutputFiles {
   const std::string& path(const std::string& option) const;
   // The bytes of the output of `option`, which must have been added.
   void Set(const std::string& option, std::string contents);
+  // The same for bytes too large to hold in memory beside what they come
+  // from: Write() calls `write` once for each output, and `write` hands the
+  // bytes to the sink it is given in pieces, in order.
+  using Writer = std::function<void(const std::function<void(
+      std::string_view)>& sink)>;
+  void SetWriter(const std::string& option, Writer write);
   // Writes every output, each of which must have been Set().
   void Write();
 
