@@ -366,6 +366,34 @@ TEST_F(OutputFilesTest, AFullDeviceChangesNoFile) {
   EXPECT_EQ(Entries(), std::vector<std::string>{"kept.json"});
 }
 
+// A writer's pieces arrive in order, in every kind of output; a writer that
+// fails leaves the file as it was and no temporary file.
+TEST_F(OutputFilesTest, AWriterStreamsItsPieces) {
+  const fs::path kept = WriteFile("kept.bin", "old");
+  const auto pieces = [](const std::function<void(std::string_view)>& sink) {
+    for (int k = 0; k < 3; ++k) sink(std::string(1 << 20, 'a' + k));
+  };
+  OutputFiles outputs;
+  outputs.Add("--output", kept.string());
+  outputs.Add("--plot", "/dev/null");
+  outputs.SetWriter("--output", pieces);
+  outputs.SetWriter("--plot", pieces);
+  outputs.Write();
+  EXPECT_EQ(ReadFile(kept), std::string(1 << 20, 'a') +
+                                std::string(1 << 20, 'b') +
+                                std::string(1 << 20, 'c'));
+  OutputFiles failing;
+  failing.Add("--output", kept.string());
+  failing.SetWriter("--output",
+                    [](const std::function<void(std::string_view)>& sink) {
+                      sink("partial");
+                      throw InvalidInput("the model changed");
+                    });
+  EXPECT_EQ(ErrorOf([&] { failing.Write(); }), "the model changed");
+  EXPECT_EQ(ReadFile(kept).size(), size_t{3} << 20);
+  EXPECT_EQ(Entries(), std::vector<std::string>{"kept.bin"});
+}
+
 // A FIFO is written, not replaced: its reader gets every byte (more than a
 // pipe holds at once), and it is still a FIFO.
 TEST_F(OutputFilesTest, AFifoIsWrittenInPlace) {
