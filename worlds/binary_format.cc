@@ -459,11 +459,21 @@ ModelFile ReadWhole(const ByteSource& source, double row_sum_tolerance) {
                   "ranges can take it",
                   static_cast<long long>(header.num_entries)));
   }
-  // The builder's 20 bytes an entry, and the rows' offsets, rewards and a
-  // planner's few vectors a state.
+  // Checked first: bytes that no section holds need not be read.
+  if (!header.state_names && !header.action_names &&
+      source.Size() > reader.layout().names) {
+    reader.Fail(
+        StrFormat("%llu bytes after the end of the model at byte %llu",
+                  static_cast<ull>(source.Size() - reader.layout().names),
+                  static_cast<ull>(reader.layout().names)));
+  }
+  // The builder's 20 bytes an entry, the rows' offsets and rewards, a
+  // planner's few vectors a state, and the names twice (read, then kept).
+  const double names_bytes =
+      static_cast<double>(source.Size() - reader.layout().names);
   CheckFitsInMemory(20.0 * header.num_entries +
                         16.0 * static_cast<double>(reader.num_rows()) +
-                        48.0 * S,
+                        48.0 * S + 2.0 * names_bytes,
                     source.name(),
                     StrFormat("its model of %d states and %lld transitions", S,
                               static_cast<long long>(header.num_entries)));
@@ -506,6 +516,12 @@ BinaryRows ReadRows(const ByteSource& source, int first_state, int end_state,
   rows.end_state = end_state;
   const int n = end_state - first_state;
   const int64_t num_rows = static_cast<int64_t>(n) * A;
+  const std::string range =
+      StrFormat("the rows of states [%d, %d)", first_state, end_state);
+  // The range's rows and states before any of them is allocated (a file of
+  // empty rows holds billions of them in little disk); its entries once the
+  // offsets have counted them.
+  CheckFitsInMemory(24.0 * num_rows + 9.0 * n, source.name(), range);
   rows.terminal = reader.ReadTerminal(first_state, end_state);
   rows.start = reader.ReadStart(first_state, end_state);
   // Each row's length from the offsets of its action's block, into place
@@ -524,9 +540,8 @@ BinaryRows ReadRows(const ByteSource& source, int first_state, int end_state,
     rows.row_offsets[r + 1] += rows.row_offsets[r];
   }
   const int64_t entries = rows.row_offsets.back();
-  CheckFitsInMemory(
-      12.0 * entries + 16.0 * num_rows, source.name(),
-      StrFormat("the rows of states [%d, %d)", first_state, end_state));
+  CheckFitsInMemory(12.0 * entries + 16.0 * num_rows + 9.0 * n, source.name(),
+                    range);
   rows.next_states.resize(static_cast<size_t>(entries));
   rows.probabilities.resize(static_cast<size_t>(entries));
   rows.expected_rewards.assign(static_cast<size_t>(num_rows), 0.0);
