@@ -92,7 +92,9 @@ struct Sidecar {
   std::string matrix;
   std::string rewards;
   std::vector<int> terminal;
-  std::vector<double> start;  // empty: state 0
+  // rho's nonzero entries as given (repeats add); none: state 0. Kept as
+  // pairs until the files have shown that S states are real.
+  std::vector<std::pair<int, double>> start;
   std::optional<double> discount;
   std::vector<std::string> state_names;
   std::vector<std::string> action_names;
@@ -150,7 +152,6 @@ class SidecarReader {
       if (!start.is_array()) {
         Fail("\"start\" must be an array of [state, probability] pairs");
       }
-      sidecar.start.assign(static_cast<size_t>(S), 0.0);
       for (size_t k = 0; k < start.size(); ++k) {
         const std::string place = StrFormat("start[%zu]", k);
         if (!start[k].is_array() || start[k].size() != 2 ||
@@ -158,7 +159,7 @@ class SidecarReader {
           Fail(place + " must be a pair [state, probability]");
         }
         const int s = Index(start[k][0], S, place);
-        sidecar.start[s] += start[k][1].get<double>();
+        sidecar.start.emplace_back(s, start[k][1].get<double>());
       }
     }
     if (document.contains("discount")) {
@@ -360,7 +361,11 @@ ModelFile ReadModel(const Sidecar& sidecar, const std::string& source,
     }
     entry += count;
   }
-  if (!sidecar.start.empty()) builder.SetStartDistribution(sidecar.start);
+  if (!sidecar.start.empty()) {
+    std::vector<double> start(static_cast<size_t>(S), 0.0);
+    for (const auto& [s, p] : sidecar.start) start[s] += p;
+    builder.SetStartDistribution(std::move(start));
+  }
   if (!sidecar.state_names.empty()) builder.SetStateNames(sidecar.state_names);
   if (!sidecar.action_names.empty()) {
     builder.SetActionNames(sidecar.action_names);
