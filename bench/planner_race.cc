@@ -15,6 +15,9 @@
 //   --repetitions R    runs of each method; the best time is kept (1)
 //   --time-limit S     a planner still running after S seconds is stopped
 //                      and shown as such (600)
+//   --planners A,B     only these planners of the registry (default: all);
+//                      the hand 2-thread Jacobi loop always runs, for the
+//                      ratios
 //   --per-sweep K      instead: K sweeps of value iteration on one thread,
 //                      Bellman's (timed between its on_iteration calls) beside
 //                      the hand loop's, per sweep
@@ -31,6 +34,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -53,6 +57,7 @@ struct RaceOptions {
   double time_limit = 600.0;
   int per_sweep = 0;
   int layout = 0;
+  std::vector<std::string> planners;  // empty: every planner
   std::vector<int> sides;
 };
 
@@ -216,13 +221,19 @@ bool Race(const Mdp& mdp, const RaceOptions& race) {
   }
   std::vector<Run> runs;
   runs.push_back(HandRun("hand jacobi", 2, race.repetitions, jacobi));
-  runs.push_back(HandRun("hand jacobi", 1, race.repetitions, jacobi));
-  runs.push_back(
-      HandRun("hand gauss-seidel", 1, race.repetitions, gauss_seidel));
-  runs.push_back(
-      HandRun("hand gauss-seidel (blocks)", 2, race.repetitions, gauss_seidel));
+  const bool every_planner = race.planners.empty();
+  if (every_planner) {
+    runs.push_back(HandRun("hand jacobi", 1, race.repetitions, jacobi));
+    runs.push_back(
+        HandRun("hand gauss-seidel", 1, race.repetitions, gauss_seidel));
+    runs.push_back(HandRun("hand gauss-seidel (blocks)", 2, race.repetitions,
+                           gauss_seidel));
+  }
   for (const Planner& planner : Planners()) {
-    runs.push_back(PlannerRun(planner, mdp, race));
+    if (every_planner || std::find(race.planners.begin(), race.planners.end(),
+                                   planner.name) != race.planners.end()) {
+      runs.push_back(PlannerRun(planner, mdp, race));
+    }
   }
   std::printf("%-28s %7s %10s %10s %10s %10s %10s %10s %7s\n", "method",
               "threads", "iterations", "seconds", "cpu s", "ms/iter", "bound",
@@ -374,6 +385,11 @@ RaceOptions ParseOptions(int argc, char** argv) {
         race.time_limit = ParseDouble(value, "--time-limit");
       } else if (flag == "--layout") {
         race.layout = ParseInt(value, "--layout");
+      } else if (flag == "--planners") {
+        std::stringstream names(value);
+        for (std::string name; std::getline(names, name, ',');) {
+          race.planners.push_back(FindPlanner(name).name);
+        }
       } else if (flag == "--per-sweep") {
         race.per_sweep = ParseInt(value, "--per-sweep");
       } else {

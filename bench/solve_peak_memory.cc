@@ -51,8 +51,9 @@ int Run(int argc, char** argv) {
   Report("model", stopwatch);
   const PlanningResult result = RunPlanner(planner, mdp, options);
   Report("solve", stopwatch);
-  std::printf("%dx%d lake: %d states, %lld entries; %s\n", side, side,
-              mdp.num_states(), static_cast<long long>(mdp.num_entries()),
+  std::printf("%dx%d lake: %d states, %lld entries, rewards per %s; %s\n", side,
+              side, mdp.num_states(), static_cast<long long>(mdp.num_entries()),
+              mdp.rewards().by_next_state().empty() ? "entry" : "next state",
               result.summary.BriefReport().c_str());
   return result.summary.converged() ? 0 : 2;
 }

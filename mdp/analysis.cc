@@ -143,7 +143,7 @@ std::string FormatExactly(double value) {
 void CheckValueRange(const Mdp& mdp, double gamma, int horizon,
                      double headroom) {
   // r(s,a) is a mean of the r(s,a,s'), so the stored outcomes bound it.
-  const std::span<const double> rewards = mdp.rewards();
+  const EntryRewards rewards = mdp.rewards();
   const auto largest = std::max_element(
       rewards.begin(), rewards.end(),
       [](double x, double y) { return std::abs(x) < std::abs(y); });

@@ -38,7 +38,7 @@ Outcome Mdp::Step(int s, int a, Rng& rng) const {
     if (u < cumulative) break;
   }
   const int next = next_states_[k];
-  return Outcome{next, rewards_[k], is_terminal(next)};
+  return Outcome{next, rewards()[k], is_terminal(next)};
 }
 
 int Mdp::SampleStartState(Rng& rng) const {

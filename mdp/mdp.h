@@ -1,7 +1,9 @@
 #ifndef BELLMAN_MDP_MDP_H_
 #define BELLMAN_MDP_MDP_H_
 
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <optional>
 #include <span>
 #include <string>
@@ -42,6 +44,77 @@ class DenseTransitions {
   std::vector<double> values_;  // index (s * A + a) * S + s'
 };
 
+// r(s,a,s') of each entry of an Mdp, in entry order, read-only (see
+// Mdp::rewards()). Where every entry into a next state pays the same reward,
+// as on the lakes (a hole's or the goal's reward is paid on entering it), the
+// rewards are stored once per next state (S doubles) and looked up through
+// the entry's next state; otherwise once per entry. Both read alike.
+class EntryRewards {
+ public:
+  class Iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = double;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = double;
+
+    Iterator() = default;
+    double operator*() const { return (*rewards_)[k_]; }
+    Iterator& operator++() {
+      ++k_;
+      return *this;
+    }
+    Iterator operator++(int) {
+      Iterator before = *this;
+      ++k_;
+      return before;
+    }
+    difference_type operator-(const Iterator& other) const {
+      return k_ - other.k_;
+    }
+    bool operator==(const Iterator& other) const { return k_ == other.k_; }
+
+   private:
+    friend class EntryRewards;
+    Iterator(const EntryRewards* rewards, int64_t k)
+        : rewards_(rewards), k_(k) {}
+    const EntryRewards* rewards_ = nullptr;
+    int64_t k_ = 0;
+  };
+
+  double operator[](int64_t k) const {
+    return per_entry_ != nullptr ? per_entry_[k]
+                                 : by_next_state_[next_states_[k]];
+  }
+  int64_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  Iterator begin() const { return Iterator(this, 0); }
+  Iterator end() const { return Iterator(this, size_); }
+  // The per-next-state form's array (r by s'), or empty where the rewards
+  // are stored per entry.
+  std::span<const double> by_next_state() const {
+    return per_entry_ != nullptr
+               ? std::span<const double>()
+               : std::span<const double>(by_next_state_, by_next_state_size_);
+  }
+
+ private:
+  friend class Mdp;
+  EntryRewards(const double* per_entry, const int32_t* next_states,
+               std::span<const double> by_next_state, int64_t size)
+      : per_entry_(per_entry),
+        next_states_(next_states),
+        by_next_state_(by_next_state.data()),
+        by_next_state_size_(by_next_state.size()),
+        size_(size) {}
+  const double* per_entry_;  // null in the per-next-state form
+  const int32_t* next_states_;
+  const double* by_next_state_;
+  size_t by_next_state_size_;
+  int64_t size_;
+};
+
 // A finite MDP: S states, A actions, transition probabilities P(s'|s,a), a
 // reward r(s,a,s') paid on each transition, terminal (absorbing) states, and a
 // start distribution rho. Built once by MdpBuilder, then read-only and cheap to
@@ -50,7 +123,8 @@ class DenseTransitions {
 // Storage. The transitions are one row-major CSR matrix of A*S rows and S
 // columns, action-major: row a*S + s holds P(.|s,a). Its entries are sorted by
 // next state, duplicates merged, zero probabilities dropped; a parallel array
-// holds the reward r(s,a,s') of each entry. For S = 2, A = 2, state 1
+// gives the reward r(s,a,s') of each entry (EntryRewards: stored per next
+// state where the rewards allow, else per entry). For S = 2, A = 2, state 1
 // terminal, action 0 from state 0 staying with probability 0.25 (reward 0) and
 // moving to 1 with 0.75 (reward 1), action 1 moving to 1 surely (reward -1):
 //
@@ -90,7 +164,12 @@ class Mdp {
   std::span<const int32_t> row_offsets() const { return row_offsets_; }
   std::span<const int32_t> next_states() const { return next_states_; }
   std::span<const double> probabilities() const { return probabilities_; }
-  std::span<const double> rewards() const { return rewards_; }
+  // r(s,a,s') of entry k is rewards()[k]. Planners need only r(s,a), below.
+  EntryRewards rewards() const {
+    return EntryRewards(
+        rewards_by_next_state_.empty() ? rewards_.data() : nullptr,
+        next_states_.data(), rewards_by_next_state_, num_entries());
+  }
   // r(s,a) = sum over s' of P(s'|s,a) r(s,a,s'), one per row (index a*S + s).
   std::span<const double> expected_rewards() const { return expected_rewards_; }
   double expected_reward(int s, int a) const {
@@ -142,7 +221,10 @@ class Mdp {
   std::vector<int32_t> row_offsets_;
   std::vector<int32_t> next_states_;
   std::vector<double> probabilities_;
+  // One of the two holds the rewards: r(s,a,s') per entry, or by s' (then
+  // rewards_ is empty; see EntryRewards).
   std::vector<double> rewards_;
+  std::vector<double> rewards_by_next_state_;
   std::vector<double> expected_rewards_;
   std::vector<uint8_t> terminal_;
   std::vector<double> start_;

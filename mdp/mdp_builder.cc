@@ -1,6 +1,7 @@
 #include "bellman/mdp/mdp_builder.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -30,6 +31,9 @@ MdpBuilder::MdpBuilder(int num_states, int num_actions)
         num_states, num_actions));
   }
   terminal_.assign(num_states, 0);
+  internal::AssignOnHugePages(reward_by_next_state_,
+                              static_cast<size_t>(num_states),
+                              std::numeric_limits<double>::quiet_NaN());
   internal::AssignOnHugePages(
       row_offsets_, static_cast<size_t>(num_states) * num_actions + 1, 0);
 }
@@ -46,7 +50,9 @@ void MdpBuilder::FailSum(const std::string& message) const {
 void MdpBuilder::Reserve(int64_t num_outcomes) {
   internal::ReserveOnHugePages(next_states_, num_outcomes);
   internal::ReserveOnHugePages(probabilities_, num_outcomes);
-  internal::ReserveOnHugePages(rewards_, num_outcomes);
+  if (rewards_per_outcome_)
+    internal::ReserveOnHugePages(rewards_, num_outcomes);
+  reserved_outcomes_ = num_outcomes;
 }
 
 void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
@@ -78,6 +84,15 @@ void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
       static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
     Fail("more than 2^31 - 1 outcomes: the model would be too large to index");
   }
+  if (!rewards_per_outcome_) {
+    double& shared = reward_by_next_state_[next_state];
+    if (std::isnan(shared)) {
+      shared = reward;
+    } else if (std::bit_cast<uint64_t>(shared) !=
+               std::bit_cast<uint64_t>(reward)) {
+      StoreRewardsPerOutcome();
+    }
+  }
   const int32_t row = a * num_states_ + s;
   if (in_row_order_ && row < last_row_) RecordRowsOfOutcomes();
   if (!in_row_order_) row_of_outcome_.push_back(row);
@@ -85,7 +100,20 @@ void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
   ++row_offsets_[row + 1];
   next_states_.push_back(next_state);
   probabilities_.push_back(probability);
-  rewards_.push_back(reward);
+  if (rewards_per_outcome_) rewards_.push_back(reward);
+}
+
+// Gives each outcome so far its reward (the one of its next state), from
+// which the rewards are kept per outcome.
+void MdpBuilder::StoreRewardsPerOutcome() {
+  internal::ReserveOnHugePages(
+      rewards_, std::max<size_t>(static_cast<size_t>(reserved_outcomes_),
+                                 next_states_.size() + 1));
+  for (const int32_t next : next_states_) {
+    rewards_.push_back(reward_by_next_state_[next]);
+  }
+  reward_by_next_state_ = {};
+  rewards_per_outcome_ = true;
 }
 
 void MdpBuilder::SetTerminal(int s) {
@@ -155,12 +183,12 @@ void MdpBuilder::SortIntoRowOrder() {
   std::partial_sum(row_offsets_.begin(), row_offsets_.end(), position.begin());
   const size_t n = row_of_outcome_.size();
   std::vector<int32_t> next(n);
-  std::vector<double> probabilities(n), rewards(n);
+  std::vector<double> probabilities(n), rewards(rewards_per_outcome_ ? n : 0);
   for (size_t i = 0; i < n; ++i) {
     const int64_t to = position[row_of_outcome_[i]]++;
     next[to] = next_states_[i];
     probabilities[to] = probabilities_[i];
-    rewards[to] = rewards_[i];
+    if (rewards_per_outcome_) rewards[to] = rewards_[i];
   }
   row_of_outcome_ = {};
   next_states_ = std::move(next);
@@ -183,7 +211,7 @@ void MdpBuilder::CompactRows() {
   // input.
   std::vector<size_t> order;
   std::vector<int32_t> next;
-  std::vector<double> p, pr;
+  std::vector<double> p, merged_rewards;
   for (int64_t row = 0; row < num_rows; ++row) {
     const int s = static_cast<int>(row % num_states_);
     const int a = static_cast<int>(row / num_states_);
@@ -223,26 +251,34 @@ void MdpBuilder::CompactRows() {
     size_t k = 0;
     next.clear();
     p.clear();
-    pr.clear();
+    merged_rewards.clear();
     while (k < order.size()) {
       const int32_t target = next_states_[order[k]];
+      const double first_reward = RewardOfOutcome(order[k]);
       double probability = 0.0;
       double weighted_reward = 0.0;
+      bool same_reward = true;
       for (; k < order.size() && next_states_[order[k]] == target; ++k) {
+        const double reward = RewardOfOutcome(order[k]);
         probability += probabilities_[order[k]];
-        weighted_reward += probabilities_[order[k]] * rewards_[order[k]];
+        weighted_reward += probabilities_[order[k]] * reward;
+        same_reward = same_reward && std::bit_cast<uint64_t>(reward) ==
+                                         std::bit_cast<uint64_t>(first_reward);
       }
       sum += probability;
       if (probability == 0.0) continue;
       next.push_back(target);
       p.push_back(probability);
-      pr.push_back(weighted_reward);
+      // The mean of equal rewards is that reward, which the division would
+      // round: the per-state and per-outcome forms keep it exactly alike.
+      merged_rewards.push_back(same_reward ? first_reward
+                                           : weighted_reward / probability);
     }
     CheckRowSum(s, a, sum);
     for (size_t i = 0; i < next.size(); ++i) {
       next_states_[write] = next[i];
       probabilities_[write] = p[i] / sum;
-      rewards_[write] = pr[i] / p[i];
+      if (rewards_per_outcome_) rewards_[write] = merged_rewards[i];
       ++write;
     }
     row_offsets_[row + 1] = static_cast<int32_t>(write);
@@ -251,7 +287,7 @@ void MdpBuilder::CompactRows() {
   // the arrays, doubling the peak memory for a moment.
   next_states_.resize(write);
   probabilities_.resize(write);
-  rewards_.resize(write);
+  if (rewards_per_outcome_) rewards_.resize(write);
 }
 
 void MdpBuilder::CheckRowSum(int s, int a, double sum) const {
@@ -322,14 +358,23 @@ Mdp MdpBuilder::Build() && {
   mdp.num_actions_ = num_actions_;
   mdp.next_states_ = std::move(next_states_);
   mdp.probabilities_ = std::move(probabilities_);
-  mdp.rewards_ = std::move(rewards_);
+  if (rewards_per_outcome_) {
+    mdp.rewards_ = std::move(rewards_);
+  } else {
+    // States no outcome enters: their reward is never read.
+    for (double& reward : reward_by_next_state_) {
+      if (std::isnan(reward)) reward = 0.0;
+    }
+    mdp.rewards_by_next_state_ = std::move(reward_by_next_state_);
+  }
+  const EntryRewards rewards = mdp.rewards();
   const int64_t num_rows = static_cast<int64_t>(S) * num_actions_;
   internal::AssignOnHugePages(mdp.expected_rewards_, num_rows, 0.0);
   for (int64_t row = 0; row < num_rows; ++row) {
     double r = 0.0;
     for (int32_t k = mdp.row_offsets_[row]; k < mdp.row_offsets_[row + 1];
          ++k) {
-      r += mdp.probabilities_[k] * mdp.rewards_[k];
+      r += mdp.probabilities_[k] * rewards[k];
     }
     mdp.expected_rewards_[row] = r;
   }

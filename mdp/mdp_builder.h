@@ -29,10 +29,14 @@ namespace bellman {
 // offending value, prefixed by the context; a sum outside the row-sum
 // tolerance throws its subclass ProbabilitySumError.
 //
-// Memory: 20 bytes per outcome and 4 per (s, a) while building, when outcomes
-// come in row order (all of action 0 by state, then action 1, ...): they are
-// then compacted in place, and the arrays become the model's. Any other order
-// costs 4 more bytes per outcome and one more copy. Reserve() avoids regrowth.
+// Memory: 12 bytes per outcome, 4 per (s, a) and 8 per state while building,
+// when outcomes come in row order (all of action 0 by state, then action 1,
+// ...) and every outcome into a state has the same reward (bit for bit; as on
+// the lakes): they are then compacted in place, the arrays become the model's,
+// and the rewards stay one per state (EntryRewards). The first outcome whose
+// reward differs from an earlier one's into the same state turns the rewards
+// into 8 bytes per outcome; outcomes out of row order cost 4 more bytes per
+// outcome and one more copy. Reserve() avoids regrowth.
 class MdpBuilder {
  public:
   MdpBuilder(int num_states, int num_actions);
@@ -75,6 +79,11 @@ class MdpBuilder {
   [[noreturn]] void Fail(const std::string& message) const;
   [[noreturn]] void FailSum(const std::string& message) const;
   void RecordRowsOfOutcomes();
+  void StoreRewardsPerOutcome();
+  double RewardOfOutcome(size_t i) const {
+    return rewards_per_outcome_ ? rewards_[i]
+                                : reward_by_next_state_[next_states_[i]];
+  }
   void SortIntoRowOrder();
   void CompactRows();
 
@@ -93,7 +102,12 @@ class MdpBuilder {
   std::vector<int32_t> row_of_outcome_;
   std::vector<int32_t> next_states_;
   std::vector<double> probabilities_;
+  // The reward of every outcome into s' while they all agree (NaN: none yet),
+  // until one disagrees; from then on rewards_ holds one per outcome.
+  bool rewards_per_outcome_ = false;
+  std::vector<double> reward_by_next_state_;
   std::vector<double> rewards_;
+  int64_t reserved_outcomes_ = 0;
   std::vector<uint8_t> terminal_;
   std::vector<double> start_;
   std::vector<std::string> state_names_;

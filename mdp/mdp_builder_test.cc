@@ -30,6 +30,9 @@ template <typename T>
 std::vector<T> ToVector(std::span<const T> values) {
   return std::vector<T>(values.begin(), values.end());
 }
+std::vector<double> ToVector(const EntryRewards& values) {
+  return std::vector<double>(values.begin(), values.end());
+}
 
 // One stored outcome of a CSR row.
 struct StoredOutcome {
@@ -199,15 +202,22 @@ Mdp BuildFrom(const std::vector<RawOutcome>& outcomes) {
   return std::move(builder).Build();
 }
 
+// Fisher-Yates.
+std::vector<RawOutcome> Shuffled(std::vector<RawOutcome> outcomes,
+                                 uint64_t seed) {
+  Rng rng(seed);
+  for (size_t i = outcomes.size() - 1; i > 0; --i) {
+    std::swap(outcomes[i], outcomes[UniformIndex(rng, i + 1)]);
+  }
+  return outcomes;
+}
+
 class MdpBuilderOrderTest : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(MdpBuilderOrderTest, ShuffledInputGivesTheSameMdpAsRowOrderedInput) {
   const std::vector<RawOutcome> in_order = RandomRawOutcomes(GetParam());
-  std::vector<RawOutcome> shuffled = in_order;
-  Rng rng(GetParam() + 1000);
-  for (size_t i = shuffled.size() - 1; i > 0; --i) {  // Fisher-Yates
-    std::swap(shuffled[i], shuffled[UniformIndex(rng, i + 1)]);
-  }
+  const std::vector<RawOutcome> shuffled =
+      Shuffled(in_order, GetParam() + 1000);
   bool out_of_row_order = false;
   for (size_t i = 1; i < shuffled.size(); ++i) {
     const auto row = [](const RawOutcome& o) { return o.a * 8 + o.s; };
@@ -221,9 +231,8 @@ TEST_P(MdpBuilderOrderTest, ShuffledInputGivesTheSameMdpAsRowOrderedInput) {
 // and r = their p-weighted mean; r(s,a) = sum of p r over the raw pieces. Rows
 // sum to 1 up to rounding, so the rescaling moves values by a few ulps: 1e-14
 // absolute.
-TEST_P(MdpBuilderOrderTest, MergedModelMatchesTheDefinition) {
-  const std::vector<RawOutcome> outcomes = RandomRawOutcomes(GetParam());
-  const Mdp mdp = BuildFrom(outcomes);
+void ExpectTheDefinition(const std::vector<RawOutcome>& outcomes,
+                         const Mdp& mdp) {
   std::map<std::pair<int, int>, std::map<int, std::pair<double, double>>> rows;
   std::map<std::pair<int, int>, double> expected_reward;
   for (const RawOutcome& o : outcomes) {
@@ -250,6 +259,87 @@ TEST_P(MdpBuilderOrderTest, MergedModelMatchesTheDefinition) {
     }
     EXPECT_NEAR(mdp.expected_reward(s, a), expected_reward[sa], 1e-14);
   }
+}
+
+TEST_P(MdpBuilderOrderTest, MergedModelMatchesTheDefinition) {
+  const std::vector<RawOutcome> outcomes = RandomRawOutcomes(GetParam());
+  ExpectTheDefinition(outcomes, BuildFrom(outcomes));
+}
+
+// The raw outcomes with rewards that depend on the next state alone, zero
+// probability pieces included: r(s,a,s') = 0.1 s' - 0.3.
+std::vector<RawOutcome> RewardsOfTheNextState(
+    std::vector<RawOutcome> outcomes) {
+  for (RawOutcome& o : outcomes) o.reward = 0.1 * o.next - 0.3;
+  return outcomes;
+}
+
+// Such rewards are kept once per state, and every entry reads its own, bit
+// for bit (a merged entry's mean of equal rewards is that reward, not a
+// rounded quotient), in row order or not.
+TEST_P(MdpBuilderOrderTest, RewardsOfTheNextStateAloneAreKeptOncePerState) {
+  const std::vector<RawOutcome> outcomes =
+      RewardsOfTheNextState(RandomRawOutcomes(GetParam()));
+  for (const std::vector<RawOutcome>& order :
+       {outcomes, Shuffled(outcomes, GetParam() + 1000)}) {
+    const Mdp mdp = BuildFrom(order);
+    EXPECT_EQ(mdp.rewards().by_next_state().size(), 8u);
+    ASSERT_EQ(mdp.rewards().size(), mdp.num_entries());
+    for (int64_t k = 0; k < mdp.num_entries(); ++k) {
+      EXPECT_EQ(mdp.rewards()[k], 0.1 * mdp.next_states()[k] - 0.3);
+    }
+    ExpectTheDefinition(order, mdp);
+  }
+}
+
+// One outcome whose reward differs from an earlier one's into the same state,
+// early, midway or last, in row order or not: from then on the rewards are
+// kept per entry, and the model is the definition's all the same.
+TEST_P(MdpBuilderOrderTest, ADifferingRewardKeepsTheRewardsPerEntry) {
+  const std::vector<RawOutcome> base =
+      RewardsOfTheNextState(RandomRawOutcomes(GetParam()));
+  for (const size_t changed : {size_t{1}, base.size() / 2, base.size() - 1}) {
+    std::vector<RawOutcome> outcomes = base;
+    // The first outcome from `changed` on (else the last before it) of
+    // positive probability into a state entered before it.
+    const auto qualifies = [&](size_t i) {
+      if (outcomes[i].probability == 0.0) return false;
+      for (size_t j = 0; j < i; ++j) {
+        if (outcomes[j].next == outcomes[i].next) return true;
+      }
+      return false;
+    };
+    size_t at = changed;
+    while (at < outcomes.size() && !qualifies(at)) ++at;
+    if (at == outcomes.size()) {
+      at = changed;
+      while (at > 0 && !qualifies(at)) --at;
+    }
+    ASSERT_TRUE(qualifies(at)) << "no outcome to change";
+    outcomes[at].reward += 0.5;
+    for (const std::vector<RawOutcome>& order :
+         {outcomes, Shuffled(outcomes, GetParam() + 2000)}) {
+      const Mdp mdp = BuildFrom(order);
+      EXPECT_TRUE(mdp.rewards().by_next_state().empty());
+      ExpectTheDefinition(order, mdp);
+    }
+  }
+}
+
+// Zero-probability outcomes with another reward force the per-entry form but
+// change no entry (they lead where (0, 0) has no other outcome, so they are
+// dropped unmerged): the two forms give the same model to the last bit.
+TEST_P(MdpBuilderOrderTest, BothFormsOfTheRewardsGiveTheSameModel) {
+  const std::vector<RawOutcome> by_state =
+      RewardsOfTheNextState(RandomRawOutcomes(GetParam()));
+  std::vector<RawOutcome> forced = by_state;
+  forced.push_back({0, 0, 0, 0.0, 99.0});
+  forced.push_back({0, 0, 2, 0.0, 99.0});
+  const Mdp per_state = BuildFrom(by_state);
+  const Mdp per_entry = BuildFrom(forced);
+  ASSERT_FALSE(per_state.rewards().by_next_state().empty());
+  ASSERT_TRUE(per_entry.rewards().by_next_state().empty());
+  ExpectIdenticalMdps(per_state, per_entry);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, MdpBuilderOrderTest,

@@ -59,6 +59,9 @@ template <typename T>
 std::vector<T> ToVector(std::span<const T> values) {
   return std::vector<T>(values.begin(), values.end());
 }
+std::vector<double> ToVector(const EntryRewards& values) {
+  return std::vector<double>(values.begin(), values.end());
+}
 
 // (s, a, s2) -> (p, r) over the stored CSR entries.
 using Entries = std::map<std::tuple<int, int, int>, std::pair<double, double>>;

@@ -669,7 +669,7 @@ TransitionTable ExpectedTransitions(const Mdp& mdp,
                                            nu.size(), mdp.num_states()));
   }
   const internal::CsrView model(mdp);
-  const std::span<const double> rewards = mdp.rewards();
+  const EntryRewards rewards = mdp.rewards();
   TransitionTable table;
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (mdp.is_terminal(s) || !(nu[s] > 0.0)) continue;
