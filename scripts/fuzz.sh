@@ -15,7 +15,7 @@ build_dir=${BELLMAN_FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${1:-30}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli lp cassandra csv binary); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(lake_map mdp_json gym_json policy cli lp cassandra csv csr_arrays binary); fi
 
 fuzzers=()
 for target in "${targets[@]}"; do fuzzers+=("${target}_fuzzer"); done
