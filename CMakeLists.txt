@@ -22,6 +22,17 @@ option(BELLMAN_INSTALL "Install the headers, libraries, bellman and the CMake pa
 # python3-numpy (scripts/setup.sh installs them).
 option(BELLMAN_PYTHON "Build the Python module bellman (python/)" ${PROJECT_IS_TOP_LEVEL})
 
+# The distributed engine (`solve --engine petsc`, engine/petsc/): on where PETSc
+# is found (Debian's petsc-dev, with OpenMPI; scripts/setup.sh installs them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSc QUIET IMPORTED_TARGET PETSc)
+option(BELLMAN_WITH_PETSC "Build the PETSc/MPI engine (solve --engine petsc)" ${PETSc_FOUND})
+if(BELLMAN_WITH_PETSC AND NOT PETSc_FOUND)
+  message(FATAL_ERROR "BELLMAN_WITH_PETSC is on but pkg-config finds no PETSc (petsc-dev)")
+elseif(NOT BELLMAN_WITH_PETSC)
+  message(STATUS "Bellman: without the PETSc engine (no PETSc found, or BELLMAN_WITH_PETSC=OFF)")
+endif()
+
 option(BELLMAN_SANITIZE
        "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests in CI)" OFF)
 option(BELLMAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
@@ -86,6 +97,7 @@ add_subdirectory(mdp)
 add_subdirectory(backends)
 add_subdirectory(worlds)
 add_subdirectory(algorithms)
+add_subdirectory(engine)
 add_subdirectory(tools)
 if(BELLMAN_PYTHON)
   add_subdirectory(python)

@@ -23,6 +23,7 @@ packages=(
   python3-numpy python3-scipy   # its arrays in and out
   python3-pytest                # its tests
   chromium                      # tests: the report opened in a headless browser
+  petsc-dev openmpi-bin libopenmpi-dev  # the distributed engine (--engine petsc) and mpirun
 )
 
 missing=()

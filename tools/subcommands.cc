@@ -112,6 +112,8 @@ int RunBellman(const std::vector<std::string>& args) {
   const std::vector<std::string> command_args(args.begin() + 1, args.end());
   try {
     return command->run(command_args);
+  } catch (const ErrorReportedByRankZero&) {
+    return kExitError;
   } catch (const boost::program_options::error& e) {
     std::cerr << "bellman " << name << ": error: " << e.what()
               << " (see `bellman " << name << " --help`)\n";

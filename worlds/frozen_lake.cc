@@ -22,8 +22,8 @@ constexpr int64_t kMaxCells = int64_t{1} << 27;
 
 bool IsCell(char c) { return c == 'S' || c == 'F' || c == 'H' || c == 'G'; }
 
-// How the lake draws: its four kinds of cell, frozen first as the ground, and
-// an arrow along each action's step.
+}  // namespace
+
 GridLayout LakeGridLayout(const LakeMap& map) {
   constexpr Rgb kIce{0.86, 0.92, 0.97};
   std::vector<CellKind> kinds = {
@@ -49,8 +49,6 @@ GridLayout LakeGridLayout(const LakeMap& map) {
   }
   return {map.rows, map.cols, map.cells, std::move(kinds), std::move(arrows)};
 }
-
-}  // namespace
 
 int LakeMap::start_state() const {
   for (int s = 0; s < num_cells(); ++s) {
@@ -249,58 +247,70 @@ bool FrozenLakeDynamics::IsValid(std::string* error) const {
   return true;
 }
 
+bool IsTerminalLakeCell(const FrozenLakeDynamics& dynamics, char cell) {
+  return cell == 'G' || (cell == 'H' && dynamics.holes_terminal);
+}
+
+int LakeOutcomes(const LakeMap& map, const FrozenLakeDynamics& dynamics, int s,
+                 int a, LakeOutcome* outcomes) {
+  if (IsTerminalLakeCell(dynamics, map.cells[s])) return 0;
+  const int directions[3] = {a, (a + kNumLakeActions - 1) % kNumLakeActions,
+                             (a + 1) % kNumLakeActions};
+  const double slip = (1.0 - dynamics.success_probability) / 2.0;
+  const double probabilities[3] = {dynamics.success_probability, slip, slip};
+  const int row = s / map.cols;
+  const int col = s % map.cols;
+  int count = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (probabilities[k] == 0.0) continue;
+    int r = row + kRowStep[directions[k]];
+    int c = col + kColStep[directions[k]];
+    if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) {
+      r = row;
+      c = col;
+    }
+    const int next = r * map.cols + c;
+    double reward = dynamics.reward_frozen;
+    switch (map.cells[next]) {
+      case 'S':
+        reward = dynamics.reward_start;
+        break;
+      case 'H':
+        reward = dynamics.reward_hole;
+        break;
+      case 'G':
+        reward = dynamics.reward_goal;
+        break;
+    }
+    outcomes[count++] = {next, probabilities[k], reward};
+  }
+  return count;
+}
+
 Mdp BuildFrozenLake(const LakeMap& map, const FrozenLakeDynamics& dynamics) {
   std::string error;
   if (!dynamics.IsValid(&error)) throw InvalidInput(error);
   const int S = map.num_cells();
-  auto arrival_reward = [&](char c) {
-    switch (c) {
-      case 'S':
-        return dynamics.reward_start;
-      case 'H':
-        return dynamics.reward_hole;
-      case 'G':
-        return dynamics.reward_goal;
-      default:
-        return dynamics.reward_frozen;
-    }
-  };
-  auto terminal = [&](char c) {
-    return c == 'G' || (c == 'H' && dynamics.holes_terminal);
-  };
-  const double slip = (1.0 - dynamics.success_probability) / 2.0;
-
   MdpBuilder builder(S, kNumLakeActions);
   builder.Reserve(static_cast<int64_t>(S) * kNumLakeActions * 3);
   // Action-major order (every state for action 0, then action 1, ...) is the
   // model's row order, so the builder compacts in place without a second copy.
+  LakeOutcome outcomes[kMaxLakeOutcomes];
   for (int a = 0; a < kNumLakeActions; ++a) {
-    const int directions[3] = {a, (a + kNumLakeActions - 1) % kNumLakeActions,
-                               (a + 1) % kNumLakeActions};
-    const double probabilities[3] = {dynamics.success_probability, slip, slip};
     for (int s = 0; s < S; ++s) {
-      if (terminal(map.cells[s])) continue;
-      const int row = s / map.cols;
-      const int col = s % map.cols;
-      for (int k = 0; k < 3; ++k) {
-        if (probabilities[k] == 0.0) continue;
-        int r = row + kRowStep[directions[k]];
-        int c = col + kColStep[directions[k]];
-        if (r < 0 || r >= map.rows || c < 0 || c >= map.cols) {
-          r = row;
-          c = col;
-        }
-        const int next = r * map.cols + c;
-        builder.AddTransition(s, a, next, probabilities[k],
-                              arrival_reward(map.cells[next]));
+      const int count = LakeOutcomes(map, dynamics, s, a, outcomes);
+      for (int k = 0; k < count; ++k) {
+        builder.AddTransition(s, a, outcomes[k].next_state,
+                              outcomes[k].probability, outcomes[k].reward);
       }
     }
   }
   for (int s = 0; s < S; ++s) {
-    if (terminal(map.cells[s])) builder.SetTerminal(s);
+    if (IsTerminalLakeCell(dynamics, map.cells[s])) builder.SetTerminal(s);
   }
   builder.SetStartState(map.start_state());
-  builder.SetActionNames({"left", "down", "right", "up"});
+  builder.SetActionNames(
+      std::vector<std::string>(kLakeActionNames.begin(), kLakeActionNames.end()));
   builder.SetGrid(LakeGridLayout(map));
   return std::move(builder).Build();
 }

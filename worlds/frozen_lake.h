@@ -1,6 +1,7 @@
 #ifndef BELLMAN_WORLDS_FROZEN_LAKE_H_
 #define BELLMAN_WORLDS_FROZEN_LAKE_H_
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -13,6 +14,8 @@ namespace bellman {
 // Actions of every FrozenLake world, in the course's (and Gymnasium's) order.
 enum LakeAction : int { kLeft = 0, kDown = 1, kRight = 2, kUp = 3 };
 inline constexpr int kNumLakeActions = 4;
+inline constexpr std::array<const char*, kNumLakeActions> kLakeActionNames = {
+    "left", "down", "right", "up"};
 
 // A lake map: rows of 'S' (start, exactly one), 'F' (frozen), 'H' (hole) and
 // 'G' (goal, at least one). Rectangular maps are allowed; state = row * cols +
@@ -88,6 +91,27 @@ struct FrozenLakeDynamics {
 // terminal.
 Mdp BuildFrozenLake(const LakeMap& map,
                     const FrozenLakeDynamics& dynamics = {});
+
+// The pieces BuildFrozenLake is made of, for a builder of only some of the
+// rows (the distributed engine: each process its own states).
+// Whether a cell of this kind is terminal (no outcomes, value 0).
+bool IsTerminalLakeCell(const FrozenLakeDynamics& dynamics, char cell);
+// One outcome of an action: where it lands, how likely, what it pays.
+struct LakeOutcome {
+  int next_state = 0;
+  double probability = 0.0;
+  double reward = 0.0;
+};
+inline constexpr int kMaxLakeOutcomes = 3;
+// Writes the outcomes of action `a` in state `s` to `outcomes` (room for
+// kMaxLakeOutcomes), in the order the model stores them (the intended
+// direction, then the two slips, those of probability 0 left out; a wall
+// bump stays in the cell, so a row may name a state twice), and returns how
+// many: none in a terminal cell.
+int LakeOutcomes(const LakeMap& map, const FrozenLakeDynamics& dynamics, int s,
+                 int a, LakeOutcome* outcomes);
+// How the lake draws: its four kinds of cell and an arrow per action.
+GridLayout LakeGridLayout(const LakeMap& map);
 
 }  // namespace bellman
 

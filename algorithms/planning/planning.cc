@@ -78,8 +78,8 @@ class BackupRounding {
     double largest_value = 0.0;
     for (const double x : v)
       largest_value = std::max(largest_value, std::abs(x));
-    return (longest_row_ + 4) * std::numeric_limits<double>::epsilon() *
-           (largest_reward_ + gamma * largest_value);
+    return internal::BackupRoundingBound(longest_row_, largest_reward_,
+                                         largest_value, gamma);
   }
 
  private:
@@ -298,21 +298,37 @@ double CertifiedValueBound(const Mdp& mdp, const std::vector<double>& values,
          (1.0 - gamma);
 }
 
-void SetCertifiedBounds(const Mdp& mdp, const std::vector<double>& values,
-                        const DeterministicPolicy& policy, double gamma,
-                        double residual, Summary& summary) {
+double BackupRoundingBound(int64_t longest_row, double largest_reward,
+                           double largest_value, double gamma) {
+  return (static_cast<double>(longest_row) + 4.0) *
+         std::numeric_limits<double>::epsilon() *
+         (largest_reward + gamma * largest_value);
+}
+
+void SetCertifiedBounds(double gamma, double residual, double policy_residual,
+                        double rho, Summary& summary) {
   const double planner_bound = summary.value_error_bound;
   summary.value_error_bound = std::numeric_limits<double>::quiet_NaN();
   summary.policy_loss_bound = std::numeric_limits<double>::quiet_NaN();
   if (!(gamma < 1.0)) return;
-  const double rho = BackupRounding(internal::CsrView(mdp)).Of(values, gamma);
   const double residual_bound = (residual + rho) / (1.0 - gamma);
   // std::min would keep a NaN first argument.
   summary.value_error_bound =
       planner_bound < residual_bound ? planner_bound : residual_bound;
   summary.policy_loss_bound =
-      summary.value_error_bound +
-      (PolicyBellmanResidual(mdp, policy, values, gamma) + rho) / (1.0 - gamma);
+      summary.value_error_bound + (policy_residual + rho) / (1.0 - gamma);
+}
+
+void SetCertifiedBounds(const Mdp& mdp, const std::vector<double>& values,
+                        const DeterministicPolicy& policy, double gamma,
+                        double residual, Summary& summary) {
+  if (!(gamma < 1.0)) {
+    SetCertifiedBounds(gamma, residual, 0.0, 0.0, summary);
+    return;
+  }
+  SetCertifiedBounds(
+      gamma, residual, PolicyBellmanResidual(mdp, policy, values, gamma),
+      BackupRounding(internal::CsrView(mdp)).Of(values, gamma), summary);
 }
 
 void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
@@ -324,7 +340,19 @@ void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
   // Policy iteration returns the policy it evaluated: on a tie it kept its
   // action, which the greedy rule might not (both are optimal).
   if (result.policy.empty()) result.policy = std::move(greedy.policy);
-  Summary& summary = result.summary;
+  FinishSummary(options, algorithm, stopwatch, unit_noun, greedy.residual,
+                [&](Summary& summary) {
+                  SetCertifiedBounds(mdp, result.values, result.policy,
+                                     options.gamma, greedy.residual, summary);
+                },
+                result.summary);
+}
+
+void FinishSummary(const PlanningOptions& options, std::string_view algorithm,
+                   const Stopwatch& stopwatch, const char* unit_noun,
+                   double residual,
+                   const std::function<void(Summary&)>& set_bounds,
+                   Summary& summary) {
   // The planner's own bound, if it set one; replaced by the min below.
   const double planner_bound = summary.value_error_bound;
   summary.value_error_bound = std::numeric_limits<double>::quiet_NaN();
@@ -336,10 +364,9 @@ void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
         kRewardsOverflow);
     return;
   }
-  summary.bellman_residual = greedy.residual;
+  summary.bellman_residual = residual;
   summary.value_error_bound = planner_bound;
-  SetCertifiedBounds(mdp, result.values, result.policy, options.gamma,
-                     greedy.residual, summary);
+  set_bounds(summary);
   if (summary.termination == Termination::kStalled) {
     summary.message = "NOT CONVERGED: after " +
                       internal::Counted(summary.iterations, unit_noun) +

@@ -1,6 +1,7 @@
 #ifndef BELLMAN_ALGORITHMS_PLANNING_PLANNING_H_
 #define BELLMAN_ALGORITHMS_PLANNING_PLANNING_H_
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <span>
@@ -154,6 +155,18 @@ double CertifiedValueBound(const Mdp& mdp, const std::vector<double>& values,
 void SetCertifiedBounds(const Mdp& mdp, const std::vector<double>& values,
                         const DeterministicPolicy& policy, double gamma,
                         double residual, Summary& summary);
+// The same from the numbers it measures on the model: `policy_residual` =
+// ||T_pi V - V||_inf and `rho` = BackupRoundingBound(...), for a planner whose
+// model is not an Mdp (the distributed engine, whose rows are spread over
+// processes).
+void SetCertifiedBounds(double gamma, double residual, double policy_residual,
+                        double rho, Summary& summary);
+// rho, the rounding bound of one computed backup (n + 4) DBL_EPSILON (max |r|
+// + gamma ||V||_inf), from n = `longest_row` (stored outcomes of the longest
+// row), max |r| = `largest_reward` (of the expected rewards) and ||V||_inf =
+// `largest_value`.
+double BackupRoundingBound(int64_t longest_row, double largest_reward,
+                           double largest_value, double gamma);
 
 // Fills in what every planner's summary shares, from result.values: the
 // greedy policy (when result.policy is empty), the Bellman residual and the
@@ -176,6 +189,14 @@ void SetCertifiedBounds(const Mdp& mdp, const std::vector<double>& values,
 void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
                     std::string_view algorithm, const Stopwatch& stopwatch,
                     const char* unit_noun, PlanningResult& result);
+// FinishPlanning's summary without the model: the name, the seconds, the
+// message and, from `residual` = ||T V - V||_inf, the bounds, which
+// `set_bounds` sets (by SetCertifiedBounds) unless the values diverged.
+void FinishSummary(const PlanningOptions& options, std::string_view algorithm,
+                   const Stopwatch& stopwatch, const char* unit_noun,
+                   double residual,
+                   const std::function<void(Summary&)>& set_bounds,
+                   Summary& summary);
 
 }  // namespace internal
 

@@ -15,21 +15,27 @@ nlohmann::json ModelJson(const LoadedModel& model) {
   std::vector<std::string> action_names;
   for (int a = 0; a < mdp.num_actions(); ++a)
     action_names.push_back(mdp.action_name(a));
+  return ModelJson(model.name, mdp.num_shown_states(), action_names,
+                   mdp.grid() ? &*mdp.grid() : nullptr);
+}
+
+nlohmann::json ModelJson(const std::string& name, int num_states,
+                         const std::vector<std::string>& action_names,
+                         const GridLayout* grid) {
   nlohmann::json json = {
-      {"world", model.name},
-      {"num_states", mdp.num_shown_states()},
-      {"num_actions", mdp.num_actions()},
+      {"world", name},
+      {"num_states", num_states},
+      {"num_actions", action_names.size()},
       {"action_names", action_names},
   };
-  if (mdp.grid()) {
-    const GridLayout& grid = *mdp.grid();
+  if (grid != nullptr) {
     std::vector<std::string> rows;
-    for (int r = 0; r < grid.rows; ++r) {
+    for (int r = 0; r < grid->rows; ++r) {
       rows.emplace_back(
-          grid.cells.begin() + static_cast<size_t>(r) * grid.cols,
-          grid.cells.begin() + static_cast<size_t>(r + 1) * grid.cols);
+          grid->cells.begin() + static_cast<size_t>(r) * grid->cols,
+          grid->cells.begin() + static_cast<size_t>(r + 1) * grid->cols);
     }
-    json["grid"] = {{"rows", grid.rows}, {"cols", grid.cols}, {"cells", rows}};
+    json["grid"] = {{"rows", grid->rows}, {"cols", grid->cols}, {"cells", rows}};
   }
   return json;
 }

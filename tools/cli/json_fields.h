@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "bellman/tools/cli/model_source.h"
@@ -17,6 +18,11 @@ nlohmann::json NumberOrNull(double value);
 // num_states, num_actions, action_names, and for grid worlds grid {rows, cols,
 // cells}.
 nlohmann::json ModelJson(const LoadedModel& model);
+// The same fields from their parts, for a model no process holds whole (the
+// distributed engine's); `grid` may be null.
+nlohmann::json ModelJson(const std::string& name, int num_states,
+                         const std::vector<std::string>& action_names,
+                         const GridLayout* grid);
 
 // The entries of the world's own states (Mdp::num_shown_states) in an array
 // that has `per_state` entries per state, state-major (1 for values and

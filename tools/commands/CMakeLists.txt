@@ -3,3 +3,8 @@
 bellman_module(commands
   DEPS bellman::cli bellman::backends
   PRIVATE_DEPS PkgConfig::CmarkGfm)
+if(BELLMAN_WITH_PETSC)
+  # solve --engine petsc (distributed_solve.cc).
+  target_link_libraries(bellman_commands PRIVATE bellman::petsc)
+  target_compile_definitions(bellman_commands PRIVATE BELLMAN_WITH_PETSC)
+endif()

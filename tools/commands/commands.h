@@ -1,6 +1,7 @@
 #ifndef BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
 #define BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
 
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,15 @@ int RunReport(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunLearn(const std::vector<std::string>& args);
 int RunConvert(const std::vector<std::string>& args);
+
+// Thrown on every rank but 0 of a distributed run (solve --engine petsc) for
+// an error that rank 0 reports: the shell exits with kExitError and prints
+// nothing, so that the message appears once.
+struct ErrorReportedByRankZero : std::exception {
+  const char* what() const noexcept override {
+    return "reported by rank 0";
+  }
+};
 // In tools/commands/lp_commands.h, with the LP options they share: RunIrl,
 // RunBackends.
 

@@ -18,7 +18,9 @@
 #include "bellman/tools/cli/model_source.h"
 #include "bellman/tools/cli/plot_option.h"
 #include "bellman/tools/commands/commands.h"
+#include "bellman/tools/commands/distributed_solve.h"
 #include "bellman/tools/commands/lp_commands.h"
+#include "bellman/tools/commands/solve_json.h"
 #include "bellman/tools/drawing/picture.h"
 #include "bellman/tools/drawing/render.h"
 #include "bellman/tools/process/atomic_file.h"
@@ -27,38 +29,6 @@
 namespace bellman {
 namespace po = boost::program_options;
 namespace {
-
-// The fields that describe the model and the run, without the solution arrays;
-// the wall-clock ones only when `timings`.
-nlohmann::json SolveJsonHeader(const LoadedModel& model, const Planner& planner,
-                               const PlanningOptions& options,
-                               const Summary& summary, bool timings) {
-  nlohmann::json json = ModelJson(model);
-  json.update({
-      {"gamma", options.gamma},
-      {"algorithm", summary.algorithm},
-      {"tolerance", options.tolerance},
-      {"max_iterations", options.max_iterations},
-      {"iterations", summary.iterations},
-      {"converged", summary.converged()},
-      {"termination", TerminationName(summary.termination)},
-      {"message", summary.message},
-      {"last_change", NumberOrNull(summary.last_change)},
-      {"change_history", summary.change_history},
-      {"residual", NumberOrNull(summary.bellman_residual)},
-      {"bound", NumberOrNull(summary.value_error_bound)},
-      {"policy_loss_bound", NumberOrNull(summary.policy_loss_bound)},
-  });
-  if (timings) {
-    json["seconds"] = summary.seconds;
-    json["build_seconds"] = model.build_seconds;
-  }
-  if (planner.uses_evaluation_sweeps) {
-    json["evaluation_sweeps"] = options.evaluation_sweeps;
-  }
-  if (options.epsilon > 0.0) json["epsilon"] = options.epsilon;
-  return json;
-}
 
 // Q(s, .) of the shown states, one array per state.
 std::vector<std::vector<double>> QValueRows(const Mdp& mdp,
@@ -120,8 +90,9 @@ std::string SolveJson(LoadedModel&& model, const Planner& planner,
                       const PlanningResult& result,
                       std::span<const double> q_values,
                       const nlohmann::json& lp_fields, bool timings) {
-  nlohmann::json json =
-      SolveJsonHeader(model, planner, options, result.summary, timings);
+  nlohmann::json json = SolveJsonHeader(ModelJson(model), model.build_seconds,
+                                        planner, options, result.summary,
+                                        timings);
   json.update(lp_fields);
   AddCriterionJson(model.mdp, planner, options, result, json);
   if (!q_values.empty()) {
@@ -346,6 +317,8 @@ int RunSolve(const std::vector<std::string>& args) {
   bool quiet = false;
   bool q_values = false;
   std::string plot;
+  std::string engine = SolveEngineNames().front();
+  std::string petsc_options;
 
   po::options_description solver = OptionGroup("Planning");
   solver.add_options()(
@@ -386,8 +359,22 @@ int RunSolve(const std::vector<std::string>& args) {
       po::value(&planning.epsilon)
           ->default_value(planning.epsilon,
                           internal::FormatNumber(planning.epsilon)),
-      EpsilonHelp().c_str());
+      EpsilonHelp().c_str())(
+      "engine", po::value(&engine)->default_value(engine),
+      "memory (one process), or petsc: the model's rows spread over the MPI "
+      "ranks of `mpirun -n K bellman solve --engine petsc` (one rank without "
+      "mpirun); lakes, with value-iteration or inexact-policy-iteration")(
+      "petsc-options", po::value(&petsc_options)->value_name("OPTIONS"),
+      "PETSc options for --engine petsc, after PETSC_OPTIONS: "
+      "--petsc-options=\"-ksp_type "
+      "bcgs -pc_type jacobi\" (an option nothing reads is an error)");
   OptionScopes scopes;
+  const auto distributed = [&] { return engine == "petsc"; };
+  scopes.Restrict({"petsc-options"}, "applies only with --engine petsc",
+                  distributed);
+  scopes.Restrict({"q-values", "plot", "ascii"},
+                  "does not apply with --engine petsc",
+                  [&] { return !distributed(); });
   const Planner* planner = nullptr;
   scopes.Restrict({"evaluation-sweeps"},
                   "applies only with --algorithm " +
@@ -440,6 +427,10 @@ int RunSolve(const std::vector<std::string>& args) {
       [&] { return IsDiscounted(*planner); });
   const po::options_description threads_group =
       ThreadsDescription(planning.threads);
+  scopes.RestrictGroup(threads_group,
+                       "does not apply with --engine petsc (one thread a "
+                       "rank: run more ranks)",
+                       [&] { return !distributed(); });
   scopes.RestrictGroup(
       threads_group,
       "applies only with --algorithm " +
@@ -488,6 +479,15 @@ int RunSolve(const std::vector<std::string>& args) {
   }
   std::string error;
   if (!planning.IsValid(&error)) throw InvalidInput(error);
+  if (ParseSolveEngine(engine) == SolveEngine::kPetsc) {
+    return RunDistributedSolve({.args = args,
+                                .source = &source,
+                                .planner = planner,
+                                .planning = planning,
+                                .output = output,
+                                .quiet = quiet,
+                                .petsc_options = petsc_options});
+  }
   PlannerLp planner_lp;
   planner_lp.options = ToLpOptions(lp);
   const std::unique_ptr<LpSolver> lp_solver =
