@@ -215,6 +215,12 @@ class Evaluator {
     Check(KSPSetTolerances(ksp_.get(), PETSC_DEFAULT, PETSC_DEFAULT,
                            PETSC_DEFAULT, kInexactMaxKrylovIterations));
     Check(KSPSetInitialGuessNonzero(ksp_.get(), PETSC_TRUE));
+    // PETSc's default on several ranks, block Jacobi with ILU(0) in each
+    // rank's diagonal block, also on one: its own default there, ILU of the
+    // whole matrix, has no factorisation for an MPI matrix.
+    PC preconditioner = nullptr;
+    Check(KSPGetPC(ksp_.get(), &preconditioner));
+    Check(PCSetType(preconditioner, PCBJACOBI));
     Check(KSPSetFromOptions(ksp_.get()));
     Check(KSPSetConvergenceTest(ksp_.get(), Converged, this, nullptr));
     rhs_ = model.NewStateVector();

@@ -87,7 +87,7 @@ TEST_F(EngineTest, SameAnswersAsInMemoryOnOneTwoAndFourRanks) {
 
 TEST_F(EngineTest, MapFilesAndWorldsWithTheirDynamics) {
   const std::string map = (SourceDir() / "tests/data/errors/lake4x4.txt").string();
-  for (const std::string model :
+  for (const std::string& model :
        {" --map " + map + " --success-probability 0.8 --reward-frozen -0.04",
         std::string(" --world frozenlake8x8 --holes-terminal")}) {
     SCOPED_TRACE(model);
@@ -152,10 +152,14 @@ TEST_F(EngineTest, RanksWithDifferentCommandLinesAreRefused) {
       Mpirun(2) + "sh -c 'exec " + BELLMAN_BINARY +
       " solve --random-size 16 --engine petsc --gamma 0.9$OMPI_COMM_WORLD_RANK'");
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_EQ(result.err,
-            "bellman solve: error: rank 1 was given another command line (or "
-            "PETSC_OPTIONS) than rank 0: every rank must run the same bellman "
-            "solve\n");
+  // Then mpirun's own report of the exit code.
+  const std::string line =
+      "bellman solve: error: rank 1 was given another command line (or "
+      "PETSC_OPTIONS) than rank 0: every rank must run the same bellman "
+      "solve\n";
+  EXPECT_EQ(result.err.substr(0, line.size()), line);
+  EXPECT_EQ(result.err.find("bellman", line.size()), std::string::npos)
+      << result.err;
   EXPECT_EQ(result.out, "");
 }
 
