@@ -16,6 +16,10 @@
 // bellman/algorithms/planning/sweeps.h (the threaded sweeps over the model) and
 // bellman/algorithms/planning/iteration_settings.h (the checks the Options
 // structs share).
+//
+// Not installed, and not here: the distributed engine, bellman/engine/petsc/
+// (built with BELLMAN_WITH_PETSC, for `bellman solve --engine petsc`), whose
+// headers need PETSc's and MPI's.
 
 // Errors, seeded random numbers, stopwatches.
 #include "bellman/mdp/base/error.h"

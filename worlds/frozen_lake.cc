@@ -309,8 +309,8 @@ Mdp BuildFrozenLake(const LakeMap& map, const FrozenLakeDynamics& dynamics) {
     if (IsTerminalLakeCell(dynamics, map.cells[s])) builder.SetTerminal(s);
   }
   builder.SetStartState(map.start_state());
-  builder.SetActionNames(
-      std::vector<std::string>(kLakeActionNames.begin(), kLakeActionNames.end()));
+  builder.SetActionNames(std::vector<std::string>(kLakeActionNames.begin(),
+                                                  kLakeActionNames.end()));
   builder.SetGrid(LakeGridLayout(map));
   return std::move(builder).Build();
 }

@@ -340,12 +340,13 @@ void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
   // Policy iteration returns the policy it evaluated: on a tie it kept its
   // action, which the greedy rule might not (both are optimal).
   if (result.policy.empty()) result.policy = std::move(greedy.policy);
-  FinishSummary(options, algorithm, stopwatch, unit_noun, greedy.residual,
-                [&](Summary& summary) {
-                  SetCertifiedBounds(mdp, result.values, result.policy,
-                                     options.gamma, greedy.residual, summary);
-                },
-                result.summary);
+  FinishSummary(
+      options, algorithm, stopwatch, unit_noun, greedy.residual,
+      [&](Summary& summary) {
+        SetCertifiedBounds(mdp, result.values, result.policy, options.gamma,
+                           greedy.residual, summary);
+      },
+      result.summary);
 }
 
 void FinishSummary(const PlanningOptions& options, std::string_view algorithm,

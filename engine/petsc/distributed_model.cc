@@ -28,8 +28,8 @@ DistributedModel::DistributedModel(LocalRows rows, int64_t num_states)
   int64_t longest = 0;
   double largest = 0.0;
   for (PetscInt row = 0; row < local_rows; ++row) {
-    longest = std::max<int64_t>(longest,
-                                rows.offsets[row + 1] - rows.offsets[row]);
+    longest =
+        std::max<int64_t>(longest, rows.offsets[row + 1] - rows.offsets[row]);
     largest = std::max(largest, std::abs(rows.expected_rewards[row]));
   }
   local_entries_ = static_cast<int64_t>(rows.columns.size());

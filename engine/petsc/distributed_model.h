@@ -16,7 +16,8 @@ class Owned {
  public:
   Owned() = default;
   ~Owned() { Reset(); }
-  Owned(Owned&& other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
+  Owned(Owned&& other) noexcept
+      : handle_(std::exchange(other.handle_, nullptr)) {}
   Owned& operator=(Owned&& other) noexcept {
     Reset();
     handle_ = std::exchange(other.handle_, nullptr);

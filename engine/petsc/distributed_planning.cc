@@ -21,8 +21,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 double GlobalMax(double local) {
   if (std::isnan(local)) local = kInfinity;
   double global = 0.0;
-  Check(MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX,
-                      PETSC_COMM_WORLD));
+  Check(
+      MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
   return global;
 }
 
@@ -108,9 +108,8 @@ LocalScan Scan(const DistributedModel& model, Vec q, Vec v,
 double Rounding(const DistributedModel& model, Vec v, double gamma) {
   PetscReal largest_value = 0.0;
   Check(VecNorm(v, NORM_INFINITY, &largest_value));
-  return internal::BackupRoundingBound(model.longest_row(),
-                                       model.largest_reward(), largest_value,
-                                       gamma);
+  return internal::BackupRoundingBound(
+      model.longest_row(), model.largest_reward(), largest_value, gamma);
 }
 
 void RecordIteration(const PlanningOptions& options, int iteration,
@@ -408,9 +407,9 @@ DistributedResult InexactPolicyIteration(
   }
   Finish(model, options, stopwatch, "improvement step", result);
   if (summary.answered()) {
-    summary.message += "; " + internal::Counted(krylov_iterations,
-                                                evaluator.KspName() +
-                                                    " iteration");
+    summary.message +=
+        "; " + internal::Counted(krylov_iterations,
+                                 evaluator.KspName() + " iteration");
   }
   return result;
 }
@@ -437,8 +436,8 @@ std::vector<double> GatherValues(Vec values) {
   VecScatter scatter = nullptr;
   Vec whole = nullptr;
   Check(VecScatterCreateToZero(values, &scatter, &whole));
-  Check(VecScatterBegin(scatter, values, whole, INSERT_VALUES,
-                        SCATTER_FORWARD));
+  Check(
+      VecScatterBegin(scatter, values, whole, INSERT_VALUES, SCATTER_FORWARD));
   Check(VecScatterEnd(scatter, values, whole, INSERT_VALUES, SCATTER_FORWARD));
   PetscInt size = 0;
   Check(VecGetLocalSize(whole, &size));
@@ -465,8 +464,7 @@ std::vector<int> GatherPolicy(const std::vector<int>& local_policy) {
   for (size_t r = 1; r < counts.size(); ++r) {
     displacements[r] = displacements[r - 1] + counts[r - 1];
   }
-  std::vector<int> whole(
-      rank == 0 ? displacements.back() + counts.back() : 0);
+  std::vector<int> whole(rank == 0 ? displacements.back() + counts.back() : 0);
   Check(MPI_Gatherv(local_policy.data(), count, MPI_INT, whole.data(),
                     counts.data(), displacements.data(), MPI_INT, 0,
                     PETSC_COMM_WORLD));

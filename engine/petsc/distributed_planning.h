@@ -13,7 +13,7 @@ namespace bellman::petsc {
 // and this rank's part of the values and the policy.
 struct DistributedResult {
   Summary summary;
-  OwnedVec values;                 // layout of V
+  OwnedVec values;                // layout of V
   std::vector<int> local_policy;  // one action per owned state
 };
 

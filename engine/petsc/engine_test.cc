@@ -55,8 +55,7 @@ void ExpectSameAnswer(const nlohmann::json& expected,
   ASSERT_EQ(values.size(), expected_values.size());
   int compared_actions = 0;
   for (size_t s = 0; s < values.size(); ++s) {
-    EXPECT_NEAR(values[s].get<double>(), expected_values[s].get<double>(),
-                1e-7)
+    EXPECT_NEAR(values[s].get<double>(), expected_values[s].get<double>(), 1e-7)
         << "state " << s;
     if (expected["action_gaps"][s].get<double>() > 1e-6) {
       EXPECT_EQ(actual["policy"][s], expected["policy"][s]) << "state " << s;
@@ -77,16 +76,17 @@ TEST_F(EngineTest, SameAnswersAsInMemoryOnOneTwoAndFourRanks) {
     const nlohmann::json expected =
         Solve(std::string(BELLMAN_BINARY) + model + " --q-values");
     for (const int ranks : {1, 2, 4}) {
-      ExpectSameAnswer(expected,
-                       Solve(Mpirun(ranks) + BELLMAN_BINARY + model +
-                             " --engine petsc"),
-                       ranks);
+      ExpectSameAnswer(
+          expected,
+          Solve(Mpirun(ranks) + BELLMAN_BINARY + model + " --engine petsc"),
+          ranks);
     }
   }
 }
 
 TEST_F(EngineTest, MapFilesAndWorldsWithTheirDynamics) {
-  const std::string map = (SourceDir() / "tests/data/errors/lake4x4.txt").string();
+  const std::string map =
+      (SourceDir() / "tests/data/errors/lake4x4.txt").string();
   for (const std::string& model :
        {" --map " + map + " --success-probability 0.8 --reward-frozen -0.04",
         std::string(" --world frozenlake8x8 --holes-terminal")}) {
@@ -103,8 +103,8 @@ TEST_F(EngineTest, MapFilesAndWorldsWithTheirDynamics) {
 // petsc no MPI starts at all (the trap library ends any process that calls
 // MPI_Init or MPI_Init_thread with exit code 99).
 TEST_F(EngineTest, MpiStartsOnlyForTheEngine) {
-  const std::string trap = std::string("LD_PRELOAD=") + BELLMAN_MPI_INIT_TRAP +
-                           " " + BELLMAN_BINARY;
+  const std::string trap =
+      std::string("LD_PRELOAD=") + BELLMAN_MPI_INIT_TRAP + " " + BELLMAN_BINARY;
   EXPECT_EQ(RunShell(trap + " solve --random-size 16").exit_code, 0);
   EXPECT_EQ(RunShell(trap + " solve --random-size 16 --engine petsc").exit_code,
             99);
@@ -120,9 +120,9 @@ TEST_F(EngineTest, AnyKrylovSolverAndPreconditionerGivesTheSameAnswer) {
       "--algorithm inexact-policy-iteration";
   const nlohmann::json expected =
       Solve(std::string(BELLMAN_BINARY) + model + " --q-values");
-  const nlohmann::json bcgs =
-      Solve(Mpirun(2) + BELLMAN_BINARY + model +
-            " --engine petsc --petsc-options=\"-ksp_type bcgs -pc_type jacobi\"");
+  const nlohmann::json bcgs = Solve(
+      Mpirun(2) + BELLMAN_BINARY + model +
+      " --engine petsc --petsc-options=\"-ksp_type bcgs -pc_type jacobi\"");
   ExpectSameAnswer(expected, bcgs, 2);
   EXPECT_THAT(bcgs["message"].get<std::string>(), HasSubstr("bcgs iteration"));
   ExpectSameAnswer(expected,
@@ -133,13 +133,15 @@ TEST_F(EngineTest, AnyKrylovSolverAndPreconditionerGivesTheSameAnswer) {
 
 TEST_F(EngineTest, OptionsNothingReadsAreErrors) {
   ExpectFailure(
-      "solve --random-size 16 --engine petsc --petsc-options=\"-ksp_typo 3\"", 1,
+      "solve --random-size 16 --engine petsc --petsc-options=\"-ksp_typo 3\"",
+      1,
       "bellman solve: error: PETSc option -ksp_typo 3 (--petsc-options or "
       "PETSC_OPTIONS) was read by nothing: unknown, or for a solver that "
       "--algorithm value-iteration does not use\n");
   // The KSP reads -ksp_type, which value iteration has none of.
   ExpectFailure(
-      "solve --random-size 16 --engine petsc --petsc-options=\"-ksp_type bcgs\"",
+      "solve --random-size 16 --engine petsc --petsc-options=\"-ksp_type "
+      "bcgs\"",
       1, "PETSc option -ksp_type bcgs (--petsc-options");
   ExpectFailure(
       "solve --random-size 16 --engine petsc --algorithm "
@@ -148,9 +150,10 @@ TEST_F(EngineTest, OptionsNothingReadsAreErrors) {
 }
 
 TEST_F(EngineTest, RanksWithDifferentCommandLinesAreRefused) {
-  const CommandResult result = RunShell(
-      Mpirun(2) + "sh -c 'exec " + BELLMAN_BINARY +
-      " solve --random-size 16 --engine petsc --gamma 0.9$OMPI_COMM_WORLD_RANK'");
+  const CommandResult result =
+      RunShell(Mpirun(2) + "sh -c 'exec " + BELLMAN_BINARY +
+               " solve --random-size 16 --engine petsc --gamma "
+               "0.9$OMPI_COMM_WORLD_RANK'");
   EXPECT_EQ(result.exit_code, 1);
   // Then mpirun's own report of the exit code.
   const std::string line =
@@ -174,9 +177,9 @@ TEST_F(EngineTest, ARankThatDiesEndsTheJob) {
   const CommandResult result = RunShell(
       "timeout 30 " + Mpirun(2) + "sh -c 'if [ $OMPI_COMM_WORLD_RANK = 1 ]; " +
       "then timeout -s KILL 1 " + solve + "; else exec " + solve + "; fi'");
-  const double seconds = std::chrono::duration<double>(
-                             std::chrono::steady_clock::now() - start)
-                             .count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   EXPECT_NE(result.exit_code, 0);
   EXPECT_NE(result.exit_code, 124) << "mpirun hung";
   EXPECT_LT(seconds, 20.0);

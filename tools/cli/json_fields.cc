@@ -35,7 +35,8 @@ nlohmann::json ModelJson(const std::string& name, int num_states,
           grid->cells.begin() + static_cast<size_t>(r) * grid->cols,
           grid->cells.begin() + static_cast<size_t>(r + 1) * grid->cols);
     }
-    json["grid"] = {{"rows", grid->rows}, {"cols", grid->cols}, {"cells", rows}};
+    json["grid"] = {
+        {"rows", grid->rows}, {"cols", grid->cols}, {"cells", rows}};
   }
   return json;
 }

@@ -25,9 +25,7 @@ int RunConvert(const std::vector<std::string>& args);
 // an error that rank 0 reports: the shell exits with kExitError and prints
 // nothing, so that the message appears once.
 struct ErrorReportedByRankZero : std::exception {
-  const char* what() const noexcept override {
-    return "reported by rank 0";
-  }
+  const char* what() const noexcept override { return "reported by rank 0"; }
 };
 // In tools/commands/lp_commands.h, with the LP options they share: RunIrl,
 // RunBackends.

@@ -2,8 +2,8 @@
 
 #include <cstdlib>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -128,8 +128,8 @@ int Solve(const DistributedSolve& request, PlanningAlgorithm algorithm) {
   const petsc::Runtime runtime(request.petsc_options);
   const Agreement agreement(runtime);
   const bool root = runtime.rank() == 0;
-  const int disagreeing = runtime.FirstDisagreeingRank(
-      SharedSettings(request.args));
+  const int disagreeing =
+      runtime.FirstDisagreeingRank(SharedSettings(request.args));
   if (disagreeing >= 0) {
     agreement.Fail(internal::StrFormat(
         "rank %d was given another command line (or PETSC_OPTIONS) than "
@@ -198,8 +198,8 @@ int Solve(const DistributedSolve& request, PlanningAlgorithm algorithm) {
   model.reset();
   agreement.Run([&] {
     if (!root) return;
-    const std::string name = ChosenSource(source.values).model_name(
-        source.values);
+    const std::string name =
+        ChosenSource(source.values).model_name(source.values);
     if (json) {
       const GridLayout grid = LakeGridLayout(map);
       nlohmann::json fields = SolveJsonHeader(
@@ -218,13 +218,12 @@ int Solve(const DistributedSolve& request, PlanningAlgorithm algorithm) {
           "--output",
           internal::StrFormat(
               "%s: %lld states, %d actions, gamma %s, %s on %d rank%s\n\n",
-              name.c_str(), static_cast<long long>(num_states),
-              kNumLakeActions, internal::FormatNumber(planning.gamma).c_str(),
+              name.c_str(), static_cast<long long>(num_states), kNumLakeActions,
+              internal::FormatNumber(planning.gamma).c_str(),
               summary.algorithm.c_str(), runtime.size(),
               runtime.size() == 1 ? "" : "s") +
               summary.BriefReport() +
-              internal::StrFormat("; model built in %.3g s\n",
-                                  build_seconds) +
+              internal::StrFormat("; model built in %.3g s\n", build_seconds) +
               "(--format json gives the values and the policy)\n");
     }
     outputs.Write();

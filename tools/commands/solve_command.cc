@@ -90,9 +90,9 @@ std::string SolveJson(LoadedModel&& model, const Planner& planner,
                       const PlanningResult& result,
                       std::span<const double> q_values,
                       const nlohmann::json& lp_fields, bool timings) {
-  nlohmann::json json = SolveJsonHeader(ModelJson(model), model.build_seconds,
-                                        planner, options, result.summary,
-                                        timings);
+  nlohmann::json json =
+      SolveJsonHeader(ModelJson(model), model.build_seconds, planner, options,
+                      result.summary, timings);
   json.update(lp_fields);
   AddCriterionJson(model.mdp, planner, options, result, json);
   if (!q_values.empty()) {
