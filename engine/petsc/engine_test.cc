@@ -166,6 +166,26 @@ TEST_F(EngineTest, RanksWithDifferentCommandLinesAreRefused) {
   EXPECT_EQ(result.out, "");
 }
 
+// A file that only some ranks can read: the same command line, run from
+// folders of which only rank 0's holds the map.
+TEST_F(EngineTest, AFileThatARankCannotReadFailsEveryRank) {
+  const std::string lake =
+      (SourceDir() / "tests/data/errors/lake4x4.txt").string();
+  const CommandResult result =
+      RunShell("mkdir -p " + dir_.string() + "/rank0 " + dir_.string() +
+               "/rank1 && cp " + lake + " " + dir_.string() +
+               "/rank0/lake.txt && " + Mpirun(2) + "sh -c 'cd " +
+               dir_.string() + "/rank$OMPI_COMM_WORLD_RANK && exec " +
+               BELLMAN_BINARY + " solve --engine petsc --map lake.txt'");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err.rfind("bellman solve: error: rank 1: lake.txt: cannot "
+                             "open map file: No such file or directory\n",
+                             0),
+            0u)
+      << result.err;
+  EXPECT_EQ(result.out, "");
+}
+
 // A rank killed mid-solve: mpirun ends the others, and the job exits
 // non-zero within seconds (timeout's 124 would mean it hung).
 TEST_F(EngineTest, ARankThatDiesEndsTheJob) {

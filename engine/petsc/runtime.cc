@@ -88,7 +88,8 @@ std::string Runtime::FirstError(const std::string& error) const {
   Check(MPI_Bcast(&length, 1, MPI_INT, failing, PETSC_COMM_WORLD));
   message.resize(length);
   Check(MPI_Bcast(message.data(), length, MPI_CHAR, failing, PETSC_COMM_WORLD));
-  return message;
+  return failing == 0 ? message
+                      : "rank " + std::to_string(failing) + ": " + message;
 }
 
 int Runtime::FirstDisagreeingRank(const std::string& text) const {

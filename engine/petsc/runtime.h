@@ -10,8 +10,9 @@ namespace bellman::petsc {
 
 // PETSc, and MPI under it, for the lifetime of the object: started only when a
 // command asks for the distributed engine, so that every other command runs
-// without MPI (no MPI_Init). One at a time per process. Under mpirun every
-// process of the job makes one; without it the process is a job of one rank.
+// without MPI (no MPI_Init). Once per process: MPI does not start twice. Under
+// mpirun every process of the job makes one; without it the process is a job of
+// one rank.
 class Runtime {
  public:
   // `options` are PETSc options as on PETSc's own command lines ("-ksp_type
@@ -31,7 +32,8 @@ class Runtime {
   std::vector<std::string> UnusedOptions() const;
 
   // On every rank: `error` of the lowest rank whose `error` is not empty,
-  // else empty. Collective: every rank calls it at the same point.
+  // after "rank 3: " unless that is rank 0; empty when every `error` is.
+  // Collective: every rank calls it at the same point.
   std::string FirstError(const std::string& error) const;
   // On every rank: the lowest rank other than 0 whose `text` differs from
   // rank 0's, else -1 (all agree). Collective.
