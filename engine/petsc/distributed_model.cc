@@ -32,7 +32,6 @@ DistributedModel::DistributedModel(LocalRows rows, int64_t num_states)
         std::max<int64_t>(longest, rows.offsets[row + 1] - rows.offsets[row]);
     largest = std::max(largest, std::abs(rows.expected_rewards[row]));
   }
-  local_entries_ = static_cast<int64_t>(rows.columns.size());
   Check(MPI_Allreduce(&longest, &longest_row_, 1, MPI_INT64_T, MPI_MAX,
                       PETSC_COMM_WORLD));
   Check(MPI_Allreduce(&largest, &largest_reward_, 1, MPI_DOUBLE, MPI_MAX,

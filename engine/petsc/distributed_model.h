@@ -61,9 +61,6 @@ class DistributedModel {
   // which bound the rounding of a backup (BackupRoundingBound).
   int64_t longest_row() const { return longest_row_; }
   double largest_reward() const { return largest_reward_; }
-  // This rank's stored entries (transitions) and their bytes in PETSc's
-  // matrix and vectors.
-  int64_t local_entries() const { return local_entries_; }
 
   // A vector in the layout of V (one entry per owned state).
   OwnedVec NewStateVector() const;
@@ -78,7 +75,6 @@ class DistributedModel {
   OwnedVec rewards_;
   int64_t longest_row_ = 0;
   double largest_reward_ = 0.0;
-  int64_t local_entries_ = 0;
 };
 
 }  // namespace bellman::petsc
