@@ -101,6 +101,8 @@ int Runtime::FirstDisagreeingRank(const std::string& text) const {
   return disagreeing == size_ ? -1 : disagreeing;
 }
 
+void Runtime::Barrier() const { Check(MPI_Barrier(PETSC_COMM_WORLD)); }
+
 void Runtime::Abort(int exit_code) const {
   MPI_Abort(PETSC_COMM_WORLD, exit_code);
   std::exit(exit_code);

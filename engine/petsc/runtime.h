@@ -39,6 +39,9 @@ class Runtime {
   // rank 0's, else -1 (all agree). Collective.
   int FirstDisagreeingRank(const std::string& text) const;
 
+  // Waits until every rank has come here.
+  void Barrier() const;
+
   // Ends every process of the job with exit code `exit_code`: for a failure
   // on one rank that the others, waiting in a collective call, cannot learn
   // of. MPI_Abort kills the rest; mpirun reports it.

@@ -21,9 +21,9 @@ int RunSimulate(const std::vector<std::string>& args);
 int RunLearn(const std::vector<std::string>& args);
 int RunConvert(const std::vector<std::string>& args);
 
-// Thrown on every rank but 0 of a distributed run (solve --engine petsc) for
-// an error that rank 0 reports: the shell exits with kExitError and prints
-// nothing, so that the message appears once.
+// Thrown on every rank of a distributed run (solve --engine petsc) once rank
+// 0 has printed the error, as the shell would have: the shell exits with
+// kExitError and prints nothing, so that the message appears once.
 struct ErrorReportedByRankZero : std::exception {
   const char* what() const noexcept override { return "reported by rank 0"; }
 };

@@ -71,8 +71,6 @@ class Agreement {
       step();
     } catch (const ErrorReportedByRankZero&) {
       throw;
-    } catch (const AgreedError&) {
-      throw;
     } catch (const InvalidInput& e) {
       error = e.what();
     } catch (const std::bad_alloc&) {
@@ -84,19 +82,19 @@ class Agreement {
   }
 
   // Ends the run on every rank with `message` (nothing when empty): every
-  // rank must call it alike.
+  // rank must call it alike. Rank 0 prints it as the shell prints an error,
+  // and the others wait until it has: mpirun ends the whole job once any rank
+  // exits with an error, which could otherwise cut rank 0 short.
   void Fail(const std::string& message) const {
     if (message.empty()) return;
-    if (runtime_.rank() == 0) throw AgreedError(message);
+    if (runtime_.rank() == 0) {
+      std::cerr << "bellman solve: error: " << message << "\n";
+    }
+    runtime_.Barrier();
     throw ErrorReportedByRankZero();
   }
 
  private:
-  // An error the ranks have agreed on, thrown on rank 0.
-  struct AgreedError : InvalidInput {
-    using InvalidInput::InvalidInput;
-  };
-
   [[noreturn]] void Abort(const std::string& message) const {
     std::cerr << internal::StrFormat("bellman solve: error: rank %d: %s\n",
                                      runtime_.rank(), message.c_str());
@@ -233,6 +231,8 @@ int Solve(const DistributedSolve& request, PlanningAlgorithm algorithm) {
       std::cerr << "bellman: warning: " << summary.algorithm << " "
                 << summary.message << "\n";
     }
+    // Exit code 3 ends the job under mpirun: the warning must be out first.
+    runtime.Barrier();
     return kExitNotConverged;
   }
   return kExitOk;
