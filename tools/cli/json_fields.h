@@ -20,6 +20,11 @@ nlohmann::json NumberOrNull(double value);
 nlohmann::json ModelJson(const LoadedModel& model);
 // The same for a model called `name` that no command line loaded.
 nlohmann::json ModelJson(const Mdp& mdp, const std::string& name);
+// The same fields from their parts, for a model no process holds whole (the
+// distributed engine's); `grid` may be null.
+nlohmann::json ModelJson(const std::string& name, int num_states,
+                         const std::vector<std::string>& action_names,
+                         const GridLayout* grid);
 
 // The entries of the world's own states (Mdp::num_shown_states) in an array
 // that has `per_state` entries per state, state-major (1 for values and

@@ -1,6 +1,7 @@
 #ifndef BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
 #define BELLMAN_TOOLS_COMMANDS_COMMANDS_H_
 
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ int RunReport(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunLearn(const std::vector<std::string>& args);
 int RunConvert(const std::vector<std::string>& args);
+
+// Thrown on every rank of a distributed run (solve --engine petsc) once rank
+// 0 has printed the error, as the shell would have: the shell exits with
+// kExitError and prints nothing, so that the message appears once.
+struct ErrorReportedByRankZero : std::exception {
+  const char* what() const noexcept override { return "reported by rank 0"; }
+};
 // In tools/commands/lp_commands.h, with the LP options they share: RunIrl,
 // RunBackends.
 
