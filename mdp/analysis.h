@@ -2,10 +2,12 @@
 #define BELLMAN_MDP_ANALYSIS_H_
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
 #include "bellman/mdp/mdp.h"
+#include "bellman/mdp/policy.h"
 
 namespace bellman {
 
@@ -22,11 +24,56 @@ bool EveryPolicyTerminates(const Mdp& mdp);
 // O(states + entries).
 std::vector<uint8_t> ReachableFromStart(const Mdp& mdp);
 
-// Throws InvalidInput unless 0 <= gamma < 1, or gamma = 1 on an MDP where every
-// policy terminates (the message says which states can avoid termination).
-// Then checks CheckValueRange(mdp, gamma): every planner and evaluator calls
-// this before it starts.
+// gamma = 1 as a stochastic shortest path (Bertsekas & Tsitsiklis 1991,
+// "An analysis of stochastic shortest path problems"). A policy is proper when
+// it reaches a terminal state with probability 1 from every state. V* is then
+// finite, the unique fixed point of T, reached by value iteration from any
+// start and by policy iteration from a proper policy, when
+//   (a) a proper policy exists, and
+//   (b) every improper policy has the value -infinity from some state.
+// (a) holds iff a terminal state can be reached from every state by some
+// choice of actions (the policy of ProperPolicy is then proper). (b) is
+// checked by the sufficient condition that every action of every end
+// component (a set of non-terminal states with, in each, actions whose
+// outcomes all stay in the set, under which the set is strongly connected)
+// has an expected reward < 0: an improper policy stays for ever, with
+// positive probability, in a closed class of such actions and loses at
+// least the smallest of those losses per step. A model whose improper
+// policies lose only on average over a cycle (+1 then -2) is refused too.
+// Every policy terminates iff no end component exists, and then (b) holds.
+
+// A policy that reaches a terminal state from every state: at each state, an
+// action that has an outcome one step nearer to a terminal state in the
+// graph of every action's outcomes. Throws InvalidInput (condition (a) above)
+// naming how many states and the first from which no policy does.
+// O(states + entries).
+DeterministicPolicy ProperPolicy(const Mdp& mdp);
+
+// Throws InvalidInput unless (a) and (b) above hold; the message for (b)
+// names a state, an action with reward >= 0 in an end component and the
+// number of states of that component. O(iterations x entries), each
+// iteration a strongly connected decomposition, at most S iterations.
+void CheckStochasticShortestPath(const Mdp& mdp);
+
+// Throws InvalidInput unless 0 <= gamma < 1, or gamma = 1 on a stochastic
+// shortest path (CheckStochasticShortestPath). Then checks
+// CheckValueRange(mdp, gamma): every planner calls this before it starts.
 void CheckDiscount(const Mdp& mdp, double gamma);
+
+// Whether the policy that takes action a in state s with positive probability
+// where `takes(s, a)` reaches a terminal state from every state: whether
+// every state reaches one in the graph of those actions' outcomes (a finite
+// chain is absorbed with probability 1 iff absorption is reachable from
+// everywhere). O(states x actions + entries).
+bool PolicyTerminates(const Mdp& mdp,
+                      const std::function<bool(int s, int a)>& takes);
+
+// What an evaluator checks before it evaluates a policy: 0 <= gamma <= 1,
+// CheckValueRange(mdp, gamma), and at gamma = 1 that the policy reaches a
+// terminal state from every state (PolicyTerminates). The message names how
+// many states and the first from which it never does.
+void CheckPolicyDiscount(const Mdp& mdp, double gamma,
+                         const std::function<bool(int s, int a)>& takes);
 
 // The largest |value| the algorithms let a model have. Below it, a backup r +
 // gamma V, the difference of two values (a residual, a TD error) and a few

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -11,6 +12,7 @@
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/mdp/mdp_builder.h"
+#include "bellman/tests/brute_force.h"
 #include "bellman/tests/random_mdp.h"
 
 namespace bellman {
@@ -35,40 +37,13 @@ using ::testing::HasSubstr;
 // deterministic policies, of the states that cannot reach a terminal state.
 // Brute force over all A^S policies.
 std::vector<bool> StatesWhereSomePolicyNeverTerminates(const Mdp& mdp) {
-  const int S = mdp.num_states();
-  const int A = mdp.num_actions();
-  int64_t num_policies = 1;
-  for (int s = 0; s < S; ++s) num_policies *= A;
-  std::vector<bool> avoidable(S, false);
-  std::vector<int> policy(S);
-  for (int64_t index = 0; index < num_policies; ++index) {
-    int64_t code = index;
-    for (int s = 0; s < S; ++s) {
-      policy[s] = static_cast<int>(code % A);
-      code /= A;
-    }
-    // Backward reachability from the terminal states, to a fixed point.
-    std::vector<bool> reaches(S, false);
-    for (int s = 0; s < S; ++s) reaches[s] = mdp.is_terminal(s);
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (int s = 0; s < S; ++s) {
-        if (reaches[s]) continue;
-        const int64_t r = mdp.row(s, policy[s]);
-        for (int32_t k = mdp.row_offsets()[r]; k < mdp.row_offsets()[r + 1];
-             ++k) {
-          if (reaches[mdp.next_states()[k]]) {
-            reaches[s] = true;
-            changed = true;
-            break;
-          }
-        }
-      }
-    }
-    for (int s = 0; s < S; ++s) {
+  std::vector<bool> avoidable(mdp.num_states(), false);
+  testing::ForEachDeterministicPolicy(mdp, [&](const std::vector<int>& policy) {
+    const std::vector<bool> reaches = testing::ReachesTermination(mdp, policy);
+    for (int s = 0; s < mdp.num_states(); ++s) {
       if (!reaches[s]) avoidable[s] = true;
     }
-  }
+  });
   return avoidable;
 }
 
@@ -100,38 +75,191 @@ TEST(EveryPolicyTerminatesTest,
   EXPECT_GE(not_terminating, 20);
 }
 
-// The gamma = 1 message counts the states from which some policy never
-// terminates and names the first; the oracle is the brute force above.
-TEST(CheckDiscountTest, GammaOneMessageCountsTheNonTerminatingStates) {
-  int checked = 0;
+// The states from which a terminal state can be reached under some
+// stationary deterministic policy: the union over all A^S of them of the
+// states that reach one in P_pi's support graph (brute force, as above).
+std::vector<bool> StatesSomePolicyLeadsToTermination(const Mdp& mdp) {
+  std::vector<bool> reachable(mdp.num_states(), false);
+  testing::ForEachDeterministicPolicy(mdp, [&](const std::vector<int>& policy) {
+    const std::vector<bool> reaches = testing::ReachesTermination(mdp, policy);
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      reachable[s] = reachable[s] || reaches[s];
+    }
+  });
+  return reachable;
+}
+
+// The (s, a) pairs that belong to an end component, from the definition: a
+// non-empty set E of pairs of non-terminal states whose outcomes all lie
+// among E's states, which E's edges connect strongly. Every subset of the
+// S x A pairs is tried (small models only).
+std::vector<bool> EndComponentPairs(const Mdp& mdp) {
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  const int pairs = S * A;  // pair p = s * A + a
+  std::vector<bool> member(pairs, false);
+  for (int64_t subset = 1; subset < (int64_t{1} << pairs); ++subset) {
+    std::vector<bool> in_states(S, false);
+    for (int p = 0; p < pairs; ++p) {
+      if (subset >> p & 1) in_states[p / A] = true;
+    }
+    bool closed = true;
+    std::vector<std::vector<bool>> linked(S, std::vector<bool>(S, false));
+    for (int p = 0; p < pairs && closed; ++p) {
+      if (!(subset >> p & 1)) continue;
+      const int s = p / A;
+      const int64_t r = mdp.row(s, p % A);
+      if (mdp.is_terminal(s)) closed = false;
+      for (int32_t k = mdp.row_offsets()[r]; k < mdp.row_offsets()[r + 1];
+           ++k) {
+        const int t = mdp.next_states()[k];
+        if (!in_states[t]) closed = false;
+        linked[s][t] = true;
+      }
+    }
+    if (!closed) continue;
+    // Transitive closure (Warshall), then every pair of states linked.
+    for (int m = 0; m < S; ++m) {
+      for (int i = 0; i < S; ++i) {
+        for (int j = 0; j < S; ++j) {
+          if (linked[i][m] && linked[m][j]) linked[i][j] = true;
+        }
+      }
+    }
+    bool strongly_connected = true;
+    for (int i = 0; i < S; ++i) {
+      for (int j = 0; j < S; ++j) {
+        if (in_states[i] && in_states[j] && i != j && !linked[i][j]) {
+          strongly_connected = false;
+        }
+      }
+    }
+    if (!strongly_connected) continue;
+    for (int p = 0; p < pairs; ++p) {
+      if (subset >> p & 1) member[p] = true;
+    }
+  }
+  return member;
+}
+
+// ProperPolicy finds a policy that terminates from every state exactly where
+// the brute force finds every state led to a terminal state by some policy,
+// and otherwise counts and names the others.
+TEST(ProperPolicyTest, ExistsExactlyWhereEveryStateCanReachTermination) {
+  int found = 0, refused = 0;
   for (uint64_t seed = 0; seed < 100; ++seed) {
     const Mdp mdp =
-        testing::RandomMdp(6, 2, 1 + static_cast<int>(seed % 3), 1, seed);
-    const std::vector<bool> avoidable =
-        StatesWhereSomePolicyNeverTerminates(mdp);
-    int count = 0, first = -1;
-    for (int s = 0; s < mdp.num_states(); ++s) {
-      if (!avoidable[s]) continue;
-      if (first < 0) first = s;
-      ++count;
+        testing::RandomMdp(6, 2, 1 + static_cast<int>(seed % 2), 1, seed);
+    const std::vector<bool> reachable = StatesSomePolicyLeadsToTermination(mdp);
+    const auto missing = std::count(reachable.begin(), reachable.end(), false);
+    if (missing == 0) {
+      ++found;
+      const DeterministicPolicy policy = ProperPolicy(mdp);
+      EXPECT_TRUE(
+          PolicyTerminates(mdp, [&](int s, int a) { return policy[s] == a; }))
+          << "seed " << seed;
+      continue;
     }
-    if (count == 0) {
+    ++refused;
+    const int first =
+        static_cast<int>(std::find(reachable.begin(), reachable.end(), false) -
+                         reachable.begin());
+    EXPECT_THAT(
+        [&] { ProperPolicy(mdp); },
+        ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+            "gamma = 1 needs a policy that reaches a terminal state from "
+            "every state, but from " +
+            internal::Counted(missing, "state") +
+            internal::StrFormat(" (first: s%d) no policy does", first))))
+        << "seed " << seed;
+  }
+  EXPECT_GE(found, 20);
+  EXPECT_GE(refused, 20);
+}
+
+// gamma = 1 is accepted exactly where a proper policy exists and every pair
+// of an end component (the brute force above) loses reward.
+TEST(CheckStochasticShortestPathTest, AgreesWithEndComponentsByBruteForce) {
+  int accepted = 0, refused_for_loops = 0;
+  for (uint64_t seed = 0; seed < 300; ++seed) {
+    // 4 states and 2 actions: 2^8 subsets of pairs for the oracle.
+    const Mdp mdp =
+        testing::RandomMdp(4, 2, 1 + static_cast<int>(seed % 2), 1, seed);
+    const std::vector<bool> reachable = StatesSomePolicyLeadsToTermination(mdp);
+    if (std::count(reachable.begin(), reachable.end(), false) > 0) {
+      EXPECT_THROW(CheckDiscount(mdp, 1.0), InvalidInput) << "seed " << seed;
+      continue;
+    }
+    const std::vector<bool> member = EndComponentPairs(mdp);
+    int offending = -1;
+    for (int p = 0; p < static_cast<int>(member.size()); ++p) {
+      const int s = p / mdp.num_actions(), a = p % mdp.num_actions();
+      if (member[p] && mdp.expected_reward(s, a) >= 0.0 && offending < 0) {
+        offending = p;
+      }
+    }
+    EXPECT_EQ(EveryPolicyTerminates(mdp),
+              std::find(member.begin(), member.end(), true) == member.end())
+        << "seed " << seed;
+    if (offending < 0) {
+      ++accepted;
       EXPECT_NO_THROW(CheckDiscount(mdp, 1.0)) << "seed " << seed;
       continue;
     }
-    ++checked;
-    try {
-      CheckDiscount(mdp, 1.0);
-      ADD_FAILURE() << "seed " << seed << ": expected InvalidInput";
-    } catch (const InvalidInput& e) {
-      EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
-      EXPECT_THAT(e.what(),
-                  HasSubstr("from " + internal::Counted(count, "state") +
-                            internal::StrFormat(" (first: s%d)", first)))
-          << "seed " << seed;
-    }
+    ++refused_for_loops;
+    // The message names the first offending pair in state order.
+    EXPECT_THAT(
+        [&] { CheckDiscount(mdp, 1.0); },
+        ::testing::ThrowsMessage<InvalidInput>(HasSubstr(internal::StrFormat(
+            "taking action a%d in state s%d, whose reward",
+            offending % mdp.num_actions(), offending / mdp.num_actions()))))
+        << "seed " << seed;
   }
-  EXPECT_GE(checked, 20);
+  EXPECT_GE(accepted, 20);
+  EXPECT_GE(refused_for_loops, 20);
+}
+
+// CheckPolicyDiscount at gamma = 1 refuses exactly the policies that some
+// state never leads to termination, by the brute force's reachability.
+TEST(CheckPolicyDiscountTest, GammaOneNeedsThePolicyToTerminate) {
+  int refused = 0;
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    const Mdp mdp = testing::RandomMdp(5, 2, 1, 1, seed);
+    const auto takes_first = [](int, int a) { return a == 0; };
+    // The policy "action 0" alone is this model with action 0 only: the
+    // brute force of that one-action model is its reachability.
+    MdpBuilder builder(mdp.num_states(), 1);
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      if (mdp.is_terminal(s)) {
+        builder.SetTerminal(s);
+        continue;
+      }
+      const int64_t r = mdp.row(s, 0);
+      for (int32_t k = mdp.row_offsets()[r]; k < mdp.row_offsets()[r + 1];
+           ++k) {
+        builder.AddTransition(s, 0, mdp.next_states()[k],
+                              mdp.probabilities()[k], 0.0);
+      }
+    }
+    const std::vector<bool> reaches =
+        StatesSomePolicyLeadsToTermination(std::move(builder).Build());
+    const auto missing = std::count(reaches.begin(), reaches.end(), false);
+    EXPECT_EQ(PolicyTerminates(mdp, takes_first), missing == 0);
+    EXPECT_NO_THROW(CheckPolicyDiscount(mdp, 0.99, takes_first));
+    if (missing == 0) {
+      EXPECT_NO_THROW(CheckPolicyDiscount(mdp, 1.0, takes_first));
+      continue;
+    }
+    ++refused;
+    EXPECT_THAT(
+        [&] { CheckPolicyDiscount(mdp, 1.0, takes_first); },
+        ::testing::ThrowsMessage<InvalidInput>(HasSubstr(
+            "gamma = 1 needs the policy to reach a terminal state from every "
+            "state, but from " +
+            internal::Counted(missing, "state"))))
+        << "seed " << seed;
+  }
+  EXPECT_GE(refused, 10);
 }
 
 // Two states and a terminal one (2). `state_actions` lists, per state, the
@@ -218,8 +346,11 @@ TEST(CheckDiscountTest,
     CheckDiscount(loops, 1.0);
     ADD_FAILURE() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
+    // A policy can stay in "first" for ever, and its staying pays 0.
     EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
-    EXPECT_THAT(e.what(), HasSubstr("from 1 state (first: first)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("stay for ever among 1 state taking action a1 in "
+                          "state first, whose reward 0 is not negative"));
   }
 }
 

@@ -119,7 +119,9 @@ TEST_F(CliConvertTest, RoundTripsThroughEveryFormat) {
                   " -o " + middle)
                   .exit_code,
               0);
-    const CommandResult back = Run("convert --mdp " + middle + " --to json");
+    // CSV has no discount: --gamma gives back the one a.json carries.
+    const CommandResult back = Run("convert --mdp " + middle + " --to json" +
+                                   (via == "csv" ? " --gamma 0.95" : ""));
     ASSERT_EQ(back.exit_code, 0) << back.err;
     EXPECT_EQ(back.out, ReadFile(Path("a.json"))) << via;
   }

@@ -40,6 +40,12 @@ GridLayout LakeGridLayout(const LakeMap& map) {
        .fill = {0.99, 0.80, 0.22},
        .mark = CellMark::kBorder,
        .goal = true}};
+  return {map.rows, map.cols, map.cells, std::move(kinds), LakeActionArrows()};
+}
+
+}  // namespace
+
+std::vector<ActionArrow> LakeActionArrows() {
   static const char* const kGlyphs[kNumLakeActions] = {"←", "↓", "→", "↑"};
   static constexpr char kAscii[kNumLakeActions] = {'<', 'v', '>', '^'};
   std::vector<ActionArrow> arrows;
@@ -47,10 +53,8 @@ GridLayout LakeGridLayout(const LakeMap& map) {
     arrows.push_back({kGlyphs[a], kAscii[a], static_cast<double>(kColStep[a]),
                       static_cast<double>(kRowStep[a])});
   }
-  return {map.rows, map.cols, map.cells, std::move(kinds), std::move(arrows)};
+  return arrows;
 }
-
-}  // namespace
 
 int LakeMap::start_state() const {
   for (int s = 0; s < num_cells(); ++s) {

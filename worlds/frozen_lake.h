@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bellman/mdp/grid_layout.h"
 #include "bellman/mdp/mdp.h"
 
 namespace bellman {
@@ -13,6 +14,11 @@ namespace bellman {
 // Actions of every FrozenLake world, in the course's (and Gymnasium's) order.
 enum LakeAction : int { kLeft = 0, kDown = 1, kRight = 2, kUp = 3 };
 inline constexpr int kNumLakeActions = 4;
+
+// How the lake's actions draw, and the grid step each intends: an arrow
+// along it (dx the column step, dy the row step, rows growing downwards).
+// Other compass worlds move and draw alike.
+std::vector<ActionArrow> LakeActionArrows();
 
 // A lake map: rows of 'S' (start, exactly one), 'F' (frozen), 'H' (hole) and
 // 'G' (goal, at least one). Rectangular maps are allowed; state = row * cols +

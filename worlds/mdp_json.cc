@@ -316,15 +316,24 @@ MdpBuilder NewBuilder(int num_states, int num_actions,
   }
 }
 
-constexpr const char* kKnownKeys[] = {"states",      "actions", "transitions",
-                                      "terminal",    "start",   "state_names",
-                                      "action_names"};
+constexpr const char* kKnownKeys[] = {"states",       "actions", "transitions",
+                                      "terminal",     "start",   "state_names",
+                                      "action_names", "discount"};
 
-}  // namespace
+// The optional "discount": a number in [0, 1], as a Cassandra file's.
+std::optional<double> DiscountOf(const Json& document, const Checker& check) {
+  const auto discount = document.find("discount");
+  if (discount == document.end()) return std::nullopt;
+  if (!discount->is_number() || !(discount->get<double>() >= 0.0) ||
+      !(discount->get<double>() <= 1.0)) {
+    check.Fail("\"discount\" must be a number in [0, 1], got " +
+               Quote(*discount));
+  }
+  return discount->get<double>();
+}
 
-Mdp ParseMdpJson(std::string_view text, const std::string& source,
-                 double row_sum_tolerance) {
-  const Json document = ParseTree(text, source, "");
+Mdp BuildFromDocument(const Json& document, const std::string& source,
+                      double row_sum_tolerance) {
   const Checker check(source);
   if (!document.is_object()) {
     check.Fail(
@@ -457,8 +466,26 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   return std::move(builder).Build();
 }
 
+}  // namespace
+
+ModelFile ParseMdpJsonFile(std::string_view text, const std::string& source,
+                           double row_sum_tolerance) {
+  const Json document = ParseTree(text, source, "");
+  Mdp mdp = BuildFromDocument(document, source, row_sum_tolerance);
+  return ModelFile(std::move(mdp), DiscountOf(document, Checker(source)), {});
+}
+
+Mdp ParseMdpJson(std::string_view text, const std::string& source,
+                 double row_sum_tolerance) {
+  return ParseMdpJsonFile(text, source, row_sum_tolerance).mdp;
+}
+
+ModelFile ReadMdpJsonFile(const std::string& path, double row_sum_tolerance) {
+  return ParseMdpJsonFile(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+}
+
 Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance) {
-  return ParseMdpJson(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+  return ReadMdpJsonFile(path, row_sum_tolerance).mdp;
 }
 
 Mdp ParseGymJson(std::string_view text, const std::string& source,
@@ -619,13 +646,15 @@ Mdp ReadGymJson(const std::string& path, double row_sum_tolerance) {
                       row_sum_tolerance);
 }
 
-std::string WriteMdpJson(const Mdp& mdp) {
+std::string WriteMdpJson(const Mdp& mdp, std::optional<double> discount) {
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
   // One transition a line, each number as nlohmann writes it: the shortest
   // text that reads back as the same double.
-  std::string out = internal::StrFormat(
-      "{\n  \"states\": %d,\n  \"actions\": %d,\n  \"transitions\": [", S, A);
+  std::string out =
+      internal::StrFormat("{\n  \"states\": %d,\n  \"actions\": %d,\n", S, A);
+  if (discount) out += "  \"discount\": " + Json(*discount).dump() + ",\n";
+  out += "  \"transitions\": [";
   bool first = true;
   for (int a = 0; a < A; ++a) {
     for (int s = 0; s < S; ++s) {

@@ -1,10 +1,12 @@
 #ifndef BELLMAN_WORLDS_MDP_JSON_H_
 #define BELLMAN_WORLDS_MDP_JSON_H_
 
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "bellman/mdp/mdp.h"
+#include "bellman/worlds/model_file.h"
 
 namespace bellman {
 
@@ -58,6 +60,10 @@ namespace bellman {
 //                   sum to 1 within the tolerance.
 //   "state_names"   optional, array of S strings (default "s0", "s1", ...).
 //   "action_names"  optional, array of A strings (default "a0", "a1", ...).
+//   "discount"      optional, a number in [0, 1]: the model's own gamma,
+//                   which the commands take as the default of --gamma (as a
+//                   Cassandra file's `discount:`); ParseMdpJsonFile returns
+//                   it, ParseMdpJson ignores it.
 // Any other top-level key is an error, so that a misspelt optional field
 // ("termnal") is not silently ignored. Duplicate keys in an object are errors
 // too.
@@ -79,6 +85,11 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
                  double row_sum_tolerance = 1e-9);
 // Reads and parses a file. A missing or unreadable file names the path and why.
 Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance = 1e-9);
+// The same, with the file's "discount" beside the model.
+ModelFile ParseMdpJsonFile(std::string_view text, const std::string& source,
+                           double row_sum_tolerance = 1e-9);
+ModelFile ReadMdpJsonFile(const std::string& path,
+                          double row_sum_tolerance = 1e-9);
 
 // Imports a Gymnasium transition table, `env.unwrapped.P`, written with
 // json.dump(env.unwrapped.P, f):
@@ -130,9 +141,10 @@ Mdp ReadGymJson(const std::string& path, double row_sum_tolerance = 1e-9);
 // line in row order (action by action, state by state), "terminal", "start",
 // and the names (the defaults "s0", "(0,0)", "a0" written out). Numbers are
 // the shortest text that reads back as the same double, so ParseMdpJson gives
-// back the same model. The format has no discount and no grid: a lake's
-// cells become named states.
-std::string WriteMdpJson(const Mdp& mdp);
+// back the same model; "discount" after "actions" when one is given. The
+// format has no grid: a lake's cells become named states.
+std::string WriteMdpJson(const Mdp& mdp,
+                         std::optional<double> discount = std::nullopt);
 
 }  // namespace bellman
 

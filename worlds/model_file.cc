@@ -47,7 +47,7 @@ ModelFile ReadModelFile(const std::string& path, double row_sum_tolerance) {
     case ModelFormat::kJson:
       break;
   }
-  return ReadMdpJson(path, row_sum_tolerance);
+  return ReadMdpJsonFile(path, row_sum_tolerance);
 }
 
 std::string ExactNumber(double value) {

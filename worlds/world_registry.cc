@@ -3,6 +3,7 @@
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/worlds/lake_sources.h"
+#include "bellman/worlds/russell_norvig.h"
 
 namespace bellman {
 
@@ -18,6 +19,7 @@ const std::vector<World>& BuiltinWorlds() {
           FrozenLake8x8Map),
       LakeWorld("frozenlake4x4", "the classic 4x4 FrozenLake: 4 holes",
                 FrozenLake4x4Map),
+      RussellNorvigWorld(),
   };
   return worlds;
 }

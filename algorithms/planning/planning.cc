@@ -143,13 +143,39 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
   return result;
 }
 
+// Action 0 everywhere; at gamma = 1, where that policy may loop for ever
+// (its evaluation then has no solution), ProperPolicy's instead. From a proper
+// policy every improvement stays proper on a stochastic shortest path
+// (Bertsekas & Tsitsiklis 1991, Prop. 2).
+DeterministicPolicy DefaultInitialPolicy(const Mdp& mdp, double gamma) {
+  DeterministicPolicy first_actions(mdp.num_states(), 0);
+  if (gamma < 1.0 || PolicyTerminates(mdp, [](int, int a) { return a == 0; })) {
+    return first_actions;
+  }
+  return ProperPolicy(mdp);
+}
+
+// Modified and inexact policy iteration evaluate greedy policies only in
+// part, and a greedy policy of values still far from V* can be improper: on
+// a stochastic shortest path their convergence from V = 0 is not assured,
+// so gamma = 1 is theirs only where every policy terminates (T is then a
+// contraction in a weighted norm, Bertsekas & Tsitsiklis 1996, Prop. 2.2).
+void CheckPartialEvaluationDiscount(const Mdp& mdp, double gamma,
+                                    PlanningAlgorithm algorithm) {
+  if (gamma < 1.0 || EveryPolicyTerminates(mdp)) return;
+  throw InvalidInput(internal::StrFormat(
+      "%s at gamma = 1 needs every policy to reach a terminal state, which "
+      "this model's do not; use value-iteration, gauss-seidel, "
+      "policy-iteration or lp",
+      PlanningAlgorithmName(algorithm)));
+}
+
 PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   const Stopwatch stopwatch;
   const internal::CsrView model(mdp);
-  const int S = model.num_states;
   const double gamma = options.gamma;
   DeterministicPolicy policy = options.initial_policy;
-  if (policy.empty()) policy.assign(S, 0);
+  if (policy.empty()) policy = DefaultInitialPolicy(mdp, gamma);
   PlanningResult result;
   Summary& summary = result.summary;
   summary.termination = Termination::kIterationLimit;
@@ -418,8 +444,10 @@ PlanningResult Plan(const Mdp& mdp, const PlanningOptions& options) {
     case PlanningAlgorithm::kPolicyIteration:
       return PolicyIteration(mdp, options);
     case PlanningAlgorithm::kModifiedPolicyIteration:
+      CheckPartialEvaluationDiscount(mdp, options.gamma, options.algorithm);
       return ModifiedPolicyIteration(mdp, options);
     case PlanningAlgorithm::kInexactPolicyIteration:
+      CheckPartialEvaluationDiscount(mdp, options.gamma, options.algorithm);
       return internal::InexactPolicyIteration(mdp, options);
     case PlanningAlgorithm::kLinearProgram:
       throw InvalidInput(

@@ -67,7 +67,13 @@ std::vector<std::string> PlanningAlgorithmNames();
 
 struct PlanningOptions {
   PlanningAlgorithm algorithm = PlanningAlgorithm::kValueIteration;
-  // In [0, 1); 1 only where every policy reaches a terminal state.
+  // In [0, 1]; 1 only on a stochastic shortest path (CheckDiscount in
+  // mdp/analysis.h: a policy reaches a terminal state from every state, and
+  // every action that a policy can repeat for ever without terminating loses
+  // reward), and for modified and inexact policy iteration only where every
+  // policy terminates. At gamma = 1 policy iteration starts, unless given an
+  // initial policy, from a proper one (ProperPolicy) when action 0
+  // everywhere is not, and no bound on |V - V*| is certified (NaN).
   double gamma = 0.9;
   // Sup-norm change (value iteration) or Bellman residual (modified PI) to stop
   // at.

@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "bellman/algorithms/planning/backup.h"
 #include "bellman/algorithms/planning/iteration_settings.h"
@@ -93,10 +94,12 @@ EvaluationResult Finish(const EvaluationSystem& system,
   return result;
 }
 
+// `takes(s, a)`: whether pi(a|s) > 0, the actions for_each_action visits.
 template <typename ForEachAction>
 EvaluationResult SolveExactly(const Mdp& mdp, double gamma,
+                              const std::function<bool(int, int)>& takes,
                               ForEachAction for_each_action) {
-  CheckDiscount(mdp, gamma);
+  CheckPolicyDiscount(mdp, gamma, takes);
   const Stopwatch stopwatch;
   const EvaluationSystem system = BuildSystem(mdp, gamma, for_each_action);
   return Finish(system, SolveByLu(system), gamma, "exact-evaluation",
@@ -130,19 +133,23 @@ EvaluationResult EvaluatePolicyExact(const Mdp& mdp,
                                      const DeterministicPolicy& policy,
                                      double gamma) {
   ValidatePolicy(mdp, policy);
-  return SolveExactly(mdp, gamma, [&](int s, auto&& f) { f(policy[s], 1.0); });
+  return SolveExactly(
+      mdp, gamma, [&](int s, int a) { return policy[s] == a; },
+      [&](int s, auto&& f) { f(policy[s], 1.0); });
 }
 
 EvaluationResult EvaluatePolicyExact(const Mdp& mdp,
                                      const StochasticPolicy& policy,
                                      double gamma) {
   policy.Validate(mdp);
-  return SolveExactly(mdp, gamma, [&](int s, auto&& f) {
-    for (int a = 0; a < mdp.num_actions(); ++a) {
-      const double weight = policy.probability(s, a);
-      if (weight > 0.0) f(a, weight);
-    }
-  });
+  return SolveExactly(
+      mdp, gamma, [&](int s, int a) { return policy.probability(s, a) > 0.0; },
+      [&](int s, auto&& f) {
+        for (int a = 0; a < mdp.num_actions(); ++a) {
+          const double weight = policy.probability(s, a);
+          if (weight > 0.0) f(a, weight);
+        }
+      });
 }
 
 EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
@@ -151,7 +158,7 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
                                       std::span<const double> initial_guess,
                                       int threads) {
   ValidatePolicy(mdp, policy);
-  CheckDiscount(mdp, gamma);
+  CheckPolicyDiscount(mdp, gamma, [&](int s, int a) { return policy[s] == a; });
   std::string error;
   if (!ThreadSettingIsValid(threads, &error)) throw InvalidInput(error);
   if (!initial_guess.empty() &&
@@ -415,7 +422,8 @@ EvaluationResult EvaluatePolicyIterative(
   std::string error;
   if (!options.IsValid(&error)) throw InvalidInput(error);
   ValidatePolicy(mdp, policy);
-  CheckDiscount(mdp, options.gamma);
+  CheckPolicyDiscount(mdp, options.gamma,
+                      [&](int s, int a) { return policy[s] == a; });
   const Stopwatch stopwatch;
   const internal::CsrView model(mdp);
   const int S = model.num_states;

@@ -12,8 +12,9 @@ namespace bellman {
 
 // V^pi solves (I - gamma P_pi) V = r_pi, where row s of P_pi is
 // sum_a pi(a|s) P(.|s,a) and r_pi(s) = sum_a pi(a|s) r(s,a). Terminal states
-// have empty rows, so V^pi = 0 there. gamma = 1 is accepted where every policy
-// terminates.
+// have empty rows, so V^pi = 0 there. gamma = 1 is accepted where the policy
+// evaluated reaches a terminal state from every state (CheckPolicyDiscount in
+// mdp/analysis.h), which makes I - P_pi invertible.
 
 struct EvaluationResult {
   std::vector<double> values;
@@ -23,10 +24,10 @@ struct EvaluationResult {
 // Exact: one sparse LU factorisation of I - gamma P_pi (Eigen's SparseLU with a
 // COLAMD ordering). Its residual ||T_pi V - V||_inf is reported. Throws
 // InvalidInput where the factorisation or the solve fails (a singular
-// matrix) and where CheckDiscount refuses gamma or the rewards' range; values
-// that are not finite anyway (gamma = 1, rewards times steps to termination
-// beyond a double) give Termination::kDiverged. The same holds for the
-// Krylov and iterative evaluations below (the iterative one checks each
+// matrix) and where CheckPolicyDiscount refuses gamma or the rewards' range;
+// values that are not finite anyway (gamma = 1, rewards times steps to
+// termination beyond a double) give Termination::kDiverged. The same holds for
+// the Krylov and iterative evaluations below (the iterative one checks each
 // sweep's change).
 EvaluationResult EvaluatePolicyExact(const Mdp& mdp,
                                      const DeterministicPolicy& policy,

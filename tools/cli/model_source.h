@@ -70,6 +70,10 @@ std::string GoalWords(const Mdp& mdp);
 // it checks --gamma), else `gamma` (the option's default).
 double DiscountFor(const boost::program_options::variables_map& variables,
                    const LoadedModel& model, double gamma);
+// What the --gamma help of every command that calls DiscountFor adds.
+inline constexpr char kFileDiscountHelp[] =
+    "; a --mdp file's own discount (cassandra `discount:`, json "
+    "\"discount\") replaces the default, and --gamma given wins";
 
 // The lake map the options describe (world, map file or random); for `bellman
 // map`. Throws InvalidInput for sources that are not lakes.

@@ -57,8 +57,8 @@ int RunConvert(const std::vector<std::string>& args) {
       "output,o", po::value(&output)->default_value(output)->value_name("FILE"),
       "the file to write, complete or not at all; - is standard output")(
       "gamma", po::value(&gamma)->value_name("X"),
-      "the discount a Cassandra file declares (default: the source file's "
-      "own; needed when it has none)");
+      "the discount a cassandra or json file declares (default: the source "
+      "file's own; cassandra needs one)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source)).add(conversion);
   po::variables_map variables;
@@ -81,11 +81,14 @@ int RunConvert(const std::vector<std::string>& args) {
           "csv (.csv):\n"
           "  s,a,s',p,r\n  start,here,1\n  here,go,there,1,1\n\n"
           "A terminal state is listed in json, a self-loop with reward 0 in "
-          "cassandra,\nand a state without rows in csv. Only cassandra keeps "
-          "a discount; a\n.pomdp file's observations are dropped (the "
-          "underlying MDP). A built-in world\nor a lake map converts too; its "
-          "grid is not kept. The README's 'Worlds and\nfiles' has each format "
-          "in full.",
+          "cassandra,\nand a state without rows in csv. cassandra and json "
+          "keep "
+          "a discount (json's\noptional \"discount\": 0.9); a .pomdp file's "
+          "observations are dropped (the\n"
+          "underlying MDP). A built-in world or a lake map converts too; its "
+          "grid is not\nkept. The README's 'Worlds and files' has each format "
+          "in "
+          "full.",
           variables)) {
     return kExitOk;
   }
@@ -96,9 +99,9 @@ int RunConvert(const std::vector<std::string>& args) {
     throw InvalidInput("--gamma must be in [0, 1], got " +
                        internal::FormatNumber(gamma));
   }
-  if (gamma_given && format != ModelFormat::kCassandra) {
-    throw InvalidInput(std::string("--gamma applies only with --to cassandra; "
-                                   "the ") +
+  if (gamma_given && format == ModelFormat::kCsv) {
+    throw InvalidInput(std::string("--gamma applies only with --to cassandra "
+                                   "or json; the ") +
                        FormatName(format) + " format has no discount");
   }
   OutputFiles outputs;
@@ -121,10 +124,10 @@ int RunConvert(const std::vector<std::string>& args) {
       text = WriteMdpCsv(model.mdp, &warnings);
       break;
     case ModelFormat::kJson:
-      text = WriteMdpJson(model.mdp);
+      text = WriteMdpJson(model.mdp, gamma_given ? gamma : model.discount);
       break;
   }
-  if (model.discount && format != ModelFormat::kCassandra) {
+  if (model.discount && format == ModelFormat::kCsv) {
     warnings.push_back(internal::StrFormat(
         "the discount %s of %s is not written: the %s format has none (give "
         "--gamma %s to the commands that read it)",

@@ -312,7 +312,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "gamma",
       po::value(&online.gamma)
           ->default_value(online.gamma, internal::FormatNumber(online.gamma)),
-      "discount factor in [0, 1)")(
+      (std::string("discount factor in [0, 1)") + kFileDiscountHelp).c_str())(
       "policy", po::value(&settings.policy_file)->value_name("FILE"),
       "the policy to evaluate: per state an action (index or name) or a row "
       "of probabilities, as JSON (`bellman solve` or `bellman pg --format "
@@ -511,6 +511,12 @@ int RunEvaluate(const std::vector<std::string>& args) {
   ProgressLine progress(quiet);
   progress.Show("building the model...");
   const LoadedModel model = LoadModel(source);
+  fitted.gamma = lstd.gamma = online.gamma =
+      DiscountFor(variables, model, online.gamma);
+  if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
+      !lstd.IsValid(&error)) {
+    throw InvalidInput(error);
+  }
   CheckGridPlot(plot, model);
   const Evaluation evaluation =
       Evaluate(model.mdp, settings, online, fitted, lstd, progress);

@@ -373,11 +373,13 @@ int RunIrl(const std::vector<std::string>& args) {
       "gamma",
       po::value(&irl.gamma)
           ->default_value(irl.gamma, internal::FormatNumber(irl.gamma)),
-      "discount factor in [0, 1), of the IRL and of the default expert")(
-      "rmax",
-      po::value(&irl.rmax)->default_value(irl.rmax,
-                                          internal::FormatNumber(irl.rmax)),
-      "bound on |R(s)|, > 0")(
+      (std::string("discount factor in [0, 1), of the IRL and of the default "
+                   "expert") +
+       kFileDiscountHelp)
+          .c_str())("rmax",
+                    po::value(&irl.rmax)->default_value(
+                        irl.rmax, internal::FormatNumber(irl.rmax)),
+                    "bound on |R(s)|, > 0")(
       "l1", po::value(&l1_text)->default_value(l1_text),
       "weight lambda of ||R||_1, >= 0; a list a,b,c or a range "
       "start:stop:step tabulates the path and the lambda above which R = 0")(
@@ -439,6 +441,8 @@ int RunIrl(const std::vector<std::string>& args) {
   progress.Show("building the model...");
   const LoadedModel model = LoadModel(source);
   const Mdp& mdp = model.mdp;
+  irl.gamma = DiscountFor(variables, model, irl.gamma);
+  if (!irl.IsValid(&error)) throw InvalidInput(error);
   if (l1_values.size() == 1) CheckGridPlot(plot, model);
   progress.Show("choosing the expert...");
   const ChosenPolicy chosen = ChoosePolicy(policy_file, mdp, irl.gamma);

@@ -265,7 +265,10 @@ int RunLearn(const std::vector<std::string>& args) {
   po::options_description learning = OptionGroup("Model-free control");
   learning.add_options()("method", po::value(&method)->default_value(method),
                          MethodHelp().c_str())("gamma", number(control.gamma),
-                                               "discount factor in [0, 1)")(
+                                               (std::string("discount factor "
+                                                            "in [0, 1)") +
+                                                kFileDiscountHelp)
+                                                   .c_str())(
       "steps",
       IntegerValue<int64_t>(&control.steps, 1, kMaxSteps)
           ->default_value(control.steps),
@@ -367,6 +370,8 @@ int RunLearn(const std::vector<std::string>& args) {
   progress.Show("building the model...");
   const LoadedModel model = LoadModel(source);
   const Mdp& mdp = model.mdp;
+  control.gamma = DiscountFor(variables, model, control.gamma);
+  if (!control.IsValid(&error)) throw InvalidInput(error);
   progress.Show("planning Q*...");
   Learned learned;
   learned.reference = Plan(mdp, control.gamma);

@@ -285,11 +285,13 @@ int RunPg(const std::vector<std::string>& args) {
       "state)")("gamma",
                 po::value(&pg.gamma)->default_value(
                     pg.gamma, internal::FormatNumber(pg.gamma)),
-                "discount in (0, 1]; 1 is the course's undiscounted R(tau)")(
-      "episodes",
-      IntegerValue(&pg.episodes_per_step, 2)
-          ->default_value(pg.episodes_per_step),
-      "K: episodes per gradient step (at least 2)")(
+                (std::string("discount in (0, 1]; 1 is the course's "
+                             "undiscounted R(tau)") +
+                 kFileDiscountHelp)
+                    .c_str())("episodes",
+                              IntegerValue(&pg.episodes_per_step, 2)
+                                  ->default_value(pg.episodes_per_step),
+                              "K: episodes per gradient step (at least 2)")(
       "iterations",
       IntegerValue(&pg.iterations, 0)->default_value(pg.iterations),
       "gradient steps")(
@@ -397,6 +399,8 @@ int RunPg(const std::vector<std::string>& args) {
   if (!plot.empty()) outputs.Add("--plot", plot);
 
   const LoadedModel model = LoadModel(source);
+  pg.gamma = DiscountFor(variables, model, pg.gamma);
+  if (!pg.IsValid(&error)) throw InvalidInput(error);
   if (check) {
     PolicyGradientOptions check_options = pg;
     check_options.episodes_per_step = check_episodes;

@@ -633,8 +633,11 @@ int RunReport(const std::vector<std::string>& args) {
       "pictures into (an existing report there is replaced)")(
       "gamma",
       po::value(&gamma)->default_value(gamma, internal::FormatNumber(gamma)),
-      "discount factor in [0, 1) of planning, IRL and TD (policy gradient "
-      "is undiscounted over its horizon, as in the course)")(
+      (std::string("discount factor in [0, 1) of planning, IRL and TD "
+                   "(policy gradient is undiscounted over its horizon, as in "
+                   "the course)") +
+       kFileDiscountHelp)
+          .c_str())(
       "seed", SeedValue(&sample_seed),
       "seed of the samples of TD and policy gradient: the same seed gives the "
       "same report")(
@@ -666,10 +669,13 @@ int RunReport(const std::vector<std::string>& args) {
     return kExitOk;
   }
   CheckModelSource(variables);
-  if (!(gamma >= 0.0 && gamma < 1.0)) {
-    throw InvalidInput("--gamma must be in [0, 1), got " +
-                       internal::FormatNumber(gamma));
-  }
+  const auto check_gamma = [](double discount) {
+    if (!(discount >= 0.0 && discount < 1.0)) {
+      throw InvalidInput("--gamma must be in [0, 1), got " +
+                         internal::FormatNumber(discount));
+    }
+  };
+  check_gamma(gamma);
   if (pictures != "png" && pictures != "svg") {
     throw InvalidInput("--pictures must be png or svg, got '" + pictures + "'");
   }
@@ -696,6 +702,8 @@ int RunReport(const std::vector<std::string>& args) {
     finished("building the model", stopwatch.Seconds());
   }
   const Mdp& mdp = model->mdp;
+  gamma = DiscountFor(variables, *model, gamma);
+  check_gamma(gamma);
   StudyOptions study_options;
   study_options.gamma = gamma;
   study_options.seed = sample_seed;

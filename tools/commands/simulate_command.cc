@@ -128,11 +128,13 @@ int RunSimulate(const std::vector<std::string>& args) {
       po::value(&simulation.gamma)
           ->default_value(simulation.gamma,
                           internal::FormatNumber(simulation.gamma)),
-      "discount of the return, in [0, 1] (1 where the policy's value is "
-      "finite)")("episodes",
-                 IntegerValue<int64_t>(&simulation.episodes, 2, kMaxEpisodes)
-                     ->default_value(simulation.episodes),
-                 "episodes to run")(
+      (std::string("discount of the return, in [0, 1] (1 where the policy's "
+                   "value is finite)") +
+       kFileDiscountHelp)
+          .c_str())("episodes",
+                    IntegerValue<int64_t>(&simulation.episodes, 2, kMaxEpisodes)
+                        ->default_value(simulation.episodes),
+                    "episodes to run")(
       "max-steps",
       IntegerValue(&simulation.max_steps, 1)
           ->default_value(simulation.max_steps),
@@ -168,15 +170,12 @@ int RunSimulate(const std::vector<std::string>& args) {
   OutputFiles outputs;
   outputs.Add("--output", output.output);
 
-  // The default policy is optimal at the simulated discount, by value
-  // iteration, which needs gamma < 1.
-  if (simulation.gamma == 1.0 && policy_file.empty()) {
-    throw InvalidInput(
-        "--gamma 1 needs --policy FILE: the default policy is planned by value "
-        "iteration, which needs gamma < 1");
-  }
   const LoadedModel model = LoadModel(source);
   const Mdp& mdp = model.mdp;
+  simulation.gamma = DiscountFor(variables, model, simulation.gamma);
+  if (!simulation.IsValid(&error)) throw InvalidInput(error);
+  // The default policy is optimal at the simulated discount, by value
+  // iteration, which takes gamma = 1 only on a stochastic shortest path.
   const ChosenPolicy chosen = ChoosePolicy(policy_file, mdp, simulation.gamma);
   Simulation run;
   run.policy_source = chosen.source;

@@ -355,8 +355,14 @@ int RunSolve(const std::vector<std::string>& args) {
       po::value(&planning.gamma)
           ->default_value(planning.gamma,
                           internal::FormatNumber(planning.gamma)),
-      "discount factor in [0, 1); 1 only if every policy reaches a terminal "
-      "state (finite-horizon: any in [0, 1])")(
+      (std::string("discount factor in [0, 1]; 1 only on a stochastic "
+                   "shortest path: a policy reaches a terminal state from "
+                   "every state, and every action a policy can repeat for "
+                   "ever without terminating loses reward (not with "
+                   "modified- or inexact-policy-iteration unless every policy "
+                   "terminates; finite-horizon: any)") +
+       kFileDiscountHelp)
+          .c_str())(
       "tolerance",
       po::value(&planning.tolerance)
           ->default_value(planning.tolerance,
