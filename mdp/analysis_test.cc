@@ -147,7 +147,7 @@ std::vector<bool> EndComponentPairs(const Mdp& mdp) {
 // and otherwise counts and names the others.
 TEST(ProperPolicyTest, ExistsExactlyWhereEveryStateCanReachTermination) {
   int found = 0, refused = 0;
-  for (uint64_t seed = 0; seed < 100; ++seed) {
+  for (uint64_t seed = 0; seed < 200; ++seed) {
     const Mdp mdp =
         testing::RandomMdp(6, 2, 1 + static_cast<int>(seed % 2), 1, seed);
     const std::vector<bool> reachable = StatesSomePolicyLeadsToTermination(mdp);

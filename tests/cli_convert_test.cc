@@ -148,7 +148,7 @@ TEST_F(CliConvertTest, RefusalsLeaveTheOutputAsItWas) {
             "'xml'\n");
   EXPECT_EQ(error("--mdp " + Path("walk.mdp") + " --to csv --gamma 0.5"),
             "bellman convert: error: --gamma applies only with --to "
-            "cassandra; the csv format has no discount\n");
+            "cassandra or json; the csv format has no discount\n");
 }
 
 TEST_F(CliConvertTest, HelpTeachesTheFormats) {

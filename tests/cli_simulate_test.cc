@@ -175,7 +175,11 @@ TEST_F(CliTest, SimulateRefusesBadSettings) {
   ExpectFailure("simulate --episodes 1", 1, "--episodes must be an integer");
   ExpectFailure("simulate --confidence 1", 1,
                 "the confidence must be in (0, 1), got 1");
-  ExpectFailure("simulate --gamma 1", 1, "--gamma 1 needs --policy FILE");
+  // The default policy is planned at gamma = 1 only on a stochastic
+  // shortest path, which the course's lake is not.
+  ExpectFailure("simulate --gamma 1", 1,
+                "gamma = 1 needs every policy that never reaches a terminal "
+                "state to lose without bound");
   ExpectFailure("simulate --max-steps 0", 1, "--max-steps must be an integer");
 }
 

@@ -317,7 +317,8 @@ TEST_F(CliTest, HelpListsDefaultsAndChoices) {
 TEST_F(CliTest, BadCommandLines) {
   ExpectFailure("solve --gamma 1.5", 1, "gamma must be in [0, 1), got 1.5");
   ExpectFailure("solve --gamma 1", 1,
-                "gamma = 1 needs every policy to reach a terminal");
+                "gamma = 1 needs every policy that never reaches a terminal "
+                "state to lose without bound");
   ExpectFailure("solve --tolerance -1", 1,
                 "tolerance must be a positive number, got -1");
   ExpectFailure("solve --max-iterations 0", 1,

@@ -753,5 +753,34 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name;
     });
 
+// "discount": read back as written, absent when not given, refused outside
+// [0, 1] and when not a number (a model's gamma, as a Cassandra file's).
+TEST(MdpJsonTest, DiscountRoundTripsAndIsChecked) {
+  const Mdp lake = BuildFrozenLake(FrozenLake4x4Map());
+  for (const double discount : {0.0, 0.95, 1.0 - 1e-12, 1.0}) {
+    const std::string text = WriteMdpJson(lake, discount);
+    const ModelFile file = ParseMdpJsonFile(text, "d.json");
+    ASSERT_TRUE(file.discount.has_value());
+    EXPECT_EQ(*file.discount, discount);
+    // The model itself is the one written without a discount.
+    EXPECT_EQ(WriteMdpJson(file.mdp), WriteMdpJson(lake));
+  }
+  EXPECT_FALSE(
+      ParseMdpJsonFile(WriteMdpJson(lake), "d.json").discount.has_value());
+  const std::string base =
+      R"({"states": 2, "actions": 1, "transitions": [[0, 0, 1, 1.0, 1.0]],
+          "terminal": [1], "discount": )";
+  for (const auto& [value, shown] :
+       std::vector<std::pair<std::string, std::string>>{{"1.5", "1.5"},
+                                                        {"-0.1", "-0.1"},
+                                                        {"\"0.9\"", "\"0.9\""},
+                                                        {"true", "true"},
+                                                        {"null", "null"}}) {
+    EXPECT_EQ(ErrorOf([&] { ParseMdpJsonFile(base + value + "}", "d.json"); }),
+              "d.json: \"discount\" must be a number in [0, 1], got " + shown)
+        << value;
+  }
+}
+
 }  // namespace
 }  // namespace bellman

@@ -130,7 +130,7 @@ PlanningResult PlanAtGammaOne(const Mdp& mdp, PlanningAlgorithm algorithm) {
 // every step ending with probability >= about 0.05 from some state: far
 // below 1e-6), and policy iteration is exact up to rounding.
 TEST(StochasticShortestPathTest, PlannersFindTheBruteForceOptimum) {
-  int solved = 0, refused = 0;
+  int solved = 0;
   for (uint64_t seed = 0; seed < 60; ++seed) {
     const Mdp mdp = RandomShortestPath(seed);
     const std::vector<double> expected = BruteForceOptimum(mdp);
@@ -138,7 +138,6 @@ TEST(StochasticShortestPathTest, PlannersFindTheBruteForceOptimum) {
                     [](double v) { return std::isinf(v); })) {
       // No policy terminates from some state: condition (a) fails.
       EXPECT_THROW(CheckDiscount(mdp, 1.0), InvalidInput) << "seed " << seed;
-      ++refused;
       continue;
     }
     ++solved;
@@ -164,8 +163,9 @@ TEST(StochasticShortestPathTest, PlannersFindTheBruteForceOptimum) {
       EXPECT_TRUE(std::isnan(result.summary.value_error_bound));
     }
   }
-  EXPECT_GE(solved, 15);
-  EXPECT_GE(refused, 1);
+  // Most draws have a proper policy (each action reaches up to 3 states);
+  // mdp/analysis_test.cc tests the refusals against their own brute force.
+  EXPECT_GE(solved, 50);
 }
 
 // Russell & Norvig, AIMA (3rd ed.), Figure 17.3: the utilities of the 4x3
