@@ -43,8 +43,12 @@ TEST_F(CliShortestPathTest, EveryPlannerThatTakesGammaOneGivesTheBooksValues) {
   for (const std::string algorithm :
        {"value-iteration", "gauss-seidel", "policy-iteration", "lp"}) {
     SCOPED_TRACE(algorithm);
-    const Json solved = RunJson("solve --world aima4x3 --gamma 1 --algorithm " +
-                                algorithm + " --tolerance 1e-10");
+    // Policy iteration and the LP are exact and take no tolerance.
+    const bool sweeps =
+        algorithm == "value-iteration" || algorithm == "gauss-seidel";
+    const Json solved =
+        RunJson("solve --world aima4x3 --gamma 1 --algorithm " + algorithm +
+                (sweeps ? " --tolerance 1e-10" : ""));
     ASSERT_EQ(solved["values"].size(), 12u);
     for (int s = 0; s < 12; ++s) {
       EXPECT_NEAR(solved["values"][s].get<double>(), kFigure17_3[s], 0.0005)
