@@ -354,14 +354,16 @@ TEST(PolicyEvaluationGammaOneTest, ValuesBeyondADoubleAreDivergence) {
   }
 }
 
-TEST(PolicyEvaluationGammaOneTest, RefusedWhereSomePolicyNeverTerminates) {
+// At gamma = 1 the policy evaluated must end, not every policy: "left"
+// everywhere walks into the lake's left wall for ever, the uniform policy
+// reaches the goal from every state.
+TEST(PolicyEvaluationGammaOneTest, RefusedWhereThePolicyNeverTerminates) {
   const Mdp lake = BuildFrozenLake(FrozenLake4x4Map());
   const DeterministicPolicy policy(lake.num_states(), 0);
   IterativeEvaluationOptions options;
   options.gamma = 1.0;
   const std::vector<std::function<void()>> calls = {
       [&] { EvaluatePolicyExact(lake, policy, 1.0); },
-      [&] { EvaluatePolicyExact(lake, StochasticPolicy(16, 4), 1.0); },
       [&] { EvaluatePolicyIterative(lake, policy, options); },
   };
   for (const auto& call : calls) {
@@ -369,9 +371,15 @@ TEST(PolicyEvaluationGammaOneTest, RefusedWhereSomePolicyNeverTerminates) {
       call();
       ADD_FAILURE() << "expected InvalidInput";
     } catch (const InvalidInput& e) {
-      EXPECT_THAT(e.what(), HasSubstr("gamma = 1"));
+      EXPECT_THAT(e.what(), HasSubstr("gamma = 1 needs the policy to reach a "
+                                      "terminal state from every state"));
     }
   }
+  // V = r_pi + P_pi V solved: its residual is rounding.
+  const EvaluationResult uniform =
+      EvaluatePolicyExact(lake, StochasticPolicy(16, 4), 1.0);
+  ASSERT_TRUE(uniform.summary.converged()) << uniform.summary.message;
+  EXPECT_LT(uniform.summary.bellman_residual, 1e-9);
 }
 
 TEST(PolicyEvaluationTest, PolicyBellmanResidualAtZeroIsTheLargestReward) {
