@@ -38,6 +38,7 @@
 #include "bellman/worlds/model_file.h"
 #include "bellman/worlds/model_sources.h"
 #include "bellman/worlds/parameters.h"
+#include "bellman/worlds/russell_norvig.h"
 #include "bellman/worlds/world_registry.h"
 
 // Linear programs and their solvers (a backend's own header only when the
