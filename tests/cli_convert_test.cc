@@ -119,7 +119,9 @@ TEST_F(CliConvertTest, RoundTripsThroughEveryFormat) {
                   " -o " + middle)
                   .exit_code,
               0);
-    const CommandResult back = Run("convert --mdp " + middle + " --to json");
+    // CSV has no discount: --gamma gives back the one a.json carries.
+    const CommandResult back = Run("convert --mdp " + middle + " --to json" +
+                                   (via == "csv" ? " --gamma 0.95" : ""));
     ASSERT_EQ(back.exit_code, 0) << back.err;
     EXPECT_EQ(back.out, ReadFile(Path("a.json"))) << via;
   }
@@ -146,7 +148,7 @@ TEST_F(CliConvertTest, RefusalsLeaveTheOutputAsItWas) {
             "or petsc, got 'xml'\n");
   EXPECT_EQ(error("--mdp " + Path("walk.mdp") + " --to csv --gamma 0.5"),
             "bellman convert: error: --gamma applies only with --to "
-            "cassandra, bmdp or petsc; the csv format has no discount\n");
+            "json, cassandra, bmdp or petsc; the csv format has no discount\n");
   EXPECT_EQ(
       error("--mdp " + Path("walk.mdp") + " --to petsc -o " + Path("old.mdp")),
       "bellman convert: error: the PETSc format's sidecar is a file "

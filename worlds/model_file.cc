@@ -47,8 +47,7 @@ const char* FormatName(ModelFormat format) {
 }
 
 bool FormatKeepsDiscount(ModelFormat format) {
-  return format == ModelFormat::kCassandra || format == ModelFormat::kBinary ||
-         format == ModelFormat::kPetsc;
+  return format != ModelFormat::kCsv;
 }
 
 ModelFile ReadModelFile(const std::string& path, double row_sum_tolerance) {
@@ -64,7 +63,7 @@ ModelFile ReadModelFile(const std::string& path, double row_sum_tolerance) {
     case ModelFormat::kJson:
       break;
   }
-  return ReadMdpJson(path, row_sum_tolerance);
+  return ReadMdpJsonFile(path, row_sum_tolerance);
 }
 
 std::string ExactNumber(double value) {

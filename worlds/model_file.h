@@ -41,8 +41,8 @@ ModelFormat FormatOfPath(const std::string& path);
 // "json", "cassandra", "csv", "bmdp", "petsc": the names `bellman convert
 // --to` takes.
 const char* FormatName(ModelFormat format);
-// Whether the format holds a discount (Cassandra's `discount:`, the binary
-// formats' header and sidecar).
+// Whether the format holds a discount (JSON's optional "discount", Cassandra's
+// `discount:`, the binary formats' header and sidecar): all but CSV.
 bool FormatKeepsDiscount(ModelFormat format);
 
 // Reads the file at `path` in the format its extension names. Throws

@@ -61,8 +61,8 @@ int RunConvert(const std::vector<std::string>& args) {
       "output,o", po::value(&output)->default_value(output)->value_name("FILE"),
       "the file to write, complete or not at all; - is standard output")(
       "gamma", po::value(&gamma)->value_name("X"),
-      "the discount a Cassandra, bmdp or petsc file declares (default: the "
-      "source file's own; Cassandra needs one)");
+      "the discount a json, cassandra, bmdp or petsc file declares "
+      "(default: the source file's own; cassandra needs one)");
   po::options_description options = OptionGroup("");
   options.add(ModelSourceDescription(source)).add(conversion);
   po::variables_map variables;
@@ -90,12 +90,11 @@ int RunConvert(const std::vector<std::string>& args) {
           "a) and\n  STEM.r (r(s,a)), beside the JSON sidecar STEM.petsc "
           "that --mdp reads\n\n"
           "A terminal state is listed in json, a self-loop with reward 0 in "
-          "cassandra,\nand a state without rows in csv. Cassandra, bmdp and "
-          "petsc keep a discount; a\n.pomdp file's observations are dropped "
-          "(the "
-          "underlying MDP). A built-in world\nor a lake map converts too; its "
-          "grid is not kept. The README's 'Worlds and\nfiles' has each format "
-          "in full.",
+          "cassandra,\nand a state without rows in csv. json (its optional "
+          "\"discount\": 0.9),\ncassandra, bmdp and petsc keep a discount; a "
+          ".pomdp file's observations are\ndropped (the underlying MDP). A "
+          "built-in world or a lake map converts too; its\ngrid is not kept. "
+          "The README's 'Worlds and files' has each format in full.",
           variables)) {
     return kExitOk;
   }
@@ -108,7 +107,7 @@ int RunConvert(const std::vector<std::string>& args) {
   }
   if (gamma_given && !FormatKeepsDiscount(format)) {
     throw InvalidInput(
-        std::string("--gamma applies only with --to cassandra, bmdp or "
+        std::string("--gamma applies only with --to json, cassandra, bmdp or "
                     "petsc; the ") +
         FormatName(format) + " format has no discount");
   }
@@ -141,7 +140,7 @@ int RunConvert(const std::vector<std::string>& args) {
       outputs.Set("--output", WriteMdpCsv(model.mdp, &warnings));
       break;
     case ModelFormat::kJson:
-      outputs.Set("--output", WriteMdpJson(model.mdp));
+      outputs.Set("--output", WriteMdpJson(model.mdp, discount));
       break;
     case ModelFormat::kBinary:
       outputs.SetWriter("--output", [&](const ByteSink& sink) {
