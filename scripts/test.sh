@@ -10,7 +10,8 @@
 #    and runs them: any report fails the run (BELLMAN_SANITIZE=0 skips this
 #    stage). The same folder builds the fuzz targets (its libraries carry
 #    libFuzzer's coverage as well), so CI compiles the project twice, not three
-#    times;
+#    times. It leaves out the PETSc engine: OpenMPI keeps memory until exit,
+#    which LeakSanitizer reports, and the engine's tests ran in stage 1;
 # 3. runs every fuzz target for ${BELLMAN_FUZZ_SECONDS:-10} seconds
 #    (scripts/fuzz.sh, with the targets of stage 2 when it ran; 0 skips this
 #    stage).
@@ -38,7 +39,7 @@ sanitized=0
 if [ "${BELLMAN_SANITIZE:-1}" != 0 ]; then
   stage "AddressSanitizer + UndefinedBehaviorSanitizer build (clang) and tests"
   BELLMAN_BUILD_DIR=$sanitize_dir \
-    BELLMAN_CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ -DBELLMAN_SANITIZE=ON -DBELLMAN_FUZZ=ON -DBELLMAN_BUILD_BENCHMARKS=OFF ${BELLMAN_CMAKE_ARGS:-}" \
+    BELLMAN_CMAKE_ARGS="-DCMAKE_CXX_COMPILER=clang++ -DBELLMAN_SANITIZE=ON -DBELLMAN_FUZZ=ON -DBELLMAN_BUILD_BENCHMARKS=OFF -DBELLMAN_WITH_PETSC=OFF ${BELLMAN_CMAKE_ARGS:-}" \
     "$root/scripts/build.sh"
   # Exit codes of their own, so that a report in a command a test expects to
   # fail with exit code 1 still fails the test; the tests' commands inherit

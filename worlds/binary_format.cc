@@ -1,6 +1,7 @@
 #include "bellman/worlds/binary_format.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -576,7 +577,7 @@ bool HasOwnNames(int count, const std::function<std::string(int)>& name,
 
 bool RowsPayOneReward(const Mdp& mdp) {
   const std::span<const int32_t> offsets = mdp.row_offsets();
-  const std::span<const double> rewards = mdp.rewards();
+  const EntryRewards rewards = mdp.rewards();
   for (size_t row = 0; row + 1 < offsets.size(); ++row) {
     for (int32_t k = offsets[row] + 1; k < offsets[row + 1]; ++k) {
       if (rewards[k] != rewards[offsets[row]]) return false;
@@ -616,7 +617,16 @@ void WriteBinaryMdp(const Mdp& mdp, std::optional<double> discount,
   out.PadTo8();
   out.PutArray(mdp.probabilities());
   if (entry_rewards) {
-    out.PutArray(mdp.rewards());
+    // The model may keep them per next state: written through a piece at a
+    // time.
+    const EntryRewards rewards = mdp.rewards();
+    std::array<double, 4096> piece;
+    for (int64_t k = 0; k < rewards.size(); k += piece.size()) {
+      const int64_t count =
+          std::min<int64_t>(piece.size(), rewards.size() - k);
+      for (int64_t i = 0; i < count; ++i) piece[i] = rewards[k + i];
+      out.PutArray(std::span<const double>(piece.data(), count));
+    }
   } else {
     const std::span<const int32_t> offsets = mdp.row_offsets();
     for (size_t row = 0; row + 1 < offsets.size(); ++row) {

@@ -313,7 +313,7 @@ std::pair<py::array_t<double>, int> QLearning(
   double* q = q_s_a.mutable_data();
   NumpyLegacyRandom random(key.mutable_data(), position);
   const internal::CsrView view(mdp);
-  const double* rewards = mdp.rewards().data();
+  const EntryRewards rewards = mdp.rewards();
   const auto best_action = [&](int s) {
     int best = 0;
     for (int a = 1; a < num_actions; ++a) {
