@@ -18,6 +18,7 @@
 #include "bellman/algorithms/planning/policy_evaluation.h"
 #include "bellman/backends/lp_registry.h"
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/mdp_builder.h"
 #include "bellman/tests/random_mdp.h"
 #include "bellman/tests/test_models.h"
 #include "bellman/worlds/frozen_lake.h"
@@ -32,7 +33,8 @@ using testing::NamedModel;
 // The oracle, sharing no code with any planner: value iteration straight from
 // the definition on the dense export T[s][a][s'], to a sup-norm change of
 // 1e-14, which leaves it within 1e-14 gamma / (1 - gamma) < 1e-12 of V* at
-// gamma 0.9. A terminal state is a self-loop paying 0 in the export.
+// gamma 0.9. A terminal state is a self-loop paying 0 in the export; an
+// unavailable action is left out of the maximum.
 std::vector<double> DenseOptimalValues(const Mdp& mdp, double gamma) {
   const DenseTransitions t = mdp.ToDense();
   const int S = t.num_states();
@@ -42,6 +44,7 @@ std::vector<double> DenseOptimalValues(const Mdp& mdp, double gamma) {
     for (int s = 0; s < S; ++s) {
       double best = -std::numeric_limits<double>::infinity();
       for (int a = 0; a < t.num_actions(); ++a) {
+        if (!mdp.is_available(s, a)) continue;
         double q = mdp.expected_reward(s, a);
         for (int n = 0; n < S; ++n) q += gamma * t(s, a, n) * v[n];
         best = std::max(best, q);
@@ -63,6 +66,8 @@ std::vector<NamedModel> Models() {
   }
   models.push_back({"random30_no_terminals",
                     [] { return testing::RandomMdp(30, 3, 4, 0, 11); }});
+  models.push_back({"random40_masked",
+                    [] { return testing::RandomMaskedMdp(40, 4, 5, 3, 5); }});
   return models;
 }
 
@@ -112,6 +117,9 @@ TEST_P(EveryPlannerTest, FindsVStarWithinItsOwnBound) {
   EXPECT_EQ(result.summary.algorithm, planner.name);
   ASSERT_EQ(result.values.size(), static_cast<size_t>(mdp.num_states()));
   ASSERT_EQ(result.policy.size(), static_cast<size_t>(mdp.num_states()));
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    EXPECT_TRUE(mdp.is_available(s, result.policy[s])) << "state " << s;
+  }
 
   const std::vector<double> v_star = DenseOptimalValues(mdp, options.gamma);
   EXPECT_LT(result.summary.value_error_bound, 1e-3);
@@ -166,7 +174,9 @@ std::vector<long double> DenseQ(const Mdp& mdp, const DenseTransitions& t,
   for (int a = 0; a < t.num_actions(); ++a) {
     long double expected_next = 0.0L;
     for (int n = 0; n < t.num_states(); ++n) expected_next += t(s, a, n) * v[n];
-    q[a] = mdp.expected_reward(s, a) + gamma * expected_next;
+    q[a] = mdp.is_available(s, a)
+               ? mdp.expected_reward(s, a) + gamma * expected_next
+               : -std::numeric_limits<long double>::infinity();
   }
   return q;
 }
@@ -208,6 +218,9 @@ std::vector<long double> DenseEvaluate(const Mdp& mdp,
 ExactSolution ExactOptimalValues(const Mdp& mdp, double gamma) {
   const DenseTransitions t = mdp.ToDense();
   DeterministicPolicy policy(t.num_states(), 0);
+  for (int s = 0; s < t.num_states(); ++s) {
+    while (!mdp.is_available(s, policy[s])) ++policy[s];
+  }
   ExactSolution exact;
   for (bool switched = true; switched;) {
     exact.values = DenseEvaluate(mdp, t, policy, gamma);
@@ -260,6 +273,8 @@ std::vector<NamedModel> CertifiedModels() {
       {"random30_no_terminals",
        [] { return testing::RandomMdp(30, 3, 4, 0, 11); }},
       {"lake16", [] { return BuildFrozenLake(RandomLakeMap(16, 16, 0.2, 7)); }},
+      {"random40_masked",
+       [] { return testing::RandomMaskedMdp(40, 4, 5, 3, 5); }},
   };
 }
 
@@ -329,6 +344,117 @@ INSTANTIATE_TEST_SUITE_P(
              (std::get<3>(info.param) > 0.0 ? "_epsilon" : "_tolerance") +
              "_threads" + std::to_string(std::get<4>(info.param));
     });
+
+// ---------------------------------------------------------------------------------
+// Action sets: the best action overall is not available everywhere.
+
+// Three states and a terminal goal (3); actions "step" (0), "wait" (1) and
+// "leap" (2). Every reward is a cost except where the leap is concerned: it
+// reaches the goal at once for the least cost, 0.5, better than anything
+// else, but only state 2 may take it; state 1 has "step" alone. From 0: step
+// costs 1 and reaches 1 (0.8) or stays (0.2); wait stays for 3. From 1: step
+// reaches 2 for 1. From 2: step reaches the goal for 4, wait reaches 0 for 1.
+// Every value is negative, so a planner that let an unavailable action (an
+// empty row) count as worth 0 would take it.
+Mdp LeapModel() {
+  MdpBuilder builder(4, 3);
+  builder.AddTransition(0, 0, 1, 0.8, -1.0);
+  builder.AddTransition(0, 0, 0, 0.2, -1.0);
+  builder.AddTransition(0, 1, 0, 1.0, -3.0);
+  builder.SetUnavailable(0, 2);
+  builder.AddTransition(1, 0, 2, 1.0, -1.0);
+  builder.SetUnavailable(1, 1);
+  builder.SetUnavailable(1, 2);
+  builder.AddTransition(2, 0, 3, 1.0, -4.0);
+  builder.AddTransition(2, 1, 0, 1.0, -1.0);
+  builder.AddTransition(2, 2, 3, 1.0, -0.5);
+  builder.SetTerminal(3);
+  return std::move(builder).Build();
+}
+
+// V* by brute force: every deterministic policy of available actions,
+// evaluated by Gaussian elimination; the optimal policy is best in every
+// state at once, so V* is the statewise maximum.
+std::vector<long double> BruteForceOptimalValues(const Mdp& mdp, double gamma) {
+  const DenseTransitions t = mdp.ToDense();
+  const int S = mdp.num_states();
+  std::vector<std::vector<int>> choices(S);
+  for (int s = 0; s < S; ++s) {
+    for (int a = 0; a < mdp.num_actions(); ++a) {
+      if (mdp.is_available(s, a)) choices[s].push_back(a);
+    }
+  }
+  std::vector<long double> best(S, -std::numeric_limits<long double>::max());
+  std::vector<size_t> digit(S, 0);
+  DeterministicPolicy policy(S);
+  for (int s = 0; s < S;) {
+    for (int u = 0; u < S; ++u) policy[u] = choices[u][digit[u]];
+    const std::vector<long double> v = DenseEvaluate(mdp, t, policy, gamma);
+    for (int u = 0; u < S; ++u) best[u] = std::max(best[u], v[u]);
+    for (s = 0; s < S; ++s) {
+      if (++digit[s] < choices[s].size()) break;
+      digit[s] = 0;
+    }
+  }
+  return best;
+}
+
+class UnavailableActionTest : public ::testing::TestWithParam<Planner> {};
+
+// The brute force above is the oracle (and a hand computation beside it). In
+// state 2 the leap is the answer.
+TEST_P(UnavailableActionTest, MatchesTheBruteForceOverAvailablePolicies) {
+  const Planner& planner = GetParam();
+  const Mdp mdp = LeapModel();
+  PlanningOptions options;
+  options.gamma = 0.9;
+  options.tolerance = 1e-13;
+  const PlanningResult result = RunOnFirstBackend(planner, mdp, options);
+  ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+  const std::vector<long double> v_star =
+      BruteForceOptimalValues(mdp, options.gamma);
+  EXPECT_LE(MaxAbsDifference(result.values, v_star), 1e-9);
+  EXPECT_EQ(result.policy[0], 0);
+  EXPECT_EQ(result.policy[1], 0);
+  EXPECT_EQ(result.policy[2], 2);
+  // By hand: V(2) = -0.5, V(1) = -1 - 0.45, and V(0) from
+  // V(0) = -1 + 0.9 (0.8 V(1) + 0.2 V(0)).
+  EXPECT_NEAR(result.values[2], -0.5, 1e-9);
+  EXPECT_NEAR(result.values[1], -1.45, 1e-9);
+  EXPECT_NEAR(result.values[0], (-1.0 - 0.72 * 1.45) / 0.82, 1e-9);
+}
+
+// The law "unavailable = reward -infinity": a model whose unavailable
+// actions are instead available self-loops paying -1e6 (worse than any
+// policy avoiding them, whose values are at most 40 in size at gamma 0.9)
+// has the same V* and the same optimal policy.
+TEST_P(UnavailableActionTest, AgreesWithAHugePenaltyInsteadOfTheMask) {
+  const Planner& planner = GetParam();
+  for (const uint64_t seed : {5, 6, 7}) {
+    const Mdp masked = testing::RandomMaskedMdp(30, 4, 4, 2, seed);
+    const Mdp penalised = testing::PenalisedInsteadOfMasked(masked, -1e6);
+    ASSERT_FALSE(penalised.has_unavailable_actions());
+    PlanningOptions options;
+    options.gamma = 0.9;
+    options.tolerance = 1e-12;
+    const PlanningResult a = RunOnFirstBackend(planner, masked, options);
+    const PlanningResult b = RunOnFirstBackend(planner, penalised, options);
+    ASSERT_TRUE(a.summary.converged()) << a.summary.message;
+    ASSERT_TRUE(b.summary.converged()) << b.summary.message;
+    // Both within 1e-9 of V* (their bounds at this tolerance; the LP's
+    // feasibility tolerance is relative to the penalty, hence 1e-6 there).
+    EXPECT_LE(MaxAbsDifference(a.values, b.values),
+              planner.needs_lp_solver ? 1e-3 : 1e-8)
+        << "seed " << seed;
+    EXPECT_EQ(a.policy, b.policy) << "seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, UnavailableActionTest,
+                         ::testing::ValuesIn(DiscountedPlanners()),
+                         [](const auto& info) {
+                           return CamelName(info.param.name);
+                         });
 
 TEST(PlannerRegistryTest, NamesAreUniqueKebabCaseAndFoundAgain) {
   std::set<std::string> seen;

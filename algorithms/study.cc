@@ -251,7 +251,7 @@ StudyPolicyGradient PolicyGradient(const Mdp& mdp,
   study.options.seed = options.seed;
   study.options.iterations = options.pg_iterations;
   const PolicyGradientOptions& base = study.options;
-  const StochasticPolicy uniform(mdp.num_states(), mdp.num_actions());
+  const StochasticPolicy uniform = UniformOverAvailableActions(mdp);
   const ExactPolicyGradient exact =
       ComputeExactPolicyGradient(mdp, uniform, base.horizon);
   Rng rng(options.seed);

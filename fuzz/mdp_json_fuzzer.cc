@@ -1,7 +1,8 @@
 // ParseMdpJson on arbitrary bytes: InvalidInput or a valid model, never a
 // crash or another exception. A model it returns has the file's states, all of
 // them shown, and its terminal states are those listed, with empty rows
-// whatever self-loops the file gave them.
+// whatever self-loops the file gave them; an action not available in a
+// state has an empty row there, and no state is left without an action.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -29,6 +30,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     for (int s = 0; s < S; ++s) {
       if (mdp.is_terminal(s) != (listed[s] != 0)) std::abort();
+      // An unavailable action has an empty row, and every non-terminal state
+      // keeps an available one.
+      int available = 0;
+      for (int a = 0; a < mdp.num_actions(); ++a) {
+        const int64_t row = mdp.row(s, a);
+        const bool empty = mdp.row_offsets()[row] == mdp.row_offsets()[row + 1];
+        if (!mdp.is_available(s, a) && !empty) std::abort();
+        available += mdp.is_available(s, a);
+      }
+      if (available == 0) std::abort();
       if (!mdp.is_terminal(s)) continue;
       for (int a = 0; a < mdp.num_actions(); ++a) {
         const int64_t row = mdp.row(s, a);

@@ -42,6 +42,10 @@ std::vector<uint8_t> StatesThatCanAvoidTermination(const Mdp& mdp) {
   std::vector<int> actions_that_stay(S, A);
   std::vector<int> left;  // states that have left X, not yet propagated
   for (int s = 0; s < S; ++s) {
+    // An unavailable action's row is empty, yet it keeps nobody inside X.
+    if (mdp.has_unavailable_actions()) {
+      actions_that_stay[s] = static_cast<int>(mdp.available_actions(s).size());
+    }
     inside[s] = !mdp.is_terminal(s);
     if (!inside[s]) left.push_back(s);
   }

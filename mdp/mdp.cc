@@ -23,11 +23,31 @@ std::string Mdp::action_name(int a) const {
   return internal::StrFormat("a%d", a);
 }
 
+int Mdp::first_available_action(int s) const {
+  int a = 0;
+  while (!is_available(s, a)) ++a;
+  return a;
+}
+
+std::vector<int> Mdp::available_actions(int s) const {
+  std::vector<int> actions;
+  for (int a = 0; a < num_actions_; ++a) {
+    if (is_available(s, a)) actions.push_back(a);
+  }
+  return actions;
+}
+
 Outcome Mdp::Step(int s, int a, Rng& rng) const {
   if (is_terminal(s)) return Outcome{s, 0.0, true};
   const int64_t r = row(s, a);
   const int32_t begin = row_offsets_[r];
   const int32_t last = row_offsets_[r + 1] - 1;
+  // Only a terminal state or an unavailable action has an empty row.
+  if (last < begin) {
+    throw InvalidInput(internal::StrFormat(
+        "state %d, action %d: the action is not available in that state", s,
+        a));
+  }
   const double u = UniformDouble(rng);
   double cumulative = 0.0;
   int32_t k = begin;

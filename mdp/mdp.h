@@ -21,7 +21,8 @@ struct Outcome {
 
 // The course skeleton's generateTransitionMatrices: T[s][a][s'] as one dense
 // array. A terminal state shows as a self-loop with probability 1, as the
-// skeleton does; the sparse model stores it as an empty row (see Mdp).
+// skeleton does; the sparse model stores it as an empty row (see Mdp). An
+// unavailable action's row is all zeros.
 class DenseTransitions {
  public:
   DenseTransitions(int num_states, int num_actions, std::vector<double> values)
@@ -75,6 +76,21 @@ class DenseTransitions {
 // special case, and its "absorbing self-loop" exists only in the dense and
 // sampled views. Offsets and indices are int32: the builder refuses models of
 // 2^31 entries or more.
+//
+// Action sets. Every action is available in every state unless the builder
+// was told otherwise (MdpBuilder::SetUnavailable). An unavailable pair (s, a)
+// has an empty row, like a terminal state, and r(s,a) = 0 in
+// expected_rewards(); what sets it apart is the availability mask, one flag
+// per row, stored only when some pair is unavailable, so that a model whose
+// actions are all available costs nothing more. Every non-terminal state has
+// at least one available action; a terminal state takes no action, so every
+// action counts as available there (a policy may name any). The contract for
+// the algorithms: an unavailable action is never chosen, drawn or compared
+// against; its Q-value is undefined (reported as NaN, null in JSON); a policy
+// that takes one is refused (ValidatePolicy). In the backups this is the law
+// "unavailable = reward -infinity": backup_rewards() holds r(s,a) or
+// -infinity, so every maximum over actions skips an unavailable one with no
+// branch, and the planners read that array.
 class Mdp {
  public:
   int num_states() const { return num_states_; }
@@ -95,6 +111,27 @@ class Mdp {
   std::span<const double> expected_rewards() const { return expected_rewards_; }
   double expected_reward(int s, int a) const {
     return expected_rewards_[row(s, a)];
+  }
+
+  // True when some non-terminal state lacks some action.
+  bool has_unavailable_actions() const { return !available_.empty(); }
+  bool is_available(int s, int a) const {
+    return available_.empty() || available_[row(s, a)] != 0;
+  }
+  // One flag per row (index a*S + s, 1 = available); empty when every action
+  // is available everywhere.
+  std::span<const uint8_t> availability() const { return available_; }
+  // The lowest-index available action of s (0 when all are available).
+  int first_available_action(int s) const;
+  // The available actions of s, in increasing order.
+  std::vector<int> available_actions(int s) const;
+  // r(s,a) for an available pair, -infinity for an unavailable one, one per
+  // row: the reward the backups add, so that max_a Q(s,a) ranges over the
+  // available actions alone. The same array as expected_rewards() when every
+  // action is available.
+  std::span<const double> backup_rewards() const {
+    return available_.empty() ? std::span<const double>(expected_rewards_)
+                              : std::span<const double>(backup_rewards_);
   }
 
   // The world's own states are 0 .. num_shown_states() - 1 (all of them
@@ -123,7 +160,8 @@ class Mdp {
   const std::optional<GridLayout>& grid() const { return grid_; }
 
   // Samples s' ~ P(.|s,a) and returns it with the reward of that transition.
-  // From a terminal state it stays put with reward 0 and done = true.
+  // From a terminal state it stays put with reward 0 and done = true. Throws
+  // InvalidInput for an action not available in s.
   Outcome Step(int s, int a, Rng& rng) const;
   // Samples s_1 ~ rho.
   int SampleStartState(Rng& rng) const;
@@ -144,6 +182,9 @@ class Mdp {
   std::vector<double> probabilities_;
   std::vector<double> rewards_;
   std::vector<double> expected_rewards_;
+  // Empty unless some pair is unavailable; then one entry per row each.
+  std::vector<uint8_t> available_;
+  std::vector<double> backup_rewards_;
   std::vector<uint8_t> terminal_;
   std::vector<double> start_;
   std::vector<std::string> state_names_;

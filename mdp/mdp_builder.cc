@@ -49,8 +49,7 @@ void MdpBuilder::Reserve(int64_t num_outcomes) {
   internal::ReserveOnHugePages(rewards_, num_outcomes);
 }
 
-void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
-                               double reward) {
+void MdpBuilder::CheckPair(int s, int a) const {
   if (s < 0 || s >= num_states_) {
     Fail(internal::StrFormat("state %d out of range [0, %d)", s, num_states_));
   }
@@ -58,6 +57,11 @@ void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
     Fail(internal::StrFormat("state %d: action %d out of range [0, %d)", s, a,
                              num_actions_));
   }
+}
+
+void MdpBuilder::AddTransition(int s, int a, int next_state, double probability,
+                               double reward) {
+  CheckPair(s, a);
   if (next_state < 0 || next_state >= num_states_) {
     Fail(internal::StrFormat(
         "state %d, action %d: next state %d out of range [0, %d)", s, a,
@@ -94,6 +98,38 @@ void MdpBuilder::SetTerminal(int s) {
                              num_states_));
   }
   terminal_[s] = 1;
+}
+
+void MdpBuilder::SetUnavailable(int s, int a) {
+  CheckPair(s, a);
+  if (available_.empty()) {
+    available_.assign(static_cast<size_t>(num_states_) * num_actions_, 1);
+  }
+  available_[static_cast<int64_t>(a) * num_states_ + s] = 0;
+}
+
+// Makes every action of a terminal state available, refuses a non-terminal
+// state with none, and drops the mask when nothing is left unavailable.
+void MdpBuilder::CheckActionSets() {
+  if (available_.empty()) return;
+  const int S = num_states_;
+  bool all_available = true;
+  for (int s = 0; s < S; ++s) {
+    int available = 0;
+    for (int a = 0; a < num_actions_; ++a) {
+      uint8_t& flag = available_[static_cast<int64_t>(a) * S + s];
+      if (terminal_[s]) flag = 1;
+      available += flag;
+    }
+    if (available == 0) {
+      Fail(internal::StrFormat(
+          "state %d has no available action (a state that takes no action "
+          "must be terminal)",
+          s));
+    }
+    all_available = all_available && available == num_actions_;
+  }
+  if (all_available) available_ = {};
 }
 
 void MdpBuilder::SetStartDistribution(std::vector<double> start) {
@@ -196,6 +232,16 @@ void MdpBuilder::CompactRows() {
         Fail(internal::StrFormat(
             "state %d is terminal but has outcomes for action %d; terminal "
             "states are absorbing and take none",
+            s, a));
+      }
+      row_offsets_[row + 1] = static_cast<int32_t>(write);
+      continue;
+    }
+    if (!available_.empty() && !available_[row]) {
+      if (end > begin) {
+        Fail(internal::StrFormat(
+            "state %d, action %d: outcomes given for an action that is not "
+            "available in that state",
             s, a));
       }
       row_offsets_[row + 1] = static_cast<int32_t>(write);
@@ -312,6 +358,7 @@ Mdp MdpBuilder::Build() && {
     }
   }
 
+  CheckActionSets();
   if (!in_row_order_) SortIntoRowOrder();
   CompactRows();
   Mdp mdp;
@@ -333,6 +380,15 @@ Mdp MdpBuilder::Build() && {
     }
     mdp.expected_rewards_[row] = r;
   }
+  if (!available_.empty()) {
+    mdp.backup_rewards_ = mdp.expected_rewards_;
+    for (int64_t row = 0; row < num_rows; ++row) {
+      if (!available_[row]) {
+        mdp.backup_rewards_[row] = -std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+  mdp.available_ = std::move(available_);
   mdp.terminal_ = std::move(terminal_);
   mdp.start_ = std::move(start_);
   mdp.state_names_ = std::move(state_names_);

@@ -21,13 +21,19 @@ namespace bellman {
 // bump that lists "stay put" twice is one outcome). Outcomes with p = 0 are
 // dropped.
 //
-// Build() checks that every non-terminal (s, a) has outcomes whose
+// Build() checks that every available non-terminal (s, a) has outcomes whose
 // probabilities sum to 1 within the row-sum tolerance (then rescales them to
 // sum to 1 exactly), that terminal states have none, and that rho is a
 // distribution; AddTransition checks indices and that p and r are finite and p
 // >= 0. Each failure throws InvalidInput naming the state, the action and the
 // offending value, prefixed by the context; a sum outside the row-sum
 // tolerance throws its subclass ProbabilitySumError.
+//
+// Action sets: SetUnavailable(s, a) takes action a away from state s (see
+// Mdp, "Action sets"). Build() then refuses outcomes given for that pair and a
+// non-terminal state left with no available action; on a terminal state it
+// has no effect, as a terminal state takes no action. A model in which every
+// pair is available after this stores no mask.
 //
 // Memory: 20 bytes per outcome and 4 per (s, a) while building, when outcomes
 // come in row order (all of action 0 by state, then action 1, ...): they are
@@ -41,6 +47,8 @@ class MdpBuilder {
   void AddTransition(int s, int a, int next_state, double probability,
                      double reward);
   void SetTerminal(int s);
+  // Allocates the mask (S*A bytes) on the first call.
+  void SetUnavailable(int s, int a);
 
   // Default: all mass on state 0.
   void SetStartDistribution(std::vector<double> start);
@@ -74,9 +82,12 @@ class MdpBuilder {
  private:
   [[noreturn]] void Fail(const std::string& message) const;
   [[noreturn]] void FailSum(const std::string& message) const;
+  // Throws unless s and a are in range.
+  void CheckPair(int s, int a) const;
   void RecordRowsOfOutcomes();
   void SortIntoRowOrder();
   void CompactRows();
+  void CheckActionSets();
 
   int num_states_;
   int num_shown_states_;
@@ -95,6 +106,8 @@ class MdpBuilder {
   std::vector<double> probabilities_;
   std::vector<double> rewards_;
   std::vector<uint8_t> terminal_;
+  // By row; empty until SetUnavailable is called.
+  std::vector<uint8_t> available_;
   std::vector<double> start_;
   std::vector<std::string> state_names_;
   std::vector<std::string> action_names_;

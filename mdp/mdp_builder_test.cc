@@ -595,5 +595,102 @@ TEST(MdpBuilderStartTest, StartDistributionIsKeptAndRescaled) {
   EXPECT_NEAR(start[3], 0.25 / sum, kEps);
 }
 
+// Three states, two actions; state 2 terminal. Action 1 is not available in
+// state 0.
+Mdp ModelWithoutAction1InState0() {
+  MdpBuilder builder(3, 2);
+  builder.AddTransition(0, 0, 1, 1.0, -2.0);
+  builder.SetUnavailable(0, 1);
+  builder.AddTransition(1, 0, 2, 1.0, 1.0);
+  builder.AddTransition(1, 1, 0, 0.5, 3.0);
+  builder.AddTransition(1, 1, 2, 0.5, 1.0);
+  builder.SetTerminal(2);
+  return std::move(builder).Build();
+}
+
+TEST(MdpBuilderActionSetTest, AnUnavailablePairHasAnEmptyRowAndAMinusInfinity) {
+  const Mdp mdp = ModelWithoutAction1InState0();
+  ASSERT_TRUE(mdp.has_unavailable_actions());
+  EXPECT_FALSE(mdp.is_available(0, 1));
+  EXPECT_TRUE(mdp.is_available(0, 0));
+  EXPECT_TRUE(mdp.is_available(1, 1));
+  // A terminal state takes no action, so every action counts as available.
+  EXPECT_TRUE(mdp.is_available(2, 0));
+  EXPECT_TRUE(mdp.is_available(2, 1));
+  const int64_t row = mdp.row(0, 1);
+  EXPECT_EQ(mdp.row_offsets()[row], mdp.row_offsets()[row + 1]);
+  EXPECT_EQ(mdp.expected_reward(0, 1), 0.0);
+  EXPECT_EQ(mdp.backup_rewards()[row], -kInf);
+  // Every other row keeps r(s,a): 1 * 1 and 0.5 * 3 + 0.5 * 1.
+  EXPECT_EQ(mdp.backup_rewards()[mdp.row(0, 0)], -2.0);
+  EXPECT_EQ(mdp.backup_rewards()[mdp.row(1, 1)], 2.0);
+  EXPECT_THAT(mdp.available_actions(0), ElementsAre(0));
+  EXPECT_THAT(mdp.available_actions(1), ElementsAre(0, 1));
+  EXPECT_EQ(mdp.first_available_action(0), 0);
+  EXPECT_THAT(ToVector(mdp.availability()), ElementsAre(1, 1, 1, 0, 1, 1));
+}
+
+TEST(MdpBuilderActionSetTest, AModelWithEveryActionAvailableStoresNoMask) {
+  MdpBuilder builder(2, 2);
+  builder.AddTransition(0, 0, 1, 1.0, 1.0);
+  builder.AddTransition(0, 1, 1, 1.0, 2.0);
+  // Only a terminal state's action is taken away: no effect.
+  builder.SetUnavailable(1, 0);
+  builder.SetTerminal(1);
+  const Mdp mdp = std::move(builder).Build();
+  EXPECT_FALSE(mdp.has_unavailable_actions());
+  EXPECT_TRUE(mdp.availability().empty());
+  EXPECT_EQ(mdp.backup_rewards().data(), mdp.expected_rewards().data());
+}
+
+TEST(MdpBuilderActionSetTest, RefusesOutcomesOfAnUnavailableAction) {
+  MdpBuilder builder(2, 2);
+  builder.SetContext("m.json");
+  builder.AddTransition(0, 0, 1, 1.0, 1.0);
+  builder.AddTransition(0, 1, 1, 1.0, 1.0);
+  builder.SetUnavailable(0, 1);
+  builder.SetTerminal(1);
+  EXPECT_THAT([&] { std::move(builder).Build(); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  "m.json: state 0, action 1: outcomes given for an action "
+                  "that is not available in that state"));
+}
+
+TEST(MdpBuilderActionSetTest, RefusesANonTerminalStateWithNoAction) {
+  MdpBuilder builder(2, 2);
+  builder.SetUnavailable(0, 0);
+  builder.SetUnavailable(0, 1);
+  builder.SetTerminal(1);
+  EXPECT_THAT([&] { std::move(builder).Build(); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  "state 0 has no available action (a state that takes no "
+                  "action must be terminal)"));
+  MdpBuilder terminal(1, 2);
+  terminal.SetUnavailable(0, 0);
+  terminal.SetUnavailable(0, 1);
+  terminal.SetTerminal(0);
+  EXPECT_FALSE(std::move(terminal).Build().has_unavailable_actions());
+}
+
+TEST(MdpBuilderActionSetTest, RefusesAPairOutOfRange) {
+  MdpBuilder builder(2, 2);
+  EXPECT_THROW(builder.SetUnavailable(2, 0), InvalidInput);
+  EXPECT_THROW(builder.SetUnavailable(0, -1), InvalidInput);
+}
+
+TEST(MdpBuilderActionSetTest, StepRefusesAnUnavailableActionAndSamplesTheRest) {
+  const Mdp mdp = ModelWithoutAction1InState0();
+  Rng rng(3);
+  EXPECT_THAT([&] { mdp.Step(0, 1, rng); },
+              ::testing::ThrowsMessage<InvalidInput>(
+                  "state 0, action 1: the action is not available in that "
+                  "state"));
+  EXPECT_EQ(mdp.Step(0, 0, rng).next_state, 1);
+  // The dense view shows the unavailable row as zeros.
+  const DenseTransitions dense = mdp.ToDense();
+  for (int next = 0; next < 3; ++next) EXPECT_EQ(dense(0, 1, next), 0.0);
+  EXPECT_EQ(dense(0, 0, 1), 1.0);
+}
+
 }  // namespace
 }  // namespace bellman

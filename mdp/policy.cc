@@ -1,6 +1,7 @@
 #include "bellman/mdp/policy.h"
 
 #include <cmath>
+#include <numeric>
 
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
@@ -28,6 +29,49 @@ void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy) {
                             policy.size(), mdp.num_states()));
   }
   CheckActionsInRange(policy, mdp.num_actions());
+  if (!mdp.has_unavailable_actions()) return;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    if (!mdp.is_available(s, policy[s])) {
+      throw InvalidInput(internal::StrFormat(
+          "policy: state %d has action %d, which is not available in that "
+          "state",
+          s, policy[s]));
+    }
+  }
+}
+
+DeterministicPolicy FirstAvailableActions(const Mdp& mdp) {
+  DeterministicPolicy policy(mdp.num_states(), 0);
+  if (!mdp.has_unavailable_actions()) return policy;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    policy[s] = mdp.first_available_action(s);
+  }
+  return policy;
+}
+
+ActionSets::ActionSets(const Mdp& mdp) : all_(mdp.num_actions()) {
+  std::iota(all_.begin(), all_.end(), 0);
+  if (!mdp.has_unavailable_actions()) return;
+  offsets_.reserve(mdp.num_states() + 1);
+  offsets_.push_back(0);
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    for (int a = 0; a < mdp.num_actions(); ++a) {
+      if (mdp.is_available(s, a)) actions_.push_back(a);
+    }
+    offsets_.push_back(static_cast<int64_t>(actions_.size()));
+  }
+}
+
+StochasticPolicy UniformOverAvailableActions(const Mdp& mdp) {
+  StochasticPolicy policy(mdp.num_states(), mdp.num_actions());
+  if (!mdp.has_unavailable_actions()) return policy;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    const std::vector<int> actions = mdp.available_actions(s);
+    std::span<double> row = policy.mutable_row(s);
+    for (double& p : row) p = 0.0;
+    for (const int a : actions) row[a] = 1.0 / actions.size();
+  }
+  return policy;
 }
 
 StochasticPolicy::StochasticPolicy(int num_states, int num_actions)
@@ -83,6 +127,12 @@ void StochasticPolicy::Validate(const Mdp& mdp, double tolerance) const {
         throw InvalidInput(internal::StrFormat(
             "policy: state %d, action %d has probability %s", s, a,
             internal::FormatNumber(p).c_str()));
+      }
+      if (p > 0.0 && !mdp.is_available(s, a)) {
+        throw InvalidInput(internal::StrFormat(
+            "policy: state %d gives probability %s to action %d, which is "
+            "not available in that state",
+            s, internal::FormatNumber(p).c_str(), a));
       }
       sum += p;
     }

@@ -13,8 +13,12 @@ namespace bellman {
 using DeterministicPolicy = std::vector<int>;
 
 // Throws InvalidInput unless `policy` has one action in range per state of
-// `mdp`.
+// `mdp`, available in its state (Mdp::is_available; terminal states take any).
 void ValidatePolicy(const Mdp& mdp, const DeterministicPolicy& policy);
+
+// The lowest-index available action of every state: the planners' starting
+// policy (action 0 everywhere when every action is available).
+DeterministicPolicy FirstAvailableActions(const Mdp& mdp);
 
 // pi(a|s) for every state: S rows of A probabilities, row-major (index s*A +
 // a).
@@ -42,8 +46,9 @@ class StochasticPolicy {
   // a ~ pi(.|s).
   int Sample(int s, Rng& rng) const;
 
-  // Throws InvalidInput unless the shape fits `mdp` and every row is a
-  // distribution within `tolerance`.
+  // Throws InvalidInput unless the shape fits `mdp`, every row is a
+  // distribution within `tolerance`, and no unavailable action has
+  // probability above 0.
   void Validate(const Mdp& mdp, double tolerance = 1e-9) const;
 
  private:
@@ -51,6 +56,30 @@ class StochasticPolicy {
   int num_actions_;
   std::vector<double> pi_s_a_;
 };
+
+// The available actions of every state as spans, for loops that draw or
+// compare actions per step and cannot allocate a list each time. A model with
+// every action available shares one list 0 .. A-1 among its states, so the
+// view costs A ints; otherwise S + 1 offsets and one int per available pair.
+// A terminal state lists every action.
+class ActionSets {
+ public:
+  explicit ActionSets(const Mdp& mdp);
+  std::span<const int> of(int s) const {
+    if (offsets_.empty()) return all_;
+    return {actions_.data() + offsets_[s],
+            static_cast<size_t>(offsets_[s + 1] - offsets_[s])};
+  }
+
+ private:
+  std::vector<int> all_;
+  std::vector<int64_t> offsets_;
+  std::vector<int> actions_;
+};
+
+// The uniform policy over each state's available actions (over all actions on
+// a terminal state, which takes none).
+StochasticPolicy UniformOverAvailableActions(const Mdp& mdp);
 
 // The most likely action of each state, ties to the lowest index: a
 // stochastic policy drawn as arrows, or compared with a deterministic one.

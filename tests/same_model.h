@@ -12,10 +12,11 @@ namespace bellman::testing {
 
 // Expects two models to be the same MDP entry by entry: sizes, the stored
 // transitions with their exact probabilities and rewards, terminal flags,
-// rho and the names. For round trips through a file format, which write
-// every double with enough digits to read it back unchanged; the builder
-// then divides each row by its sum, which floating point leaves a few ulps
-// from 1, so probabilities and rewards may move by that much (kUlps below).
+// rho, the names and the action sets. For round trips through a file format,
+// which write every double with enough digits to read it back unchanged; the
+// builder then divides each row by its sum, which floating point leaves a few
+// ulps from 1, so probabilities and rewards may move by that much (kUlps
+// below).
 inline void ExpectSameModel(const Mdp& expected, const Mdp& actual) {
   // Eight units in the last place of 1: a sum of a few terms and one
   // division.
@@ -36,7 +37,13 @@ inline void ExpectSameModel(const Mdp& expected, const Mdp& actual) {
                 kUlps * (1.0 + std::abs(expected.rewards()[k])))
         << k;
   }
+  ASSERT_EQ(expected.has_unavailable_actions(),
+            actual.has_unavailable_actions());
   for (int s = 0; s < expected.num_states(); ++s) {
+    for (int a = 0; a < expected.num_actions(); ++a) {
+      EXPECT_EQ(expected.is_available(s, a), actual.is_available(s, a))
+          << "state " << s << ", action " << a;
+    }
     EXPECT_EQ(expected.is_terminal(s), actual.is_terminal(s)) << s;
     EXPECT_EQ(expected.start_distribution()[s], actual.start_distribution()[s])
         << s;

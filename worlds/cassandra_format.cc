@@ -944,6 +944,7 @@ ModelFile ReadCassandra(const std::string& path, double row_sum_tolerance) {
 
 std::string WriteCassandra(const Mdp& mdp, double discount,
                            std::vector<std::string>* warnings) {
+  internal::CheckEveryActionAvailable(mdp, "Cassandra");
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
   const std::vector<std::string> states =

@@ -90,7 +90,9 @@ ModelFile ReadCassandra(const std::string& path,
 // (R only where the reward is not 0); a terminal state is written as its
 // self-loop with reward 0, which ParseCassandra reads back as terminal.
 // Numbers are written as ExactNumber writes them, so reading gives back the
-// same doubles.
+// same doubles. A model with an
+// action unavailable in some state (Mdp, "Action sets") is refused with
+// InvalidInput: the format cannot say so.
 std::string WriteCassandra(const Mdp& mdp, double discount,
                            std::vector<std::string>* warnings);
 

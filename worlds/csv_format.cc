@@ -302,6 +302,7 @@ Mdp ReadMdpCsv(const std::string& path, double row_sum_tolerance) {
 }
 
 std::string WriteMdpCsv(const Mdp& mdp, std::vector<std::string>* warnings) {
+  internal::CheckEveryActionAvailable(mdp, "CSV");
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
   const std::vector<std::string> states =

@@ -54,7 +54,9 @@ Mdp ReadMdpCsv(const std::string& path, double row_sum_tolerance = 1e-9);
 // (which fixes their numbering), then the transitions state by state. Names
 // are written where they are distinct and none is a non-negative integer or
 // empty, else indices (and a line in `warnings`). Numbers are written as
-// ExactNumber writes them, so reading gives back the same doubles.
+// ExactNumber writes them, so reading gives back the same doubles. A model with
+// an action unavailable in some state (Mdp, "Action sets") is refused with
+// InvalidInput: the format cannot say so.
 std::string WriteMdpCsv(const Mdp& mdp, std::vector<std::string>* warnings);
 
 }  // namespace bellman

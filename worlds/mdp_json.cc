@@ -316,9 +316,69 @@ MdpBuilder NewBuilder(int num_states, int num_actions,
   }
 }
 
-constexpr const char* kKnownKeys[] = {"states",      "actions", "transitions",
-                                      "terminal",    "start",   "state_names",
-                                      "action_names"};
+constexpr const char* kKnownKeys[] = {
+    "states", "actions",     "transitions",  "terminal",
+    "start",  "state_names", "action_names", "available_actions"};
+
+// "available_actions": per state, its actions in increasing order, each given
+// by index or by a name of "action_names", none twice; empty when the key is
+// absent (every action available everywhere).
+std::vector<std::vector<int>> AvailableActions(
+    const Json& document, const Checker& check, int num_states, int num_actions,
+    const std::vector<std::string>& action_names) {
+  const auto it = document.find("available_actions");
+  if (it == document.end()) return {};
+  if (!it->is_array() || it->size() != static_cast<size_t>(num_states)) {
+    check.Fail(internal::StrFormat(
+        "\"available_actions\" must be an array of action lists, one per state "
+        "(%d), got %s",
+        num_states, Quote(*it).c_str()));
+  }
+  std::vector<std::vector<int>> available(num_states);
+  // (action, position in the list), sorted to find a repeat in O(k log k).
+  std::vector<std::pair<int, size_t>> listed;
+  for (int s = 0; s < num_states; ++s) {
+    const Json& list = (*it)[s];
+    const std::string place = internal::StrFormat("available_actions[%d]", s);
+    if (!list.is_array()) {
+      check.Fail(place +
+                 " must be an array of actions (indices or names), got " +
+                 Quote(list));
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      const Json& entry = list[i];
+      const std::string entry_place =
+          internal::StrFormat("%s[%zu]", place.c_str(), i);
+      int a = -1;
+      if (entry.is_string()) {
+        const auto name = std::find(action_names.begin(), action_names.end(),
+                                    entry.get<std::string>());
+        if (name == action_names.end()) {
+          check.Fail(internal::StrFormat(
+              "%s: %s is not an action name%s", entry_place.c_str(),
+              Quote(entry).c_str(),
+              action_names.empty() ? " (the file has no \"action_names\")"
+                                   : ""));
+        }
+        a = static_cast<int>(name - action_names.begin());
+      } else {
+        a = check.Index(entry, num_actions, entry_place, "action");
+      }
+      listed.emplace_back(a, i);
+    }
+    std::sort(listed.begin(), listed.end());
+    for (size_t k = 0; k < listed.size(); ++k) {
+      if (k > 0 && listed[k].first == listed[k - 1].first) {
+        check.Fail(internal::StrFormat(
+            "%s[%zu]: action %d is listed twice", place.c_str(),
+            std::max(listed[k].second, listed[k - 1].second), listed[k].first));
+      }
+      available[s].push_back(listed[k].first);
+    }
+    listed.clear();
+  }
+  return available;
+}
 
 }  // namespace
 
@@ -345,6 +405,8 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   }
   const int num_states = check.Count(document, "states");
   const int num_actions = check.Count(document, "actions");
+  std::vector<std::string> action_names =
+      check.Names(document, "action_names", num_actions, "action");
 
   const auto transitions = document.find("transitions");
   if (transitions == document.end()) check.Fail("missing \"transitions\"");
@@ -365,9 +427,20 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   const int64_t num_rows = static_cast<int64_t>(num_states) * num_actions;
   const int64_t terminal_entries =
       terminal == document.end() ? 0 : static_cast<int64_t>(terminal->size());
-  const int64_t rows_needed =
+  const std::vector<std::vector<int>> available =
+      AvailableActions(document, check, num_states, num_actions, action_names);
+  int64_t rows_needed =
       (num_states - std::min<int64_t>(num_states, terminal_entries)) *
       num_actions;
+  if (!available.empty()) {
+    // At most this many pairs are available: the lists of the states.
+    rows_needed = 0;
+    for (const std::vector<int>& actions : available) {
+      rows_needed += static_cast<int64_t>(actions.size());
+    }
+    rows_needed -=
+        std::min<int64_t>(rows_needed, terminal_entries * num_actions);
+  }
   if (num_rows > kRowsLeftToBuilder &&
       rows_needed > static_cast<int64_t>(transitions->size())) {
     check.Fail(internal::StrFormat(
@@ -427,6 +500,13 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
       terminal_loop_sums[builder_row(s, a)] += p;
       continue;
     }
+    if (!available.empty() &&
+        !std::binary_search(available[s].begin(), available[s].end(), a)) {
+      check.Fail(internal::StrFormat(
+          "%s: action %d is not available in state %d (available_actions[%d]), "
+          "so it can have no transitions",
+          place.c_str(), a, s, s));
+    }
     builder.AddTransition(s, a, next_state, p, r);
   }
   for (const auto& [row, sum] : terminal_loop_sums) {
@@ -452,8 +532,17 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
   }
   builder.SetStateNames(
       check.Names(document, "state_names", num_states, "state"));
-  builder.SetActionNames(
-      check.Names(document, "action_names", num_actions, "action"));
+  builder.SetActionNames(std::move(action_names));
+  for (int s = 0; s < static_cast<int>(available.size()); ++s) {
+    auto listed = available[s].begin();
+    for (int a = 0; a < num_actions; ++a) {
+      if (listed != available[s].end() && *listed == a) {
+        ++listed;
+      } else {
+        builder.SetUnavailable(s, a);
+      }
+    }
+  }
   return std::move(builder).Build();
 }
 
@@ -652,7 +741,13 @@ std::string WriteMdpJson(const Mdp& mdp) {
   const auto dump = [](const Json& value) {
     return value.dump(-1, ' ', false, Json::error_handler_t::replace);
   };
-  out += "\n  ],\n  \"terminal\": " + dump(terminal) + ",\n  \"start\": " +
+  out += "\n  ]";
+  if (mdp.has_unavailable_actions()) {
+    Json available = Json::array();
+    for (int s = 0; s < S; ++s) available.push_back(mdp.available_actions(s));
+    out += ",\n  \"available_actions\": " + dump(available);
+  }
+  out += ",\n  \"terminal\": " + dump(terminal) + ",\n  \"start\": " +
          dump(Json(std::vector<double>(start.begin(), start.end()))) +
          ",\n  \"state_names\": " + dump(state_names) +
          ",\n  \"action_names\": " + dump(action_names) + "\n}\n";

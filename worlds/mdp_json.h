@@ -34,7 +34,8 @@ namespace bellman {
 // Fields, in any order:
 //   "states"        required, integer >= 1: S, states numbered 0 .. S-1.
 //   "actions"       required, integer >= 1: A, actions numbered 0 .. A-1.
-//                   Every non-terminal state has all A actions.
+//                   Every non-terminal state has all A actions, unless
+//                   "available_actions" says otherwise.
 //   "transitions"   required, array of [s, a, s2, p, r]: in state s, action a
 //                   leads to state s2 with probability p (0 <= p <= 1) and
 //                   pays r (any finite number) on that transition. Entries may
@@ -58,6 +59,20 @@ namespace bellman {
 //                   sum to 1 within the tolerance.
 //   "state_names"   optional, array of S strings (default "s0", "s1", ...).
 //   "action_names"  optional, array of A strings (default "a0", "a1", ...).
+//   "available_actions"
+//                   optional, array of S arrays: the actions available in
+//                   each state, each an index or a name of "action_names",
+//                   none twice (default: every action in every state). An
+//                   action not listed for a state is not available there: it
+//                   takes no transitions (any given is an error), and no
+//                   algorithm chooses it (mdp/mdp.h, "Action sets"). A
+//                   non-terminal state must list at least one action; a
+//                   terminal state's list is checked and otherwise ignored,
+//                   as a terminal state takes no action. For example
+//                   "available_actions": [["walk", "rest"], ["walk"], []]
+//                   leaves "near" of the example above with "walk" only,
+//                   once its "rest" transition [1, 1, 0, 1.0, 0.0] is taken
+//                   out.
 // Any other top-level key is an error, so that a misspelt optional field
 // ("termnal") is not silently ignored. Duplicate keys in an object are errors
 // too.
@@ -128,10 +143,11 @@ Mdp ReadGymJson(const std::string& path, double row_sum_tolerance = 1e-9);
 
 // The model in Bellman's format, every field written: the transitions one a
 // line in row order (action by action, state by state), "terminal", "start",
-// and the names (the defaults "s0", "(0,0)", "a0" written out). Numbers are
-// the shortest text that reads back as the same double, so ParseMdpJson gives
-// back the same model. The format has no discount and no grid: a lake's
-// cells become named states.
+// and the names (the defaults "s0", "(0,0)", "a0" written out), with
+// "available_actions" (by index) when some action is not available somewhere.
+// Numbers are the shortest text that reads back as the same double, so
+// ParseMdpJson gives back the same model. The format has no discount and no
+// grid: a lake's cells become named states.
 std::string WriteMdpJson(const Mdp& mdp);
 
 }  // namespace bellman

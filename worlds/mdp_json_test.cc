@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bellman/mdp/base/error.h"
+#include "bellman/tests/same_model.h"
 #include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
@@ -400,6 +401,37 @@ INSTANTIATE_TEST_SUITE_P(
                  Chain(kRow, R"(, "action_names": "go")"),
                  {"\"action_names\" must be an array of strings, one per "
                   "action (1), got \"go\""}},
+        BadInput{"AvailableActionsNotAnArray",
+                 Chain(kRow, R"(, "available_actions": [0])"),
+                 {"lake.json: available_actions[0] must be an array of "
+                  "actions (indices or names), got 0"}},
+        BadInput{"AvailableActionsOnePerState",
+                 Chain(kRow, R"(, "available_actions": [[0]])"),
+                 {"lake.json: \"available_actions\" must be an array of "
+                  "action lists, one per state (2), got [[0]]"}},
+        BadInput{"AvailableActionOutOfRange",
+                 Chain(kRow, R"(, "available_actions": [[1], []])"),
+                 {"lake.json: available_actions[0][0]: action 1 out of range "
+                  "[0, 1)"}},
+        BadInput{"AvailableActionUnknownName",
+                 Chain(kRow, R"(, "available_actions": [["go"], []])"),
+                 {"lake.json: available_actions[0][0]: \"go\" is not an "
+                  "action name (the file has no \"action_names\")"}},
+        BadInput{"AvailableActionTwice",
+                 Chain(kRow, R"(, "available_actions": [[0, 0], []])"),
+                 {"lake.json: available_actions[0][1]: action 0 is listed "
+                  "twice"}},
+        BadInput{"NoAvailableAction",
+                 Chain("[]", R"(, "available_actions": [[], []])"),
+                 {"lake.json: state 0 has no available action (a state that "
+                  "takes no action must be terminal)"}},
+        BadInput{"TransitionOfAnUnavailableAction",
+                 R"({"states": 2, "actions": 2, "terminal": [1],
+                     "transitions": [[0, 0, 1, 1, 0], [0, 1, 1, 1, 0]],
+                     "available_actions": [[0], []]})",
+                 {"lake.json: transitions[1]: action 1 is not available in "
+                  "state 0 (available_actions[0]), so it can have no "
+                  "transitions"}},
         BadInput{"MoreRowsThanTransitions",
                  R"({"states": 2000000000, "actions": 1, "transitions": []})",
                  {"2000000000 states x 1 actions need at least 2000000000 "
@@ -407,6 +439,35 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadInput>& info) {
       return info.param.name;
     });
+
+// The worked example of mdp_json.h's "available_actions": "near" keeps
+// "walk" alone; the goal's empty list is ignored, as it is terminal.
+TEST(MdpJsonTest, AvailableActionsByNameOrIndexAndWrittenBack) {
+  const std::string text = R"({
+    "states": 3, "actions": 2,
+    "transitions": [[0, 0, 1, 0.5, 0.0], [0, 0, 2, 0.5, 1.0],
+                    [1, 0, 2, 1.0, 1.0], [0, 1, 0, 1.0, 0.0]],
+    "terminal": [2],
+    "state_names": ["far", "near", "goal"],
+    "action_names": ["walk", "rest"],
+    "available_actions": [["rest", 0], ["walk"], []]
+  })";
+  const Mdp mdp = ParseMdpJson(text, "walk.json");
+  ASSERT_TRUE(mdp.has_unavailable_actions());
+  EXPECT_TRUE(mdp.is_available(0, 0));
+  EXPECT_TRUE(mdp.is_available(0, 1));
+  EXPECT_TRUE(mdp.is_available(1, 0));
+  EXPECT_FALSE(mdp.is_available(1, 1));
+  EXPECT_TRUE(mdp.is_available(2, 1));
+  const std::string written = WriteMdpJson(mdp);
+  EXPECT_THAT(written, HasSubstr("\"available_actions\": [[0,1],[0],[0,1]]"));
+  testing::ExpectSameModel(mdp, ParseMdpJson(written, "back.json"));
+  // Without the key, every action of "near" needs its transitions again.
+  Json every_action = Json::parse(written);
+  every_action.erase("available_actions");
+  EXPECT_THAT(ErrorOf([&] { ParseMdpJson(every_action.dump(), "x"); }),
+              HasSubstr("state 1, action 1: no outcomes"));
+}
 
 // What tools without a terminal flag write: the absorbing self-loop, paying 0,
 // for every action or only some, split or whole. It is the model of the same

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/strings.h"
+
 namespace bellman::internal {
 
 std::optional<double> ParseDecimal(std::string_view text) {
@@ -40,6 +43,19 @@ std::string QuotedField(std::string_view text) {
   std::string shown(text.substr(0, kMaxLength));
   if (text.size() > kMaxLength) shown += "...";
   return "'" + shown + "'";
+}
+
+void CheckEveryActionAvailable(const Mdp& mdp, const char* format) {
+  if (!mdp.has_unavailable_actions()) return;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    for (int a = 0; a < mdp.num_actions(); ++a) {
+      if (mdp.is_available(s, a)) continue;
+      throw InvalidInput(StrFormat(
+          "the %s format cannot say that an action is not available in a "
+          "state (action %d, %s, in state %d, %s); write JSON instead",
+          format, a, mdp.action_name(a).c_str(), s, mdp.state_name(s).c_str()));
+    }
+  }
 }
 
 }  // namespace bellman::internal

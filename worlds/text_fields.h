@@ -6,8 +6,10 @@
 #include <string>
 #include <string_view>
 
-// What the text formats' readers (Cassandra, CSV) share: fields read as
-// numbers and indices, and fields quoted in messages.
+#include "bellman/mdp/mdp.h"
+
+// What the text formats (Cassandra, CSV) share: fields read as numbers and
+// indices, fields quoted in messages, and what their writers cannot say.
 namespace bellman::internal {
 
 // A number as the text formats write one: digits with a point, an exponent
@@ -20,6 +22,12 @@ int64_t ParseIndex(std::string_view text);
 
 // 'text' for a message, cut to 40 characters and "..." when longer.
 std::string QuotedField(std::string_view text);
+
+// Throws InvalidInput, naming the format and the first unavailable pair,
+// when `mdp` has an action that is not available in some state: neither
+// format can say so (each reads a state's missing action as an error, or the
+// state as terminal), and dropping the fact would change the model.
+void CheckEveryActionAvailable(const Mdp& mdp, const char* format);
 
 }  // namespace bellman::internal
 

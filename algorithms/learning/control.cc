@@ -6,6 +6,7 @@
 #include "bellman/algorithms/planning/greedy.h"
 #include "bellman/algorithms/planning/planning.h"
 #include "bellman/algorithms/planning/policy_evaluation.h"
+#include "bellman/algorithms/planning/q_values.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/name_table.h"
 #include "bellman/mdp/base/random.h"
@@ -38,52 +39,58 @@ constexpr auto kEpisodeStartNames = MakeNameTable<EpisodeStart>(
 
 constexpr int64_t kProgressEvery = int64_t{1} << 16;
 
-// The greedy actions of one row of Q: the largest value and how many share
-// it (exactly: learned values tie only where nothing told them apart).
+// The greedy actions of one row of Q among the state's available `actions`:
+// the largest value and how many share it (exactly: learned values tie only
+// where nothing told them apart).
 struct RowMaximum {
   double value;
   int count;
 };
-RowMaximum Maximum(std::span<const double> q) {
-  RowMaximum best{q[0], 1};
-  for (size_t a = 1; a < q.size(); ++a) {
-    if (q[a] > best.value) {
-      best = {q[a], 1};
-    } else if (q[a] == best.value) {
+RowMaximum Maximum(std::span<const double> q, std::span<const int> actions) {
+  RowMaximum best{q[actions[0]], 1};
+  for (size_t i = 1; i < actions.size(); ++i) {
+    const double value = q[actions[i]];
+    if (value > best.value) {
+      best = {value, 1};
+    } else if (value == best.value) {
       ++best.count;
     }
   }
   return best;
 }
 
-// a ~ epsilon-greedy(q), greedy ties uniformly.
-int EpsilonGreedy(std::span<const double> q, double epsilon, Rng& rng) {
-  const int A = static_cast<int>(q.size());
+// a ~ epsilon-greedy(q) over the available `actions`, greedy ties uniformly.
+int EpsilonGreedy(std::span<const double> q, std::span<const int> actions,
+                  double epsilon, Rng& rng) {
   if (UniformDouble(rng) < epsilon) {
-    return static_cast<int>(UniformIndex(rng, A));
+    return actions[UniformIndex(rng, actions.size())];
   }
-  const RowMaximum best = Maximum(q);
+  const RowMaximum best = Maximum(q, actions);
   int pick = static_cast<int>(UniformIndex(rng, best.count));
-  for (int a = 0; a < A; ++a) {
+  for (const int a : actions) {
     if (q[a] == best.value && pick-- == 0) return a;
   }
-  return A - 1;
+  return actions.back();
 }
 
-// sum_a pi_eps(a|s) Q(s, a).
-double EpsilonGreedyMean(std::span<const double> q, double epsilon) {
-  const RowMaximum best = Maximum(q);
+// sum_a pi_eps(a|s) Q(s, a) over the available `actions`.
+double EpsilonGreedyMean(std::span<const double> q,
+                         std::span<const int> actions, double epsilon) {
+  const RowMaximum best = Maximum(q, actions);
   double sum = 0.0;
-  for (const double value : q) sum += value;
-  return epsilon * sum / static_cast<double>(q.size()) +
+  for (const int a : actions) sum += q[a];
+  return epsilon * sum / static_cast<double>(actions.size()) +
          (1.0 - epsilon) * best.value;
 }
 
-DeterministicPolicy GreedyPolicy(const Mdp& mdp, std::span<const double> q) {
+DeterministicPolicy GreedyPolicy(const Mdp& mdp, const ActionSets& actions,
+                                 std::span<const double> q) {
   const int A = mdp.num_actions();
   DeterministicPolicy policy(mdp.num_states(), 0);
   for (int s = 0; s < mdp.num_states(); ++s) {
-    for (int a = 1; a < A; ++a) {
+    const std::span<const int> available = actions.of(s);
+    policy[s] = available[0];
+    for (const int a : available) {
       if (q[s * A + a] > q[s * A + policy[s]]) policy[s] = a;
     }
   }
@@ -108,6 +115,7 @@ double MaxError(const Mdp& mdp, std::span<const double> q,
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (mdp.is_terminal(s)) continue;
     for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) continue;
       error = std::max(error, std::abs(q[s * A + a] - reference[s * A + a]));
     }
   }
@@ -115,6 +123,20 @@ double MaxError(const Mdp& mdp, std::span<const double> q,
 }
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
+
+// An unavailable pair has no Q-value: NaN, as QValues has it (null in JSON).
+void MarkUnavailable(const Mdp& mdp, std::vector<double>& q_s_a) {
+  if (!mdp.has_unavailable_actions()) return;
+  const int A = mdp.num_actions();
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) {
+        q_s_a[static_cast<size_t>(s) * A + a] =
+            std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -295,6 +317,7 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
   const auto row = [&](int s) {
     return std::span<const double>(q.data() + static_cast<size_t>(s) * A, A);
   };
+  const ActionSets actions(mdp);
   Rng rng(options.seed);
   const auto start_state = [&] {
     if (options.start == EpisodeStart::kExploring) {
@@ -308,7 +331,7 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
     }
   };
   const auto record = [&](int64_t step) {
-    const DeterministicPolicy greedy = GreedyPolicy(mdp, q);
+    const DeterministicPolicy greedy = GreedyPolicy(mdp, actions, q);
     result.curve.push_back({step, options.epsilon.At(step),
                             StartValue(mdp, greedy, options.gamma),
                             MaxError(mdp, q, options.reference_q_s_a)});
@@ -323,7 +346,7 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
   ++result.episodes;
   int episode_step = 0;
   double epsilon = options.epsilon.At(0);
-  int a = EpsilonGreedy(row(s), epsilon, rng);
+  int a = EpsilonGreedy(row(s), actions.of(s), epsilon, rng);
   bool finite = true;
   for (int64_t t = 0; t < options.steps; ++t) {
     const Outcome outcome = mdp.Step(s, a, rng);
@@ -335,20 +358,23 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
     // Sarsa's a' is drawn before the update, as the method is defined; the
     // others draw theirs after it, from the updated Q.
     if (options.method == ControlMethod::kSarsa && !outcome.done) {
-      next_action = EpsilonGreedy(row(next), next_epsilon, rng);
+      next_action =
+          EpsilonGreedy(row(next), actions.of(next), next_epsilon, rng);
     }
     double target = outcome.reward;
     if (!outcome.done) {
       switch (options.method) {
         case ControlMethod::kQLearning:
-          target += options.gamma * Maximum(row(next)).value;
+          target += options.gamma * Maximum(row(next), actions.of(next)).value;
           break;
         case ControlMethod::kSarsa:
           target +=
               options.gamma * q[static_cast<size_t>(next) * A + next_action];
           break;
         case ControlMethod::kExpectedSarsa:
-          target += options.gamma * EpsilonGreedyMean(row(next), next_epsilon);
+          target +=
+              options.gamma *
+              EpsilonGreedyMean(row(next), actions.of(next), next_epsilon);
           break;
       }
     }
@@ -360,12 +386,12 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
       s = start_state();
       ++result.episodes;
       episode_step = 0;
-      a = EpsilonGreedy(row(s), epsilon, rng);
+      a = EpsilonGreedy(row(s), actions.of(s), epsilon, rng);
     } else {
       s = next;
       a = options.method == ControlMethod::kSarsa
               ? next_action
-              : EpsilonGreedy(row(s), epsilon, rng);
+              : EpsilonGreedy(row(s), actions.of(s), epsilon, rng);
     }
     if ((t + 1) % kProgressEvery == 0) {
       finite = std::all_of(q.begin(), q.end(),
@@ -390,7 +416,8 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options) {
     summary.seconds = stopwatch.Seconds();
     return result;
   }
-  result.greedy_policy = GreedyPolicy(mdp, q);
+  result.greedy_policy = GreedyPolicy(mdp, actions, q);
+  MarkUnavailable(mdp, q);
   result.greedy_value = StartValue(mdp, result.greedy_policy, options.gamma);
   summary.termination = Termination::kConverged;
   summary.message = internal::StrFormat(
@@ -404,18 +431,7 @@ std::vector<double> OptimalQValues(const Mdp& mdp, double gamma) {
   PlanningOptions exact;
   exact.algorithm = PlanningAlgorithm::kPolicyIteration;
   exact.gamma = gamma;
-  const PlanningResult planned = Plan(mdp, exact);
-  std::vector<double> q_s_a;
-  q_s_a.reserve(static_cast<size_t>(mdp.num_states()) * mdp.num_actions());
-  for (int s = 0; s < mdp.num_states(); ++s) {
-    if (mdp.is_terminal(s)) {
-      q_s_a.insert(q_s_a.end(), mdp.num_actions(), 0.0);
-      continue;
-    }
-    const std::vector<double> q = ActionValues(mdp, planned.values, gamma, s);
-    q_s_a.insert(q_s_a.end(), q.begin(), q.end());
-  }
-  return q_s_a;
+  return QValues(mdp, Plan(mdp, exact).values, gamma);
 }
 
 }  // namespace bellman

@@ -133,12 +133,16 @@ struct ControlCurvePoint {
   double epsilon = std::numeric_limits<double>::quiet_NaN();
   // rho . V^pi of the greedy policy of Q at that step, exactly.
   double greedy_value = std::numeric_limits<double>::quiet_NaN();
-  // max |Q - Q*| over non-terminal (s, a); NaN without reference_q_s_a.
+  // max |Q - Q*| over available non-terminal (s, a); NaN without
+  // reference_q_s_a.
   double q_error = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ControlResult {
-  std::vector<double> q_s_a;          // S x A, state-major; 0 on terminals
+  // S x A, state-major; 0 on terminals, NaN on pairs whose action is not
+  // available (Mdp, "Action sets"): every draw, maximum and mean of the
+  // methods ranges over a state's available actions only.
+  std::vector<double> q_s_a;
   std::vector<int64_t> visits_s_a;    // updates of each pair
   DeterministicPolicy greedy_policy;  // ties to the lowest action
   double greedy_value = std::numeric_limits<double>::quiet_NaN();
@@ -157,7 +161,7 @@ ControlResult LearnControl(const Mdp& mdp, const ControlOptions& options);
 
 // Q*(s, a) = r(s, a) + gamma sum_s' P(s'|s,a) V*(s'), S x A state-major, with
 // V* by policy iteration (exact evaluation): the reference of the tests and
-// the tools.
+// the tools. NaN for an unavailable pair, as QValues gives it.
 std::vector<double> OptimalQValues(const Mdp& mdp, double gamma);
 
 }  // namespace bellman

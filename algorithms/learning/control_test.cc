@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "bellman/mdp/base/error.h"
@@ -118,7 +119,9 @@ TEST(ControlTest, AtGammaZeroQIsTheMeanRewardWithinItsStandardError) {
 // (1 - epsilon) max_a' Q(s', a')), a contraction of modulus gamma: 2000
 // sweeps at gamma 0.9 leave 0.9^2000 of the start. With epsilon = 0 it is
 // Q*, which OptimalQValues computes by policy iteration: the test checks
-// that too, so the two references share no code and agree.
+// that too, so the two references share no code and agree. The mean and the
+// maximum range over a state's available actions; an unavailable pair's Q is
+// NaN, as the methods report it.
 std::vector<double> EpsilonSoftOptimalQ(const Mdp& mdp, double gamma,
                                         double epsilon) {
   const int S = mdp.num_states();
@@ -127,16 +130,20 @@ std::vector<double> EpsilonSoftOptimalQ(const Mdp& mdp, double gamma,
   for (int sweep = 0; sweep < 2000; ++sweep) {
     for (int s = 0; s < S; ++s) {
       if (mdp.is_terminal(s)) continue;
-      double sum = 0.0, best = q[s * A];
+      double sum = 0.0, best = -std::numeric_limits<double>::infinity();
+      int available = 0;
       for (int a = 0; a < A; ++a) {
+        if (!mdp.is_available(s, a)) continue;
+        ++available;
         sum += q[s * A + a];
         best = std::max(best, q[s * A + a]);
       }
-      v[s] = epsilon * sum / A + (1.0 - epsilon) * best;
+      v[s] = epsilon * sum / available + (1.0 - epsilon) * best;
     }
     for (int s = 0; s < S; ++s) {
       if (mdp.is_terminal(s)) continue;
       for (int a = 0; a < A; ++a) {
+        if (!mdp.is_available(s, a)) continue;
         const int64_t row = mdp.row(s, a);
         double value = mdp.expected_reward(s, a);
         for (int32_t k = mdp.row_offsets()[row]; k < mdp.row_offsets()[row + 1];
@@ -147,14 +154,26 @@ std::vector<double> EpsilonSoftOptimalQ(const Mdp& mdp, double gamma,
       }
     }
   }
+  for (int s = 0; s < S; ++s) {
+    for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) {
+        q[s * A + a] = std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
   return q;
 }
 
+// Over the pairs where both are numbers; a pair that is NaN in one only (an
+// unavailable pair given a value, or the reverse) makes it infinite.
 double MaxDifference(const std::vector<double>& a,
                      const std::vector<double>& b) {
   double largest = 0.0;
   for (size_t i = 0; i < a.size(); ++i) {
-    largest = std::max(largest, std::abs(a[i] - b[i]));
+    if (std::isnan(a[i]) != std::isnan(b[i])) {
+      return std::numeric_limits<double>::infinity();
+    }
+    if (!std::isnan(a[i])) largest = std::max(largest, std::abs(a[i] - b[i]));
   }
   return largest;
 }
@@ -195,6 +214,11 @@ std::vector<Case> Cases() {
                    400000, 0.1, 0.15});
   cases.push_back({"frozenlake4x4", BuildFrozenLake(FrozenLake4x4Map()), 0.9,
                    1000000, 0.12, 0.3});
+  // With action sets (the last action, the best, unavailable in half the
+  // states): every draw, max and mean over the available actions only.
+  cases.push_back({"random masked 8x3",
+                   testing::RandomMaskedMdp(8, 3, 3, 1, 11), 0.8, 400000, 0.1,
+                   0.15});
   return cases;
 }
 
@@ -210,9 +234,11 @@ TEST(ControlTest, EveryMethodLearnsItsFixedPoint) {
     double best = 0.0;
     const int A = c.mdp.num_actions();
     for (int s = 0; s < c.mdp.num_states(); ++s) {
-      best += c.mdp.start_distribution()[s] *
-              *std::max_element(q_star.begin() + s * A,
-                                q_star.begin() + (s + 1) * A);
+      double v = -std::numeric_limits<double>::infinity();
+      for (int a = 0; a < A; ++a) {
+        if (c.mdp.is_available(s, a)) v = std::max(v, q_star[s * A + a]);
+      }
+      best += c.mdp.start_distribution()[s] * v;
     }
     for (const ControlMethodInfo& info : ControlMethods()) {
       const bool off_policy = info.method == ControlMethod::kQLearning;
@@ -245,6 +271,13 @@ TEST(ControlTest, EveryMethodLearnsItsFixedPoint) {
         EXPECT_DOUBLE_EQ(result.curve.back().q_error,
                          MaxDifference(result.q_s_a, q_star));
         EXPECT_DOUBLE_EQ(result.curve.back().greedy_value, result.greedy_value);
+        for (int s = 0; s < c.mdp.num_states(); ++s) {
+          EXPECT_TRUE(c.mdp.is_available(s, result.greedy_policy[s]));
+          for (int a = 0; a < A; ++a) {
+            if (c.mdp.is_available(s, a)) continue;
+            EXPECT_EQ(result.visits_s_a[s * A + a], 0) << s << " " << a;
+          }
+        }
       }
     }
   }

@@ -72,8 +72,10 @@ void PolicyValuesInto(const internal::CsrView& model,
     double* v = values_t_s->data() + t * S;
     for (int a = 0; a < A; ++a) {
       for (int s = 0; s < S; ++s) {
-        v[s] += policy.probability(s, a) *
-                model.ActionValue(model.row(s, a), v_next, gamma);
+        // An unavailable action has probability 0 and Q-value -infinity.
+        const double pi = policy.probability(s, a);
+        if (pi == 0.0) continue;
+        v[s] += pi * model.ActionValue(model.row(s, a), v_next, gamma);
       }
     }
   }
@@ -82,21 +84,36 @@ void PolicyValuesInto(const internal::CsrView& model,
 }  // namespace
 
 void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
-                       int num_actions, StochasticPolicy* policy) {
+                       int num_actions, StochasticPolicy* policy,
+                       std::span<const uint8_t> availability) {
   if (theta_s_a.size() !=
       static_cast<size_t>(num_states) * static_cast<size_t>(num_actions)) {
     throw InvalidInput(internal::StrFormat(
         "softmax policy: %zu parameters do not fit %d states x %d actions",
         theta_s_a.size(), num_states, num_actions));
   }
+  if (!availability.empty() &&
+      availability.size() != static_cast<size_t>(num_states) * num_actions) {
+    throw InvalidInput(internal::StrFormat(
+        "softmax policy: %zu availability flags do not fit %d states x %d "
+        "actions",
+        availability.size(), num_states, num_actions));
+  }
   if (policy->num_states() != num_states ||
       policy->num_actions() != num_actions) {
     *policy = StochasticPolicy(num_states, num_actions);
   }
+  const auto available = [&](int s, int a) {
+    return availability.empty() ||
+           availability[static_cast<size_t>(a) * num_states + s] != 0;
+  };
   for (int s = 0; s < num_states; ++s) {
     const double* theta =
         theta_s_a.data() + static_cast<size_t>(s) * num_actions;
-    const double largest = *std::max_element(theta, theta + num_actions);
+    double largest = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < num_actions; ++a) {
+      if (available(s, a)) largest = std::max(largest, theta[a]);
+    }
     if (!std::isfinite(largest)) {
       throw InvalidInput(internal::StrFormat(
           "softmax policy: a parameter of state %d is not finite", s));
@@ -106,7 +123,7 @@ void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
     for (int a = 0; a < num_actions; ++a) {
       // exp(theta - max) <= 1, and the largest term is exactly 1, so the sum
       // neither overflows nor vanishes.
-      pi[a] = std::exp(theta[a] - largest);
+      pi[a] = available(s, a) ? std::exp(theta[a] - largest) : 0.0;
       total += pi[a];
     }
     if (!std::isfinite(total)) {
@@ -118,9 +135,10 @@ void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
 }
 
 StochasticPolicy SoftmaxPolicy(std::span<const double> theta_s_a,
-                               int num_states, int num_actions) {
+                               int num_states, int num_actions,
+                               std::span<const uint8_t> availability) {
   StochasticPolicy policy(num_states, num_actions);
-  SoftmaxPolicyInto(theta_s_a, num_states, num_actions, &policy);
+  SoftmaxPolicyInto(theta_s_a, num_states, num_actions, &policy, availability);
   return policy;
 }
 
@@ -153,8 +171,9 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
     const double* v_next = v + S;
     for (int a = 0; a < A; ++a) {
       for (int s = 0; s < S; ++s) {
-        if (d[s] == 0.0 || mdp.is_terminal(s)) continue;
         const double pi = policy.probability(s, a);
+        // Also skips an unavailable action, whose Q-value is -infinity.
+        if (d[s] == 0.0 || pi == 0.0 || mdp.is_terminal(s)) continue;
         const int64_t row = model.row(s, a);
         // The policy gradient theorem over a finite horizon: the gradient of
         // J is sum_t gamma^t E_{s_t}[sum_a d pi(a|s_t) Q_t(s_t, a)], and
@@ -509,7 +528,7 @@ PolicyGradientResult TrainPolicyGradient(
   } else {
     result.theta_s_a.assign(initial_theta_s_a.begin(), initial_theta_s_a.end());
   }
-  SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy);
+  SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy, mdp.availability());
 
   const auto exact_due = [&](int iteration) {
     return options.exact_objective_every > 0 &&
@@ -594,7 +613,8 @@ PolicyGradientResult TrainPolicyGradient(
       result.summary.iterations = n + 1;
       break;
     }
-    SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy);
+    SoftmaxPolicyInto(result.theta_s_a, S, A, &result.policy,
+                      mdp.availability());
     if (options.on_progress && (n + 1) % options.progress_every == 0) {
       options.on_progress(n + 1, point.estimated_objective);
     }

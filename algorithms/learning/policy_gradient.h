@@ -34,11 +34,17 @@ namespace bellman {
 
 // pi = softmax(theta) row by row, each row shifted by its maximum so that no
 // exponential overflows. `theta_s_a` has S*A entries; `policy` is resized to
-// fit. Throws InvalidInput for a size mismatch or a non-finite parameter.
+// fit. `availability`, empty or Mdp::availability() (by row a*S + s), limits
+// each state's softmax to its available actions: the others get probability
+// 0, so their scores and gradients are 0 and their parameters never move.
+// Throws InvalidInput for a size mismatch or a non-finite parameter of an
+// available action.
 void SoftmaxPolicyInto(std::span<const double> theta_s_a, int num_states,
-                       int num_actions, StochasticPolicy* policy);
+                       int num_actions, StochasticPolicy* policy,
+                       std::span<const uint8_t> availability = {});
 StochasticPolicy SoftmaxPolicy(std::span<const double> theta_s_a,
-                               int num_states, int num_actions);
+                               int num_states, int num_actions,
+                               std::span<const uint8_t> availability = {});
 
 // Everything the model says about one policy over the horizon.
 struct ExactPolicyGradient {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "bellman/algorithms/planning/sampling.h"
@@ -229,6 +230,62 @@ TEST(TrainPolicyGradientTest, EveryAscentImprovesTheSmallLake) {
   }
 }
 
+// On a model whose best action is unavailable in half the states: the
+// policy never gives an unavailable action any probability, and training
+// climbs most of the way from the uniform policy over the available actions
+// to the optimum over them, which backward induction in the test gives (it
+// shares no code with ComputeFiniteHorizonOptimum, and agrees with it).
+TEST(TrainPolicyGradientTest, LearnsOverTheAvailableActionsOnly) {
+  const Mdp mdp = testing::RandomMaskedMdp(8, 3, 3, 1, 21);
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  constexpr int kHorizon = 10;
+  std::vector<double> v(S, 0.0), later(S, 0.0);
+  for (int t = kHorizon; t-- > 0;) {
+    for (int s = 0; s < S; ++s) {
+      double best =
+          mdp.is_terminal(s) ? 0.0 : -std::numeric_limits<double>::infinity();
+      for (int a = 0; a < A && !mdp.is_terminal(s); ++a) {
+        if (!mdp.is_available(s, a)) continue;
+        const int64_t row = mdp.row(s, a);
+        double q = 0.0;
+        for (int32_t k = mdp.row_offsets()[row]; k < mdp.row_offsets()[row + 1];
+             ++k) {
+          q += mdp.probabilities()[k] *
+               (mdp.rewards()[k] + later[mdp.next_states()[k]]);
+        }
+        best = std::max(best, q);
+      }
+      v[s] = best;
+    }
+    later = v;
+  }
+  double optimum = 0.0;
+  for (int s = 0; s < S; ++s) optimum += mdp.start_distribution()[s] * v[s];
+  EXPECT_NEAR(ComputeFiniteHorizonOptimum(mdp, kHorizon).objective, optimum,
+              1e-12);
+  const double uniform = ComputeExactPolicyGradient(
+                             mdp, UniformOverAvailableActions(mdp), kHorizon)
+                             .objective;
+  PolicyGradientOptions options;
+  options.horizon = kHorizon;
+  options.iterations = 1000;
+  options.exact_objective_every = 0;
+  const PolicyGradientResult result = TrainPolicyGradient(mdp, options);
+  ASSERT_FALSE(result.summary.termination == Termination::kDiverged);
+  for (int s = 0; s < S; ++s) {
+    for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a))
+        EXPECT_EQ(result.policy.probability(s, a), 0.0);
+    }
+  }
+  EXPECT_NO_THROW(result.policy.Validate(mdp));
+  const double learned =
+      ComputeExactPolicyGradient(mdp, result.policy, kHorizon).objective;
+  EXPECT_GT(learned, uniform + 0.5 * (optimum - uniform));
+  EXPECT_LE(learned, optimum + 1e-12);
+}
+
 // The default training (step limit, natural ascent, exact V_t baseline) on
 // the 4x4 lake with H = 30 and 2000 steps, for several seeds: every seed
 // ends within 20% of the finite-horizon optimum (seeds 1-10 end 13-17% below
@@ -384,24 +441,28 @@ TEST(PolicyGradientTheory, ExactGradientMatchesFiniteDifferences) {
   cases.push_back({RandomMdpWithSpreadStart(6, 3, 5), 7, 1.0});
   cases.push_back({RandomMdpWithSpreadStart(6, 3, 6), 7, 0.9});
   cases.push_back({BuildFrozenLake(FrozenLake4x4Map()), 12, 1.0});
+  // The softmax over available actions only: an unavailable action's
+  // parameter changes nothing, so its gradient is 0 both ways.
+  cases.push_back({testing::RandomMaskedMdp(6, 3, 3, 1, 9), 7, 0.9});
   for (const Case& c : cases) {
     const int S = c.mdp.num_states();
     const int A = c.mdp.num_actions();
+    const std::span<const uint8_t> available = c.mdp.availability();
     std::vector<double> theta = RandomTheta(S, A, 1.0, 17);
     const ExactPolicyGradient exact = ComputeExactPolicyGradient(
-        c.mdp, SoftmaxPolicy(theta, S, A), c.horizon, c.gamma);
+        c.mdp, SoftmaxPolicy(theta, S, A, available), c.horizon, c.gamma);
     const double h = 1e-5;
     for (size_t i = 0; i < theta.size(); ++i) {
       const double saved = theta[i];
       theta[i] = saved + h;
       const double up =
-          ComputeExactPolicyGradient(c.mdp, SoftmaxPolicy(theta, S, A),
-                                     c.horizon, c.gamma)
+          ComputeExactPolicyGradient(
+              c.mdp, SoftmaxPolicy(theta, S, A, available), c.horizon, c.gamma)
               .objective;
       theta[i] = saved - h;
       const double down =
-          ComputeExactPolicyGradient(c.mdp, SoftmaxPolicy(theta, S, A),
-                                     c.horizon, c.gamma)
+          ComputeExactPolicyGradient(
+              c.mdp, SoftmaxPolicy(theta, S, A, available), c.horizon, c.gamma)
               .objective;
       theta[i] = saved;
       EXPECT_NEAR(exact.gradient_s_a[i], (up - down) / (2.0 * h), 1e-7)

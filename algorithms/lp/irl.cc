@@ -95,7 +95,18 @@ void OutcomeDifference(const Mdp& mdp, const internal::CsrView& model, int s,
   difference.resize(kept);
 }
 
-// m(s) for every non-terminal s, the column of the inner min; -1 elsewhere.
+// True when s has an available action other than the expert's: only then is
+// there an inner min, hence an m(s) and rows D_a(s) R - m(s) >= 0.
+bool HasAlternative(const Mdp& mdp, int s) {
+  if (mdp.is_terminal(s)) return false;
+  int available = 0;
+  for (int a = 0; a < mdp.num_actions(); ++a)
+    available += mdp.is_available(s, a);
+  return available >= 2;
+}
+
+// m(s) for every s with an alternative action, the column of the inner min;
+// -1 elsewhere.
 // Its upper bound is valid: |V| <= bound / (1 - gamma) and P_pi(s) - P_a(s)
 // has l1 norm <= 2. Bounding every column gives the dual simplex a dual
 // feasible start; on LP planning that made CLP 4 to 6 times faster.
@@ -105,7 +116,7 @@ std::vector<int> AddMinTermColumns(const Mdp& mdp, double bound, double gamma,
   // With one action there is no alternative to separate from, hence no m.
   if (mdp.num_actions() == 1) return min_term;
   for (int s = 0; s < mdp.num_states(); ++s) {
-    if (!mdp.is_terminal(s)) {
+    if (HasAlternative(mdp, s)) {
       min_term[s] = lp.AddColumn(0.0, 2.0 * bound / (1.0 - gamma), 1.0);
     }
   }
@@ -166,7 +177,7 @@ void AddDenseRows(const Mdp& mdp, const DeterministicPolicy& expert,
   for (int s = 0; s < S; ++s) {
     if (mdp.is_terminal(s)) continue;
     for (int a = 0; a < model.num_actions; ++a) {
-      if (a == expert[s]) continue;
+      if (a == expert[s] || !mdp.is_available(s, a)) continue;
       const Eigen::Index j = static_cast<Eigen::Index>(pending.size());
       OutcomeDifference(mdp, model, s, expert[s], a, difference);
       for (const auto& [next, p] : difference) rhs(next, j) = p;
@@ -198,7 +209,7 @@ void AddSparseRows(const Mdp& mdp, const DeterministicPolicy& expert,
   for (int s = 0; s < S; ++s) {
     if (mdp.is_terminal(s)) continue;
     for (int a = 0; a < model.num_actions; ++a) {
-      if (a == expert[s]) continue;
+      if (a == expert[s] || !mdp.is_available(s, a)) continue;
       terms.assign(1, LpTerm{min_term[s], -1.0});
       OutcomeDifference(mdp, model, s, expert[s], a, difference);
       for (const auto& [next, p] : difference) {
@@ -237,6 +248,7 @@ Mdp WithRewards(const Mdp& mdp, Reward reward) {
                               model.probabilities[k],
                               reward(s, model.next_states[k]));
       }
+      if (!mdp.is_available(s, a)) builder.SetUnavailable(s, a);
     }
   }
   std::vector<std::string> state_names(S);
@@ -276,7 +288,9 @@ double MinAdvantage(const Mdp& mdp, const DeterministicPolicy& expert,
     if (model.is_terminal(s)) continue;
     const std::vector<double> q = ActionValues(model, v, gamma, s);
     for (int a = 0; a < model.num_actions(); ++a) {
-      if (a != expert[s]) least = std::min(least, q[expert[s]] - q[a]);
+      if (a != expert[s] && model.is_available(s, a)) {
+        least = std::min(least, q[expert[s]] - q[a]);
+      }
     }
   }
   return least;

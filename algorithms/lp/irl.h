@@ -44,7 +44,10 @@ namespace bellman {
 // beyond Mdp::num_shown_states, where nothing of the world is left); m(s) in
 // [0, 2 rmax / (1 - gamma)] for every non-terminal s (the inner min). Rows:
 // D_a(s) R - m(s) >= 0 for every non-terminal s and a != pi(s), which with m >=
-// 0 are also the optimality constraints. Objective: maximise sum m - l1
+// 0 are also the optimality constraints. With action sets (Mdp, "Action
+// sets") a ranges over the actions available in s, and a state with no
+// alternative to pi(s) has neither m(s) nor rows: nothing can be preferred to
+// the expert's action there. Objective: maximise sum m - l1
 // ||R||_1. R = 0 is always feasible, so the optimum is >= 0. Every column gets
 // a valid finite bound (V below in [-rmax, rmax] / (1 - gamma)), which gives
 // the dual simplex a dual feasible start and makes the weak-duality check of
@@ -120,8 +123,8 @@ struct IrlResult {
   int nonzeros = -1;
   // Checked independently of the LP: pi is evaluated exactly under R in the
   // LP's own model (LpRewardModel below), and min_advantage is the least
-  // Q(s, pi(s)) - Q(s, a) over non-terminal s and a != pi(s) (+infinity when
-  // there is no such pair). expert_optimal: min_advantage >=
+  // Q(s, pi(s)) - Q(s, a) over non-terminal s and available a != pi(s)
+  // (+infinity when there is no such pair). expert_optimal: min_advantage >=
   // -tolerance x rmax.
   double min_advantage = std::numeric_limits<double>::quiet_NaN();
   bool expert_optimal = false;

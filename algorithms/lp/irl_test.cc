@@ -37,6 +37,7 @@
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/mdp/mdp_builder.h"
+#include "bellman/tests/random_mdp.h"
 #include "bellman/worlds/frozen_lake.h"
 
 namespace bellman {
@@ -88,7 +89,7 @@ class DenseOracle {
         Eigen::Map<const Eigen::VectorXd>(reward.data(), S));
   }
 
-  // max over non-terminal s and a of Q(s, a) - Q(s, pi(s)), where
+  // max over non-terminal s and available a of Q(s, a) - Q(s, pi(s)), where
   // Q(s, a) = R(s) + gamma P_a(s) V: how much the best deviation gains.
   double LargestGain(const std::vector<double>& reward) const {
     const Eigen::VectorXd v = Values(reward);
@@ -97,14 +98,15 @@ class DenseOracle {
       if (mdp_.is_terminal(s)) continue;
       const double own = Row(s, -1).dot(v);
       for (int a = 0; a < mdp_.num_actions(); ++a) {
-        if (a != expert_[s])
+        if (a != expert_[s] && mdp_.is_available(s, a))
           gain = std::max(gain, gamma_ * (Row(s, a).dot(v) - own));
       }
     }
     return gain;
   }
 
-  // sum_s min_{a != pi(s)} (P_pi(s) - P_a(s)) V - l1 ||R||_1.
+  // sum_s min_{a != pi(s)} (P_pi(s) - P_a(s)) V - l1 ||R||_1, a over the
+  // available actions; a state with no alternative adds nothing.
   double Objective(const std::vector<double>& reward, double l1) const {
     const Eigen::VectorXd v = Values(reward);
     double objective = 0.0;
@@ -112,11 +114,11 @@ class DenseOracle {
       if (mdp_.is_terminal(s)) continue;
       double least = std::numeric_limits<double>::infinity();
       for (int a = 0; a < mdp_.num_actions(); ++a) {
-        if (a != expert_[s]) {
+        if (a != expert_[s] && mdp_.is_available(s, a)) {
           least = std::min(least, (Row(s, -1) - Row(s, a)).dot(v));
         }
       }
-      objective += least;
+      if (std::isfinite(least)) objective += least;
     }
     for (const double r : reward) objective -= l1 * std::abs(r);
     return objective;
@@ -144,6 +146,10 @@ std::vector<NamedWorld> Worlds() {
       {"frozenlake4x4", [] { return BuildFrozenLake(FrozenLake4x4Map()); }},
       {"random_lake_7x7",
        [] { return BuildFrozenLake(RandomLakeMap(7, 7, 0.2, 2)); }},
+      // Action sets: the best action is unavailable in half the states, and
+      // some states have one action left (no alternative, no constraint).
+      {"random_masked_12",
+       [] { return testing::RandomMaskedMdp(12, 3, 3, 2, 3); }},
   };
 }
 

@@ -41,7 +41,7 @@ LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma,
   std::vector<LpTerm> terms;
   for (int a = 0; a < model.num_actions; ++a) {
     for (int s = 0; s < S; ++s) {
-      if (mdp.is_terminal(s)) continue;
+      if (mdp.is_terminal(s) || !mdp.is_available(s, a)) continue;
       const int64_t row = model.row(s, a);
       terms.assign(1, LpTerm{s, 1.0});
       for (int32_t k = model.offsets[row]; k < model.offsets[row + 1]; ++k) {
@@ -61,23 +61,17 @@ LpBasis PolicyBasis(const Mdp& mdp, const DeterministicPolicy& policy) {
   const int A = mdp.num_actions();
   LpBasis basis;
   basis.columns.resize(S);
-  int non_terminal = 0;
   for (int s = 0; s < S; ++s) {
-    const bool terminal = mdp.is_terminal(s);
     basis.columns[s] =
-        terminal ? LpBasisStatus::kAtLower : LpBasisStatus::kBasic;
-    if (!terminal) ++non_terminal;
+        mdp.is_terminal(s) ? LpBasisStatus::kAtLower : LpBasisStatus::kBasic;
   }
-  basis.rows.assign(static_cast<size_t>(non_terminal) * A,
-                    LpBasisStatus::kBasic);
   // Rows are numbered as BuildOptimalValueLp adds them: action-major over the
-  // non-terminal states.
-  int row = 0;
+  // available pairs of the non-terminal states.
   for (int a = 0; a < A; ++a) {
     for (int s = 0; s < S; ++s) {
-      if (mdp.is_terminal(s)) continue;
-      if (policy[s] == a) basis.rows[row] = LpBasisStatus::kAtLower;
-      ++row;
+      if (mdp.is_terminal(s) || !mdp.is_available(s, a)) continue;
+      basis.rows.push_back(policy[s] == a ? LpBasisStatus::kAtLower
+                                          : LpBasisStatus::kBasic);
     }
   }
   return basis;

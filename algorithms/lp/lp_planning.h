@@ -15,6 +15,7 @@ namespace bellman {
 //   minimise    sum_s V(s)
 //   subject to  V(s) - gamma sum_s' P(s'|s,a) V(s') >= r(s,a)
 //                                     for every non-terminal s and every a
+//                                     available in s (no row for the others)
 //               V(s) = 0              for every terminal s
 //               V(s) >= min(0, min r) / (1 - gamma)        (gamma < 1,
 //                                                           started cold)
@@ -55,11 +56,11 @@ inline constexpr double kLpStartTolerance = 1e-10;
 // residual 100 times that is a wrong answer, not rounding.
 inline constexpr double kLpPlanningResidualFactor = 1000.0;
 
-// The LP above; column s is V(s), row k is the k-th non-terminal (s, a) in row
-// order (action-major, as the model stores them). Throws InvalidInput for
-// gamma outside [0, 1]; whether the model allows gamma = 1 is CheckDiscount's
-// question, which PlanByLinearProgram asks.
-// Whether the LP holds the lower bound on V above (for a cold start) or none.
+// The LP above; column s is V(s), row k is the k-th available non-terminal
+// (s, a) in row order (action-major, as the model stores them). Throws
+// InvalidInput for gamma outside [0, 1]; whether the model allows gamma = 1 is
+// CheckDiscount's question, which PlanByLinearProgram asks. Whether the LP
+// holds the lower bound on V above (for a cold start) or none.
 enum class LpValueBound { kLowest, kNone };
 LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma,
                               LpValueBound bound = LpValueBound::kLowest);

@@ -135,8 +135,13 @@ void CheckWeaklyCommunicating(const Mdp& mdp) {
   std::vector<uint8_t> alive(S, 1);
   for (int s = 0; s < S; ++s) {
     if (mdp.is_terminal(s)) continue;
-    for (int a = 0; a < A; ++a) allowed[model.row(s, a)] = 1;
-    allowed_count[s] = A;
+    // An unavailable action's row is empty: it leaves no component, so it
+    // must not count as an action that stays in one.
+    for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) continue;
+      allowed[model.row(s, a)] = 1;
+      ++allowed_count[s];
+    }
   }
   std::vector<int> removed;
   // Disallows `row`; a state left without actions joins `removed`.

@@ -49,8 +49,9 @@ Mdp FullSupport(int num_states, int num_actions, uint64_t seed) {
   return testing::RandomMdp(num_states, num_actions, num_states, 0, seed);
 }
 
-// The best gain of every deterministic policy (A^S of them), each from a
-// dense linear solve that shares nothing with relative value iteration.
+// The best gain of every deterministic policy of available actions (at most
+// A^S of them), each from a dense linear solve that shares nothing with
+// relative value iteration.
 double BruteForceGain(const Mdp& mdp) {
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
@@ -60,7 +61,12 @@ double BruteForceGain(const Mdp& mdp) {
   DeterministicPolicy policy(S);
   for (int code = 0; code < policies; ++code) {
     int digits = code;
-    for (int s = 0; s < S; ++s, digits /= A) policy[s] = digits % A;
+    bool available = true;
+    for (int s = 0; s < S; ++s, digits /= A) {
+      policy[s] = digits % A;
+      available = available && mdp.is_available(s, policy[s]);
+    }
+    if (!available) continue;
     best = std::max(best, GainByStationaryDistribution(mdp, policy));
   }
   return best;
@@ -69,10 +75,13 @@ double BruteForceGain(const Mdp& mdp) {
 class AverageRewardBruteForceTest : public ::testing::TestWithParam<double> {};
 
 // The interval holds g* and the returned policy's gain, and is narrower than
-// the tolerance; 1e-12 admits the dense solve's rounding.
+// the tolerance; 1e-12 admits the dense solve's rounding. Also with action
+// sets (the best action unavailable in about half the states), where the
+// policy returned never takes an unavailable action.
 TEST_P(AverageRewardBruteForceTest, IntervalHoldsTheBestGainOfEveryPolicy) {
-  for (uint64_t seed : {1, 2, 3}) {
-    const Mdp mdp = FullSupport(5, 3, seed);
+  for (const uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const Mdp mdp = seed <= 3 ? FullSupport(5, 3, seed)
+                              : testing::RandomMaskedMdp(5, 3, 5, 0, seed);
     AverageRewardOptions options;
     options.tau = GetParam();
     options.tolerance = 1e-10;
@@ -86,6 +95,9 @@ TEST_P(AverageRewardBruteForceTest, IntervalHoldsTheBestGainOfEveryPolicy) {
     EXPECT_GE(GainByStationaryDistribution(mdp, result.policy),
               result.gain_lower - 1e-12);
     EXPECT_EQ(result.bias[options.reference_state], 0.0);
+    for (int s = 0; s < mdp.num_states(); ++s) {
+      EXPECT_TRUE(mdp.is_available(s, result.policy[s])) << seed << " " << s;
+    }
   }
 }
 

@@ -41,9 +41,9 @@ std::vector<double> EvaluateStages(
   return v;
 }
 
-// The best V_0 over every Markov deterministic policy, state by state:
-// (A^S)^H of them. A finite-horizon optimum is attained by such a policy,
-// in every state at once.
+// The best V_0 over every Markov deterministic policy of available actions,
+// state by state: at most (A^S)^H of them. A finite-horizon optimum is
+// attained by such a policy, in every state at once.
 std::vector<double> BruteForceOptimum(const Mdp& mdp, int horizon, double gamma,
                                       const std::vector<double>& h) {
   const DenseTransitions t = mdp.ToDense();
@@ -57,12 +57,15 @@ std::vector<double> BruteForceOptimum(const Mdp& mdp, int horizon, double gamma,
   std::vector<DeterministicPolicy> rules(horizon, DeterministicPolicy(S));
   for (int64_t code = 0; code < policies; ++code) {
     int64_t digits = code;
+    bool available = true;
     for (int stage = 0; stage < horizon; ++stage) {
       for (int s = 0; s < S; ++s) {
         rules[stage][s] = static_cast<int>(digits % A);
+        available = available && mdp.is_available(s, rules[stage][s]);
         digits /= A;
       }
     }
+    if (!available) continue;
     const std::vector<double> v = EvaluateStages(mdp, t, rules, gamma, h);
     for (int s = 0; s < S; ++s) best[s] = std::max(best[s], v[s]);
   }
@@ -75,6 +78,8 @@ struct TinyCase {
   int num_terminal;
   int horizon;
   double gamma;
+  // Action sets: the model's best action unavailable in some states.
+  bool masked = false;
 };
 
 class FiniteHorizonBruteForceTest : public ::testing::TestWithParam<TinyCase> {
@@ -85,8 +90,10 @@ class FiniteHorizonBruteForceTest : public ::testing::TestWithParam<TinyCase> {
 // no maximum, give V_0 again. 1e-12: sums of a few terms of order 1.
 TEST_P(FiniteHorizonBruteForceTest, MatchesTheBestOfEveryPolicy) {
   const TinyCase& tiny = GetParam();
-  const Mdp mdp =
-      testing::RandomMdp(tiny.num_states, 2, 2, tiny.num_terminal, 7);
+  const Mdp mdp = tiny.masked ? testing::RandomMaskedMdp(tiny.num_states, 2, 2,
+                                                         tiny.num_terminal, 7)
+                              : testing::RandomMdp(tiny.num_states, 2, 2,
+                                                   tiny.num_terminal, 7);
   FiniteHorizonOptions options;
   options.horizon = tiny.horizon;
   options.gamma = tiny.gamma;
@@ -113,13 +120,19 @@ TEST_P(FiniteHorizonBruteForceTest, MatchesTheBestOfEveryPolicy) {
                                       tiny.gamma, options.terminal_values),
                        result.stage_values[0]),
       1e-12);
+  for (const DeterministicPolicy& rule : result.stage_policies) {
+    for (int s = 0; s < tiny.num_states; ++s) {
+      EXPECT_TRUE(mdp.is_available(s, rule[s])) << "state " << s;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Tiny, FiniteHorizonBruteForceTest,
     ::testing::Values(TinyCase{"Undiscounted", 3, 0, 3, 1.0},
                       TinyCase{"Discounted", 3, 0, 3, 0.8},
-                      TinyCase{"WithATerminalState", 4, 1, 2, 1.0}),
+                      TinyCase{"WithATerminalState", 4, 1, 2, 1.0},
+                      TinyCase{"WithActionSets", 4, 1, 3, 0.9, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // pymdptoolbox's FiniteHorizon documentation solves its forest example (3

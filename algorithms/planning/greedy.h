@@ -18,7 +18,8 @@ inline constexpr double kDefaultTieTolerance = 1e-10;
 // The greedy policy of v: pi(s) = argmax_a r(s,a) + gamma sum_s' P(s'|s,a)
 // v(s'). An action replaces the lowest-index best so far only if it is better
 // by more than `tie_tolerance`, so ties go to the lowest action index (numpy's
-// argmax, as in the course skeleton). Terminal states get action 0.
+// argmax, as in the course skeleton); only available actions are candidates.
+// Terminal states get action 0.
 // `threads` as in PlanningOptions (0: every core); the answer does not depend
 // on it.
 DeterministicPolicy PolicyFromValueFunction(
@@ -38,7 +39,8 @@ GreedyPolicyAndResidual GreedyPolicyWithResidual(
     const Mdp& mdp, std::span<const double> v, double gamma,
     double tie_tolerance = kDefaultTieTolerance, int threads = 0);
 
-// Q(s, .) for one state.
+// Q(s, .) for one state; -infinity for an action not available in s (the
+// backups' convention, Mdp::backup_rewards), so that it is never the best.
 std::vector<double> ActionValues(const Mdp& mdp, std::span<const double> v,
                                  double gamma, int s);
 

@@ -30,7 +30,7 @@ PlanningResult InexactPolicyIteration(const Mdp& mdp,
   const double margin =
       std::min(options.tie_tolerance, kInexactMarginFraction * threshold);
   DeterministicPolicy policy = options.initial_policy;
-  if (policy.empty()) policy.assign(S, 0);
+  if (policy.empty()) policy = FirstAvailableActions(mdp);
   DeterministicPolicy evaluated;  // the policy whose values v approximates
   std::vector<double> v(S, 0.0);
   PolicyKrylovSolver solver(mdp, gamma, options.threads);

@@ -149,7 +149,7 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   const int S = model.num_states;
   const double gamma = options.gamma;
   DeterministicPolicy policy = options.initial_policy;
-  if (policy.empty()) policy.assign(S, 0);
+  if (policy.empty()) policy = FirstAvailableActions(mdp);
   PlanningResult result;
   Summary& summary = result.summary;
   summary.termination = Termination::kIterationLimit;
@@ -240,7 +240,7 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
   const int S = model.num_states;
   const double gamma = options.gamma;
   std::vector<double> v(S, 0.0), next(S, 0.0);
-  DeterministicPolicy policy(S, 0);
+  DeterministicPolicy policy = FirstAvailableActions(mdp);
   const BackupRounding rounding(model);
   PlanningResult result;
   Summary& summary = result.summary;

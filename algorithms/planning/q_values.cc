@@ -1,5 +1,6 @@
 #include "bellman/algorithms/planning/q_values.h"
 
+#include <cmath>
 #include <limits>
 
 #include "bellman/algorithms/planning/backup.h"
@@ -28,7 +29,9 @@ std::vector<double> QValues(const Mdp& mdp, std::span<const double> v,
   for (int a = 0; a < A; ++a) {
     for (int s = 0; s < S; ++s) {
       q_s_a[static_cast<size_t>(s) * A + a] =
-          model.ActionValue(model.row(s, a), v.data(), gamma);
+          mdp.is_available(s, a)
+              ? model.ActionValue(model.row(s, a), v.data(), gamma)
+              : std::numeric_limits<double>::quiet_NaN();
     }
   }
   return q_s_a;
@@ -46,6 +49,7 @@ std::vector<double> ActionGaps(const Mdp& mdp, std::span<const double> q_s_a,
     double best = -std::numeric_limits<double>::infinity();
     double second = best;
     for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) continue;
       const double q = q_s_a[static_cast<size_t>(s) * A + a];
       if (q > best) {
         second = best;
@@ -54,8 +58,10 @@ std::vector<double> ActionGaps(const Mdp& mdp, std::span<const double> q_s_a,
         second = q;
       }
     }
+    // A state with one available action has no second best: gap 0, as with
+    // one action.
     const double gap = best - second;
-    gaps[s] = gap > tie_tolerance ? gap : 0.0;
+    gaps[s] = gap > tie_tolerance && std::isfinite(gap) ? gap : 0.0;
   }
   return gaps;
 }

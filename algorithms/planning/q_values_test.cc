@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "bellman/algorithms/planning/planning.h"
@@ -40,6 +41,37 @@ TEST(QValuesTest, MatchesAHandComputation) {
   // Sums of a few binary fractions: exact in floating point.
   for (size_t i = 0; i < q.size(); ++i) EXPECT_EQ(q[i], expected[i]) << i;
   EXPECT_EQ(ActionGaps(mdp, q), (std::vector<double>{4.0, 5.5, 0.0}));
+}
+
+// TwoStates with action 1 taken from state 0: its Q is NaN (null in JSON),
+// and state 0, with one action left, has a gap of 0; state 1 keeps 5.5.
+TEST(QValuesTest, AnUnavailableActionHasNoQValueAndNoPartInTheGap) {
+  MdpBuilder builder(3, 2);
+  builder.AddTransition(0, 0, 0, 1.0, 1.0);
+  builder.SetUnavailable(0, 1);
+  builder.AddTransition(1, 0, 0, 0.5, 2.0);
+  builder.AddTransition(1, 0, 1, 0.5, 0.0);
+  builder.AddTransition(1, 1, 2, 1.0, 3.0);
+  builder.SetTerminal(2);
+  const Mdp mdp = std::move(builder).Build();
+  const std::vector<double> q = QValues(mdp, {10.0, 20.0, 0.0}, 0.5);
+  EXPECT_EQ(q[0], 6.0);
+  EXPECT_TRUE(std::isnan(q[1]));
+  EXPECT_EQ(q[2], 8.5);
+  EXPECT_EQ(q[3], 3.0);
+  EXPECT_EQ(ActionGaps(mdp, q), (std::vector<double>{0.0, 5.5, 0.0}));
+  // Q-values of v = 0 on a model whose rewards are all negative: an
+  // unavailable action (an empty row) must not pass for the best at 0.
+  MdpBuilder costs(2, 2);
+  costs.AddTransition(0, 1, 1, 1.0, -1.0);
+  costs.SetUnavailable(0, 0);
+  costs.SetTerminal(1);
+  const Mdp cost_model = std::move(costs).Build();
+  EXPECT_EQ(GreedyActions(cost_model, std::vector<double>{0.0, 0.0}, 0.9, 0),
+            (std::vector<int>{1}));
+  EXPECT_EQ(PolicyFromValueFunction(cost_model, std::vector<double>{0.0, 0.0},
+                                    0.9)[0],
+            1);
 }
 
 TEST(QValuesTest, RefusesValuesOfTheWrongLength) {

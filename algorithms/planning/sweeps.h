@@ -62,7 +62,10 @@ struct GreedyStepResult {
 // on entry: `switched` counts the states whose action differs from it). When
 // `chosen_values`
 // is not null it receives Q(s, policy[s]) = (T_pi v)(s) for the new policy.
-// A terminal state's Q-values are all 0, so it keeps its starting action.
+// A terminal state's Q-values are all 0, so it keeps its starting action. An
+// unavailable action's Q-value is -infinity (Mdp::backup_rewards), so every
+// kernel's maximum ranges over the available actions with no test of its
+// own, and an unavailable starting action is always replaced.
 GreedyStepResult GreedySweep(const CsrView& model, const double* v,
                              double gamma, double tie_tolerance,
                              bool keep_current, int threads, int* policy,

@@ -326,10 +326,38 @@ std::vector<std::string> ActionNames(const Mdp& mdp) {
   return names;
 }
 
+namespace {
+
+// Refuses a policy that takes (or gives probability to) an action its state
+// does not have, naming both and the state's actions.
+void CheckAvailable(const ParsedPolicy& policy, const std::string& path,
+                    const Mdp& mdp) {
+  if (!mdp.has_unavailable_actions()) return;
+  for (int s = 0; s < mdp.num_shown_states(); ++s) {
+    for (int a = 0; a < mdp.num_actions(); ++a) {
+      if (mdp.is_available(s, a) ||
+          policy.probabilities.probability(s, a) == 0.0)
+        continue;
+      std::string actions;
+      for (const int b : mdp.available_actions(s)) {
+        actions += (actions.empty() ? "" : ", ") + mdp.action_name(b);
+      }
+      throw InvalidInput(internal::StrFormat(
+          "%s: state %d (%s) has action '%s', which is not available there; "
+          "its actions are %s",
+          path.c_str(), s, mdp.state_name(s).c_str(),
+          mdp.action_name(a).c_str(), actions.c_str()));
+    }
+  }
+}
+
+}  // namespace
+
 ParsedPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
   ParsedPolicy shown =
       ParsePolicyText(ReadWholeFile(path, "policy"), path,
                       mdp.num_shown_states(), ActionNames(mdp));
+  CheckAvailable(shown, path, mdp);
   if (mdp.num_shown_states() == mdp.num_states()) return shown;
   // The model's own states are terminal: their action is never used.
   ParsedPolicy full{StochasticPolicy(mdp.num_states(), mdp.num_actions()),

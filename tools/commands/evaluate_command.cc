@@ -55,7 +55,7 @@ StochasticPolicy ChooseEvaluatedPolicy(const EvaluateSettings& settings,
                                        Evaluation& evaluation) {
   if (settings.policy_kind == "uniform") {
     evaluation.policy_source = "uniform random policy";
-    return StochasticPolicy(mdp.num_states(), mdp.num_actions());
+    return UniformOverAvailableActions(mdp);
   }
   ChosenPolicy chosen = ChoosePolicy(settings.policy_file, mdp, gamma);
   evaluation.policy_source = chosen.source;
@@ -320,8 +320,8 @@ int RunEvaluate(const std::vector<std::string>& args) {
       "iteration")(
       "policy-kind",
       po::value(&settings.policy_kind)->default_value(settings.policy_kind),
-      "without --policy: optimal, or uniform (every action with probability "
-      "1/A)");
+      "without --policy: optimal, or uniform (each available action of a "
+      "state equally likely)");
   po::options_description sampling = OptionGroup(
       "Samples (--method td, or fitted-td and lstd without --expected)");
   sampling.add_options()(

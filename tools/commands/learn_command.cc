@@ -42,8 +42,13 @@ Reference Plan(const Mdp& mdp, double gamma) {
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (mdp.is_terminal(s)) continue;
     const auto begin = reference.q_s_a.begin() + static_cast<size_t>(s) * A;
-    reference.policy[s] =
-        static_cast<int>(std::max_element(begin, begin + A) - begin);
+    // An unavailable action's Q is NaN: only the available ones compete.
+    reference.policy[s] = mdp.first_available_action(s);
+    for (int a = 0; a < A; ++a) {
+      if (mdp.is_available(s, a) && begin[a] > begin[reference.policy[s]]) {
+        reference.policy[s] = a;
+      }
+    }
     reference.values[s] = begin[reference.policy[s]];
     reference.start_value += mdp.start_distribution()[s] * reference.values[s];
   }
@@ -63,6 +68,7 @@ QErrors Errors(const Mdp& mdp, const ControlResult& result,
   for (int s = 0; s < mdp.num_states(); ++s) {
     if (mdp.is_terminal(s)) continue;
     for (int a = 0; a < A; ++a) {
+      if (!mdp.is_available(s, a)) continue;
       const size_t pair = static_cast<size_t>(s) * A + a;
       const double error = std::abs(result.q_s_a[pair] - reference.q_s_a[pair]);
       errors.all = std::max(errors.all, error);

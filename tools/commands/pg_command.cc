@@ -184,7 +184,7 @@ std::string Check(const LoadedModel& model,
   const Stopwatch stopwatch;
   const Mdp& mdp = model.mdp;
   const int S = mdp.num_states();
-  const StochasticPolicy policy(S, mdp.num_actions());
+  const StochasticPolicy policy = UniformOverAvailableActions(mdp);
   const ExactPolicyGradient exact =
       ComputeExactPolicyGradient(mdp, policy, options.horizon, options.gamma);
   Rng rng(options.seed);
