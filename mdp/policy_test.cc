@@ -84,10 +84,11 @@ TEST(ActionSetPolicyTest, StochasticValidateRefusesMassOnAnUnavailableAction) {
   StochasticPolicy uniform = UniformOverAvailableActions(mdp);
   EXPECT_NO_THROW(uniform.Validate(mdp));
   // The plain uniform policy gives every action 1/3, the unavailable one too.
-  EXPECT_THAT([&] { StochasticPolicy(6, 3).Validate(mdp); },
-              ThrowsMessage<InvalidInput>(HasSubstr(
-                  "policy: state 0 gives probability 0.333333 to action 2, "
-                  "which is not available in that state")));
+  EXPECT_THAT(
+      [&] { StochasticPolicy(6, 3).Validate(mdp); },
+      ThrowsMessage<InvalidInput>(HasSubstr(
+          "policy: state 0 gives probability 0.333333333333 to action 2, "
+          "which is not available in that state")));
 }
 
 TEST(ActionSetPolicyTest, UniformFirstAndSetsAgreeWithTheMask) {
