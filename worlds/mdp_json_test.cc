@@ -402,7 +402,7 @@ INSTANTIATE_TEST_SUITE_P(
                  {"\"action_names\" must be an array of strings, one per "
                   "action (1), got \"go\""}},
         BadInput{"AvailableActionsNotAnArray",
-                 Chain(kRow, R"(, "available_actions": [0])"),
+                 Chain(kRow, R"(, "available_actions": [0, []])"),
                  {"lake.json: available_actions[0] must be an array of "
                   "actions (indices or names), got 0"}},
         BadInput{"AvailableActionsOnePerState",
