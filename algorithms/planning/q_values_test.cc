@@ -54,7 +54,8 @@ TEST(QValuesTest, AnUnavailableActionHasNoQValueAndNoPartInTheGap) {
   builder.AddTransition(1, 1, 2, 1.0, 3.0);
   builder.SetTerminal(2);
   const Mdp mdp = std::move(builder).Build();
-  const std::vector<double> q = QValues(mdp, {10.0, 20.0, 0.0}, 0.5);
+  const std::vector<double> q =
+      QValues(mdp, std::vector<double>{10.0, 20.0, 0.0}, 0.5);
   EXPECT_EQ(q[0], 6.0);
   EXPECT_TRUE(std::isnan(q[1]));
   EXPECT_EQ(q[2], 8.5);
