@@ -25,7 +25,7 @@ EstimatorComparison CompareGradientEstimators(const Mdp& mdp, int horizon,
                                               BaselineSource baseline,
                                               uint64_t seed) {
   const int S = mdp.num_states();
-  const StochasticPolicy policy(S, mdp.num_actions());
+  const StochasticPolicy policy = UniformOverAvailableActions(mdp);
   EstimatorComparison comparison;
   comparison.exact = ComputeExactPolicyGradient(mdp, policy, horizon, gamma);
   const ExactPolicyGradient& exact = comparison.exact;

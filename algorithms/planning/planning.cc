@@ -143,13 +143,15 @@ PlanningResult ValueIteration(const Mdp& mdp, const PlanningOptions& options) {
   return result;
 }
 
-// Action 0 everywhere; at gamma = 1, where that policy may loop for ever
-// (its evaluation then has no solution), ProperPolicy's instead. From a proper
-// policy every improvement stays proper on a stochastic shortest path
-// (Bertsekas & Tsitsiklis 1991, Prop. 2).
+// The first available action everywhere; at gamma = 1, where that policy may
+// loop for ever (its evaluation then has no solution), ProperPolicy's instead.
+// From a proper policy every improvement stays proper on a stochastic shortest
+// path (Bertsekas & Tsitsiklis 1991, Prop. 2).
 DeterministicPolicy DefaultInitialPolicy(const Mdp& mdp, double gamma) {
-  DeterministicPolicy first_actions(mdp.num_states(), 0);
-  if (gamma < 1.0 || PolicyTerminates(mdp, [](int, int a) { return a == 0; })) {
+  DeterministicPolicy first_actions = FirstAvailableActions(mdp);
+  if (gamma < 1.0 || PolicyTerminates(mdp, [&](int s, int a) {
+        return a == first_actions[s];
+      })) {
     return first_actions;
   }
   return ProperPolicy(mdp);
@@ -266,7 +268,7 @@ PlanningResult ModifiedPolicyIteration(const Mdp& mdp,
   const int S = model.num_states;
   const double gamma = options.gamma;
   std::vector<double> v(S, 0.0), next(S, 0.0);
-  DeterministicPolicy policy(S, 0);
+  DeterministicPolicy policy = FirstAvailableActions(mdp);
   const BackupRounding rounding(model);
   PlanningResult result;
   Summary& summary = result.summary;
