@@ -43,8 +43,6 @@ GridLayout LakeGridLayout(const LakeMap& map) {
   return {map.rows, map.cols, map.cells, std::move(kinds), LakeActionArrows()};
 }
 
-}  // namespace
-
 std::vector<ActionArrow> LakeActionArrows() {
   static const char* const kGlyphs[kNumLakeActions] = {"←", "↓", "→", "↑"};
   static constexpr char kAscii[kNumLakeActions] = {'<', 'v', '>', '^'};

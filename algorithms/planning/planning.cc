@@ -375,6 +375,16 @@ void FinishPlanning(const Mdp& mdp, const PlanningOptions& options,
                            greedy.residual, summary);
       },
       result.summary);
+  // At gamma = 1 a greedy policy of values still far from V* can loop for
+  // ever (worth -infinity); it cannot once the residual is below the least
+  // loss per step of an end component, which no tolerance promises.
+  if (options.gamma == 1.0 && result.summary.answered() &&
+      !PolicyTerminates(mdp,
+                        [&](int s, int a) { return result.policy[s] == a; })) {
+    result.summary.message +=
+        "; the policy returned does not reach a terminal state from every "
+        "state: lower the tolerance";
+  }
 }
 
 void FinishSummary(const PlanningOptions& options, std::string_view algorithm,
@@ -418,16 +428,6 @@ void FinishSummary(const PlanningOptions& options, std::string_view algorithm,
   if (!std::isnan(summary.last_change)) {
     summary.message +=
         internal::StrFormat(" (last change %.3g)", summary.last_change);
-  }
-  // At gamma = 1 a greedy policy of values still far from V* can loop for
-  // ever (worth -infinity); it cannot once the residual is below the least
-  // loss per step of an end component, which no tolerance promises.
-  if (options.gamma == 1.0 && !PolicyTerminates(mdp, [&](int s, int a) {
-        return result.policy[s] == a;
-      })) {
-    summary.message +=
-        "; the policy returned does not reach a terminal state from every "
-        "state: lower the tolerance";
   }
 }
 
