@@ -290,10 +290,17 @@ class Parser {
                    "; is that a misspelt statement (discount:, values:, "
                    "states:, actions:, observations:, start:, T:, O: or R:)?");
         }
-        if (text[0] >= '0' && text[0] <= '9') {
+        if (axis.names.empty() && internal::ParseDecimal(text)) {
+          Fail(name.line, StrFormat("%s: needs a count from 1 to 2^31 - 2 or "
+                                    "names, got ",
+                                    axis.plural) +
+                              Quoted(text));
+        }
+        if ((text[0] >= '0' && text[0] <= '9') || text[0] == '+' ||
+            text[0] == '-' || text[0] == '.') {
           Fail(name.line, StrFormat("%s name ", axis.noun) + Quoted(text) +
-                              " begins with a digit; names cannot, so that "
-                              "indices stay apart");
+                              " begins with a digit, a sign or a point; "
+                              "names cannot, so that indices stay apart");
         }
         if (text == "*") {
           Fail(name.line,
@@ -935,6 +942,16 @@ std::vector<std::string> WritableNames(int count,
 
 ModelFile ParseCassandra(std::string_view text, const std::string& source,
                          double row_sum_tolerance) {
+  // A binary file fails at its first control byte, not at a token made of
+  // bytes that means nothing.
+  const size_t control = internal::FindControlByte(text);
+  if (control != std::string_view::npos) {
+    throw InvalidInput(StrFormat(
+        "%s:%zu: byte 0x%02x is a control code; a Cassandra file is text",
+        source.c_str(),
+        std::count(text.begin(), text.begin() + control, '\n') + size_t{1},
+        static_cast<unsigned char>(text[control])));
+  }
   return Parser(WithoutByteOrderMark(text), source, row_sum_tolerance).Parse();
 }
 

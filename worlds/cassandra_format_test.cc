@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +42,15 @@ double R(const Mdp& mdp, int s, int a, int next) {
 
 std::vector<double> Start(const Mdp& mdp) {
   return {mdp.start_distribution().begin(), mdp.start_distribution().end()};
+}
+
+// The source root: BELLMAN_SOURCE_DIR under CTest, else found from this
+// file's path.
+std::filesystem::path SourceDir() {
+  const char* root = std::getenv("BELLMAN_SOURCE_DIR");
+  return root != nullptr
+             ? std::filesystem::path(root)
+             : std::filesystem::path(__FILE__).parent_path().parent_path();
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -306,6 +319,67 @@ TEST(CassandraFormatTest, NamesTheFormatCannotReadAreWrittenAsIndices) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr("'far away' cannot be a name"));
   EXPECT_EQ(ParseCassandra(text, "t.mdp").mdp.state_name(0), "s0");
+}
+
+TEST(CassandraFormatTest, RefusesASignedCountAndSignedNames) {
+  EXPECT_EQ(ErrorOf("states: -2\n"),
+            "t.mdp:1: states: needs a count from 1 to 2^31 - 2 or names, got "
+            "'-2'");
+  EXPECT_EQ(ErrorOf("states: +3\n"),
+            "t.mdp:1: states: needs a count from 1 to 2^31 - 2 or names, got "
+            "'+3'");
+  EXPECT_EQ(ErrorOf("states: a -b\n"),
+            "t.mdp:1: state name '-b' begins with a digit, a sign or a point; "
+            "names cannot, so that indices stay apart");
+}
+
+// Binary bytes end the reading at the first control code, and what a
+// message quotes is escaped, never sent to the terminal raw.
+TEST(CassandraFormatTest, RefusesControlBytesAndEscapesWhatItQuotes) {
+  EXPECT_EQ(ErrorOf(std::string("states: 2\nactions: a\x01\n")),
+            "t.mdp:2: byte 0x01 is a control code; a Cassandra file is text");
+  EXPECT_EQ(ErrorOf(std::string("\xff\xfe\x80 states: 2\n")),
+            "t.mdp:1: expected a statement (discount:, values:, states:, "
+            "actions:, observations:, start:, T:, O: or R:), got "
+            "'\\xff\\xfe\\x80'");
+  EXPECT_EQ(ErrorOf("caf\xc3\xa9\n"),
+            "t.mdp:1: expected a statement (discount:, values:, states:, "
+            "actions:, observations:, start:, T:, O: or R:), got "
+            "'caf\xc3\xa9'");
+}
+
+TEST(CassandraFormatTest, NoOutcomesNamesTheStateAndAction) {
+  EXPECT_EQ(ErrorOf("states: far goal\nactions: walk rest\n"
+                    "T: walk : far : goal 1.0\nT: rest : far : far 1.0\n"
+                    "T: rest : goal : goal 1.0\n"),
+            "t.mdp: state goal, action walk: no outcomes (every non-terminal "
+            "state needs a distribution over next states for every action)");
+}
+
+// The example under "Cassandra files" in README.md reads as the model it
+// describes: far walks to near or goal, near to goal, rest goes back to far.
+TEST(CassandraFormatTest, ReadsTheReadmeExample) {
+  std::ifstream readme(SourceDir() / "README.md");
+  std::stringstream whole;
+  whole << readme.rdbuf();
+  const std::string text = whole.str();
+  const size_t section = text.find("### Cassandra files");
+  ASSERT_NE(section, std::string::npos);
+  const size_t begin = text.find("```text\n", section) + 8;
+  const size_t end = text.find("```", begin);
+  const ModelFile file =
+      ParseCassandra(text.substr(begin, end - begin), "README.md");
+  MdpBuilder builder(3, 2);
+  builder.AddTransition(0, 0, 1, 0.5, 0.0);
+  builder.AddTransition(0, 0, 2, 0.5, 1.0);
+  builder.AddTransition(1, 0, 2, 1.0, 1.0);
+  builder.AddTransition(0, 1, 0, 1.0, 0.0);
+  builder.AddTransition(1, 1, 0, 1.0, 0.0);
+  builder.SetTerminal(2);
+  builder.SetStateNames({"far", "near", "goal"});
+  builder.SetActionNames({"walk", "rest"});
+  testing::ExpectSameModel(std::move(builder).Build(), file.mdp);
+  EXPECT_EQ(file.discount, 0.95);
 }
 
 }  // namespace

@@ -104,6 +104,12 @@ class Parser {
     if (field.empty()) Fail(std::string("empty ") + kind.noun + " field");
     const int64_t index = internal::ParseIndex(field);
     const bool is_name = index < 0;
+    if (is_name && internal::ParseDecimal(field)) {
+      Fail(StrFormat(field[0] == '-' ? "%s index %s is negative"
+                                     : "%s %s is a number but not an index "
+                                       "(digits only: 0, 1, 2, ...)",
+                     kind.noun, internal::QuotedField(field).c_str()));
+    }
     if (kind.first_line == 0) {
       kind.first_line = line_;
       kind.names = is_name;
@@ -171,6 +177,11 @@ class Parser {
       std::string_view line = text.substr(pos, end - pos);
       pos = end + 1;
       if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      const size_t control = internal::FindControlByte(line);
+      if (control != std::string_view::npos) {
+        Fail(StrFormat("byte 0x%02x is a control code; a CSV file is text",
+                       static_cast<unsigned char>(line[control])));
+      }
       if (line.find_first_not_of(" \t") == std::string_view::npos ||
           line[line.find_first_not_of(" \t")] == '#') {
         continue;

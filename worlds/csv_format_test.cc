@@ -138,5 +138,22 @@ TEST(MdpJsonWriterTest, RoundTripGivesTheSameModel) {
                            ParseMdpJson(WriteMdpJson(WalkModel()), "w.json"));
 }
 
+TEST(CsvFormatTest, RefusesNumbersThatAreNotIndices) {
+  EXPECT_EQ(ErrorOf("s,a,s',p,r\n-1,0,0,1,1\n"),
+            "t.csv:2: state index '-1' is negative");
+  EXPECT_EQ(ErrorOf("s,a,s',p,r\n0,0,1.5,1,1\n"),
+            "t.csv:2: state '1.5' is a number but not an index (digits only: "
+            "0, 1, 2, ...)");
+  EXPECT_EQ(ErrorOf("s,a,s',p,r\n0,-2,0,1,1\n"),
+            "t.csv:2: action index '-2' is negative");
+}
+
+TEST(CsvFormatTest, RefusesControlBytesAtTheirLine) {
+  EXPECT_EQ(ErrorOf(std::string("s,a,s',p,r\na,go,b,1,0\nb,go\x01,a,1,0\n")),
+            "t.csv:3: byte 0x01 is a control code; a CSV file is text");
+  EXPECT_EQ(ErrorOf(std::string("s,a,s',p,r\n\x7f" "ELF,0,0,1,0\n")),
+            "t.csv:2: byte 0x7f is a control code; a CSV file is text");
+}
+
 }  // namespace
 }  // namespace bellman

@@ -13,6 +13,7 @@
 #include "bellman/mdp/base/read_file.h"
 #include "bellman/mdp/base/strings.h"
 #include "bellman/mdp/mdp_builder.h"
+#include "bellman/worlds/text_fields.h"
 
 namespace bellman {
 namespace {
@@ -22,23 +23,7 @@ using Json = nlohmann::json;
 constexpr int kMaxCount = std::numeric_limits<int32_t>::max();
 
 // A JSON value as a message quotes it, cut short when long.
-std::string Quote(const Json& value) {
-  // dump() would print a float as written back ("0.25"); FormatNumber matches
-  // the builder's messages.
-  std::string text =
-      value.is_number_float()
-          ? internal::FormatNumber(value.get<double>())
-          : value.dump(-1, ' ', false, Json::error_handler_t::replace);
-  constexpr size_t kMaxLength = 40;
-  if (text.size() > kMaxLength) {
-    size_t cut = kMaxLength - 3;
-    // Never cut inside a UTF-8 sequence.
-    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
-      --cut;
-    text = text.substr(0, cut) + "...";
-  }
-  return text;
-}
+std::string Quote(const Json& value) { return internal::QuotedJson(value); }
 
 // Builds the same tree as Json::parse, with two differences that matter for
 // error messages: a number too large for a double is reported with its line and
@@ -273,7 +258,27 @@ class Checker {
         Fail(internal::StrFormat("%s[%zu] must be a string, got %s", key, i,
                                  Quote(name).c_str()));
       }
-      names.push_back(name.get<std::string>());
+      const std::string& text = name.get_ref<const std::string&>();
+      // A name is how a policy file and a table pick an entry: it must be
+      // one, and printable.
+      if (text.empty() ||
+          internal::FindControlByte(text) != std::string_view::npos ||
+          text.find_first_of("\n\r\t\f\v") != std::string::npos) {
+        Fail(internal::StrFormat(
+            "%s[%zu] must be a name, not empty and without control codes, "
+            "got %s",
+            key, i, Quote(name).c_str()));
+      }
+      names.push_back(text);
+    }
+    std::map<std::string_view, size_t> first_of;
+    for (size_t i = 0; i < names.size(); ++i) {
+      const auto [first, added] = first_of.emplace(names[i], i);
+      if (!added) {
+        Fail(internal::StrFormat(
+            "\"%s\": %s given twice (entries %zu and %zu)", key,
+            Quote((*it)[i]).c_str(), first->second, i));
+      }
     }
     return names;
   }

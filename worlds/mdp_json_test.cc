@@ -753,5 +753,74 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name;
     });
 
+// A million levels of nesting: parsing, quoting in the message and
+// destroying the tree each recurse no deeper than the part a message shows.
+TEST(MdpJsonTest, DeeplyNestedValuesAreQuotedShort) {
+  constexpr size_t kDepth = 1000000;
+  const std::string arrays = std::string(kDepth, '[') + std::string(kDepth, ']');
+  const std::string cut = std::string(37, '[') + "...";
+  EXPECT_EQ(ErrorOf([&] { ParseMdpJson(arrays, "d.json"); }),
+            "d.json: the top level must be an object {\"states\": ..., "
+            "\"actions\": ..., \"transitions\": [...]}, got " +
+                cut);
+  EXPECT_EQ(ErrorOf([&] { ParseGymJson(arrays, "d.json"); }),
+            "d.json: the top level must be an object of states {\"0\": "
+            "{\"0\": [[p, s2, r, done], ...], ...}, ...} (Gymnasium's "
+            "env.unwrapped.P), got " +
+                cut);
+  std::string objects;
+  for (size_t k = 0; k < kDepth; ++k) objects += "{\"a\":";
+  objects += "1" + std::string(kDepth, '}');
+  EXPECT_EQ(
+      ErrorOf([&] {
+        ParseMdpJson("{\"states\": " + objects + "}", "d.json");
+      }),
+      "d.json: \"states\" must be a positive integer, got "
+      "{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"...");
+}
+
+TEST(MdpJsonTest, RefusesRepeatedAndUnprintableNames) {
+  const std::string model =
+      R"({"states": 2, "actions": 2, "transitions": [[0, 0, 1, 1, 1],
+          [0, 1, 1, 1, 0]], "terminal": [1], )";
+  EXPECT_EQ(ErrorOf([&] {
+              ParseMdpJson(model + R"("action_names": ["go", "go"]})", "n.json");
+            }),
+            "n.json: \"action_names\": \"go\" given twice (entries 0 and 1)");
+  EXPECT_EQ(ErrorOf([&] {
+              ParseMdpJson(model + R"("state_names": ["a", "a"]})", "n.json");
+            }),
+            "n.json: \"state_names\": \"a\" given twice (entries 0 and 1)");
+  EXPECT_EQ(ErrorOf([&] {
+              ParseMdpJson(model + R"("state_names": ["a", ""]})", "n.json");
+            }),
+            "n.json: state_names[1] must be a name, not empty and without "
+            "control codes, got \"\"");
+  EXPECT_EQ(
+      ErrorOf([&] {
+        ParseMdpJson(model + R"("action_names": ["go", "a\u0001"]})", "n.json");
+      }),
+      "n.json: action_names[1] must be a name, not empty and without control "
+      "codes, got \"a\\u0001\"");
+  EXPECT_EQ(
+      ErrorOf([&] {
+        ParseMdpJson(model + R"("action_names": ["go", "a\tb"]})", "n.json");
+      }),
+      "n.json: action_names[1] must be a name, not empty and without control "
+      "codes, got \"a\\tb\"");
+}
+
+TEST(MdpJsonTest, NoOutcomesNamesTheStateAndAction) {
+  EXPECT_EQ(
+      ErrorOf([&] {
+        ParseMdpJson(R"({"states": 2, "actions": 2, "transitions":
+            [[0, 0, 1, 1, 1]], "terminal": [1],
+            "state_names": ["far", "goal"], "action_names": ["walk", "rest"]})",
+                     "n.json");
+      }),
+      "n.json: state far, action rest: no outcomes (every non-terminal state "
+      "needs a distribution over next states for every action)");
+}
+
 }  // namespace
 }  // namespace bellman

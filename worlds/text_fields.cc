@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "bellman/mdp/base/strings.h"
 
 namespace bellman::internal {
 
@@ -35,11 +38,104 @@ int64_t ParseIndex(std::string_view text) {
   return value;
 }
 
+namespace {
+
+constexpr size_t kMaxQuoted = 40;
+
+// The length of the valid UTF-8 sequence of two to four bytes at `text`'s
+// start, or 0.
+size_t Utf8SequenceLength(std::string_view text) {
+  const unsigned char lead = static_cast<unsigned char>(text[0]);
+  const size_t length = lead >= 0xC2 && lead <= 0xDF   ? 2
+                        : lead >= 0xE0 && lead <= 0xEF ? 3
+                        : lead >= 0xF0 && lead <= 0xF4 ? 4
+                                                       : 0;
+  if (length == 0 || text.size() < length) return 0;
+  for (size_t k = 1; k < length; ++k) {
+    if ((static_cast<unsigned char>(text[k]) & 0xC0) != 0x80) return 0;
+  }
+  return length;
+}
+
+// Appends a compact JSON text of `value` to `out` until `out` holds more than
+// kMaxQuoted bytes; the recursion is as deep as the part shown.
+void AppendJson(const nlohmann::json& value, std::string& out) {
+  if (value.is_array() || value.is_object()) {
+    out += value.is_array() ? '[' : '{';
+    bool first = true;
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (out.size() > kMaxQuoted) return;
+      if (!first) out += ',';
+      first = false;
+      if (value.is_object()) {
+        AppendJson(nlohmann::json(it.key()), out);
+        out += ':';
+      }
+      AppendJson(*it, out);
+    }
+    out += value.is_array() ? ']' : '}';
+  } else if (value.is_string()) {
+    // Only the start of a long string is shown; dump() replaces a UTF-8
+    // sequence the cut breaks.
+    const std::string& text = value.get_ref<const std::string&>();
+    out += nlohmann::json(text.substr(0, kMaxQuoted + 1))
+               .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  } else if (value.is_number_float()) {
+    // dump() would print a float as written back ("0.25"); FormatNumber
+    // matches the builder's messages.
+    out += FormatNumber(value.get<double>());
+  } else {
+    out += value.dump();
+  }
+}
+
+// `text` cut to kMaxQuoted bytes with "...", never inside a UTF-8 sequence.
+std::string Shortened(std::string text) {
+  if (text.size() <= kMaxQuoted) return text;
+  size_t cut = kMaxQuoted - 3;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) {
+    --cut;
+  }
+  return text.substr(0, cut) + "...";
+}
+
+}  // namespace
+
+size_t FindControlByte(std::string_view text) {
+  for (size_t k = 0; k < text.size(); ++k) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' &&
+         c != '\v') ||
+        c == 0x7f) {
+      return k;
+    }
+  }
+  return std::string_view::npos;
+}
+
 std::string QuotedField(std::string_view text) {
-  constexpr size_t kMaxLength = 40;
-  std::string shown(text.substr(0, kMaxLength));
-  if (text.size() > kMaxLength) shown += "...";
+  std::string shown;
+  size_t k = 0;
+  while (k < text.size() && k < kMaxQuoted) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    const size_t sequence = c >= 0x80 ? Utf8SequenceLength(text.substr(k)) : 0;
+    if (sequence > 0) {
+      shown.append(text.substr(k, sequence));
+      k += sequence;
+    } else {
+      shown += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c))
+                                     : StrFormat("\\x%02x", c);
+      ++k;
+    }
+  }
+  if (k < text.size()) shown += "...";
   return "'" + shown + "'";
+}
+
+std::string QuotedJson(const nlohmann::json& value) {
+  std::string text;
+  AppendJson(value, text);
+  return Shortened(std::move(text));
 }
 
 }  // namespace bellman::internal

@@ -2,6 +2,7 @@
 #define BELLMAN_WORLDS_TEXT_FIELDS_H_
 
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,8 +19,20 @@ std::optional<double> ParseDecimal(std::string_view text);
 // A non-negative integer written with digits only (at most 18 of them), or -1.
 int64_t ParseIndex(std::string_view text);
 
-// 'text' for a message, cut to 40 characters and "..." when longer.
+// The offset of the first byte of `text` that is a control code other than
+// whitespace (0x00-0x1f but tab, newline, CR, form feed, vertical tab; 0x7f),
+// or npos: no text format has one, and a binary file has one early.
+size_t FindControlByte(std::string_view text);
+
+// 'text' for a message, cut to 40 bytes and "..." when longer. Bytes that
+// would reach a terminal as control codes or broken UTF-8 (a binary file read
+// as text) are shown as \xNN; valid UTF-8 is shown as it is.
 std::string QuotedField(std::string_view text);
+
+// A JSON value as a message quotes it: compact JSON cut to 40 bytes and "..."
+// when longer, a float as FormatNumber writes it. Only the part shown is
+// walked, so a value nested a million levels deep costs no deep recursion.
+std::string QuotedJson(const nlohmann::json& value);
 
 }  // namespace bellman::internal
 

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <memory>
 
+#include <sys/stat.h>
+
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 
@@ -18,11 +20,24 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
                                            path.c_str(), kind,
                                            std::strerror(errno)));
   }
+  // A pipe (`--mdp <(...)`) is read too, but a device such as /dev/zero has
+  // no end: what does not come from a regular file is cut off at a size no
+  // text model reaches, before it takes the machine's memory.
+  struct stat info;
+  const bool regular =
+      fstat(fileno(file.get()), &info) == 0 && S_ISREG(info.st_mode);
+  constexpr size_t kMaxUnsizedRead = size_t{1} << 30;
   std::string text;
   char buffer[1 << 16];
   size_t read;
   while ((read = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
     text.append(buffer, read);
+    if (!regular && text.size() > kMaxUnsizedRead) {
+      throw InvalidInput(internal::StrFormat(
+          "%s: not a regular file, and more than 1 GiB came from it; give "
+          "the %s file itself",
+          path.c_str(), kind));
+    }
   }
   // A directory opens fine on Linux and fails only here, with EISDIR.
   if (std::ferror(file.get())) {

@@ -9,7 +9,8 @@ namespace bellman {
 // The whole contents of the file at `path`. Throws InvalidInput naming the
 // path, what the file was for (`kind`: "map", "MDP", "policy") and the system's
 // reason when it is missing, unreadable or a directory: "lake.txt: cannot open
-// map file: No such file or directory".
+// map file: No such file or directory". What is not a regular file (a pipe,
+// a device) is read up to 1 GiB: more is refused.
 std::string ReadWholeFile(const std::string& path, const char* kind);
 
 // `text` without the UTF-8 byte order mark that Windows editors put at the

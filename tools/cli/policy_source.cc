@@ -13,23 +13,10 @@
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/read_file.h"
 #include "bellman/mdp/base/strings.h"
+#include "bellman/worlds/text_fields.h"
 
 namespace bellman {
 namespace {
-
-// A word of the file as a message shows it: bytes outside printable ASCII as
-// \xNN, cut short when long (a binary file may be one long "word").
-std::string Printable(const std::string& word) {
-  constexpr size_t kMaxShown = 24;
-  std::string shown;
-  for (size_t k = 0; k < word.size() && k < kMaxShown; ++k) {
-    const unsigned char c = static_cast<unsigned char>(word[k]);
-    shown += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c))
-                                   : internal::StrFormat("\\x%02x", c);
-  }
-  if (word.size() > kMaxShown) shown += "...";
-  return shown;
-}
 
 // A word that starts as a number does ("3", "-1", ".5", "1e400").
 bool LooksLikeNumber(const std::string& word) {
@@ -91,7 +78,9 @@ class PolicyReader {
         throw InvalidInput(source_ +
                            ": a JSON object needs a \"policy\" array");
       }
-      json = json["policy"];
+      // Moved, not copied: a copy recurses as deep as the value nests.
+      nlohmann::json policy = std::move(json["policy"]);
+      json = std::move(policy);
     }
     if (!json.is_array()) {
       throw InvalidInput(source_ +
@@ -112,7 +101,8 @@ class PolicyReader {
             throw InvalidInput(internal::StrFormat(
                 "%s: state %zu: entry %zu of its row (%s) is not a "
                 "probability",
-                source_.c_str(), k, a, item[a].dump().c_str()));
+                source_.c_str(), k, a,
+                internal::QuotedJson(item[a]).c_str()));
           }
           entry.row.push_back(item[a].get<double>());
         }
@@ -121,7 +111,8 @@ class PolicyReader {
       } else {
         throw InvalidInput(
             internal::StrFormat("%s: entry %zu (%s) is not an action index",
-                                source_.c_str(), k, item.dump().c_str()));
+                                source_.c_str(), k,
+                                internal::QuotedJson(item).c_str()));
       }
       entries.push_back(std::move(entry));
     }
@@ -190,20 +181,27 @@ class PolicyReader {
 
  private:
   // Rows when there are several actions, every line holds num_actions
-  // numbers, and either there is one line per state or some number is not
-  // an integer: read as actions such a text has num_actions entries per
-  // state and could not be a policy.
+  // words, and either some word is a number but not an integer ("0.5",
+  // "nan") or there is one line of numbers per state: read as actions such a
+  // text has num_actions entries per state and could not be a policy.
   bool AreRows(const std::vector<std::vector<std::string>>& lines) const {
     if (num_actions_ < 2 || lines.empty()) return false;
     bool fraction = false;
+    bool numbers = true;
     for (const std::vector<std::string>& line : lines) {
       if (static_cast<int>(line.size()) != num_actions_) return false;
       for (const std::string& word : line) {
-        if (!LooksLikeNumber(word)) return false;
-        if (word.find_first_of(".eE") != std::string::npos) fraction = true;
+        if (!LooksLikeNumber(word)) numbers = false;
+        char* end = nullptr;
+        std::strtod(word.c_str(), &end);
+        if (end == word.c_str() + word.size() &&
+            word.find_first_of(".eEnNiI") != std::string::npos) {
+          fraction = true;
+        }
       }
     }
-    return fraction || static_cast<int>(lines.size()) == num_states_;
+    return fraction ||
+           (numbers && static_cast<int>(lines.size()) == num_states_);
   }
 
   std::vector<Entry> Rows(
@@ -218,9 +216,9 @@ class PolicyReader {
         const double p = std::strtod(word.c_str(), &end);
         if (end != word.c_str() + word.size()) {
           throw InvalidInput(internal::StrFormat(
-              "%s: state %zu: entry %zu of its row ('%s') is not a "
+              "%s: state %zu: entry %zu of its row (%s) is not a "
               "probability",
-              source_.c_str(), s, a, Printable(word).c_str()));
+              source_.c_str(), s, a, internal::QuotedField(word).c_str()));
         }
         entry.row.push_back(p);
       }
@@ -243,8 +241,8 @@ class PolicyReader {
       return entry;
     }
     throw InvalidInput(internal::StrFormat(
-        "%s: entry %d ('%s') is not an action index", source_.c_str(), position,
-        Printable(word).c_str()));
+        "%s: entry %d (%s) is not an action index", source_.c_str(), position,
+        internal::QuotedField(word).c_str()));
   }
 
   bool IsName(const std::string& word) const {
@@ -258,9 +256,9 @@ class PolicyReader {
       if (names_[a] == name) return a;
     }
     throw InvalidInput(internal::StrFormat(
-        "%s: state %zu has action '%s', which the model does not have; its "
+        "%s: state %zu has action %s, which the model does not have; its "
         "actions are %s",
-        source_.c_str(), s, Printable(name).c_str(),
+        source_.c_str(), s, internal::QuotedField(name).c_str(),
         internal::JoinNames(names_).c_str()));
   }
 

@@ -66,7 +66,7 @@ TEST(ParsePolicyTest, QuotesBinaryGarbagePrintably) {
                        " 0"),
             "p.json: entry 0 ('\\x7fELF\\x01\\x02') is not an action index");
   EXPECT_EQ(ParseError(std::string(100, 'x')),
-            "p.json: state 0 has action '" + std::string(24, 'x') +
+            "p.json: state 0 has action '" + std::string(40, 'x') +
                 "...', which the model does not have; its actions are left, "
                 "down, right, up");
 }
@@ -140,6 +140,32 @@ TEST(ParsePolicyTest, NamesAnUnknownActionAndTheKnownOnes) {
             "p.json: state 1 has action 4; actions are 0 to 3");
   EXPECT_EQ(ParseError("[0, 18446744073709551615]"),
             "p.json: entry 1 (18446744073709551615) is not an action index");
+}
+
+// A million levels of nesting is read, quoted and destroyed without deep
+// recursion, and the message stays one short line.
+TEST(ParsePolicyTest, DeeplyNestedJsonIsQuotedShort) {
+  constexpr size_t kDepth = 1000000;
+  const std::string arrays = std::string(kDepth, '[') + std::string(kDepth, ']');
+  EXPECT_EQ(ParseError(arrays), "p.json: state 0: entry 0 of its row (" +
+                                    std::string(37, '[') +
+                                    "...) is not a probability");
+  EXPECT_EQ(ParseError("{\"policy\": [" + arrays + "]}"),
+            "p.json: state 0: entry 0 of its row (" + std::string(37, '[') +
+                "...) is not a probability");
+  EXPECT_EQ(ParseError("[{\"a\": " + arrays + "}]"),
+            "p.json: entry 0 ({\"a\":" + std::string(32, '[') +
+                "...) is not an action index");
+}
+
+// A row that is not all numbers is read as a row, and the message names the
+// state and the value, not an entry of a valid line.
+TEST(ParsePolicyTest, RowWithNanNamesItsState) {
+  EXPECT_EQ(ParseError("0.5 0.5 0 0\nnan nan nan nan\n"),
+            "p.json: state 1: action left has probability nan; probabilities "
+            "must be finite and >= 0");
+  EXPECT_EQ(ParseError("0.5 0.5 0 0\n0.5 x 0 0.5\n"),
+            "p.json: state 1: entry 1 of its row ('x') is not a probability");
 }
 
 }  // namespace
