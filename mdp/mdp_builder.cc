@@ -203,12 +203,12 @@ void MdpBuilder::CompactRows() {
     }
     if (end == begin) {
       // A file that names its states and actions is read by those names.
-      const std::string state =
-          static_cast<size_t>(s) < state_names_.size() ? state_names_[s]
-                                                       : std::to_string(s);
-      const std::string action =
-          static_cast<size_t>(a) < action_names_.size() ? action_names_[a]
-                                                        : std::to_string(a);
+      const std::string state = static_cast<size_t>(s) < state_names_.size()
+                                    ? state_names_[s]
+                                    : std::to_string(s);
+      const std::string action = static_cast<size_t>(a) < action_names_.size()
+                                     ? action_names_[a]
+                                     : std::to_string(a);
       Fail(internal::StrFormat(
           "state %s, action %s: no outcomes (every non-terminal state "
           "needs a distribution over next states for every action)",

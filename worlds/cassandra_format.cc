@@ -956,7 +956,7 @@ ModelFile ParseCassandra(std::string_view text, const std::string& source,
 }
 
 ModelFile ReadCassandra(const std::string& path, double row_sum_tolerance) {
-  return ParseCassandra(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+  return ParseCassandra(ReadTextFile(path, "MDP"), path, row_sum_tolerance);
 }
 
 std::string WriteCassandra(const Mdp& mdp, double discount,

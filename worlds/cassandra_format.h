@@ -36,7 +36,9 @@ namespace bellman {
 //                    the default of --gamma.
 //   values: reward   (the default) or `cost`: the model's rewards are then
 //                    the file's values negated.
-//   states: N | NAME ...        required; N states 0 .. N-1, or one per name.
+//   states: N | NAME ...        required; N states 0 .. N-1, or one per name
+//                               (names are unique and start with no digit,
+//                               sign or point: `states: -2` is an error).
 //   actions: N | NAME ...       required.
 //   observations: N | NAME ...  optional (POMDP files).
 //   start: ...       optional, rho (default: all mass on state 0), one of
@@ -79,6 +81,9 @@ namespace bellman {
 // starting with "file:line: " and quoting the token at fault:
 //   tiny.mdp:7: unknown state 'farr' (expected a state name, an index in
 //   [0, 3) or *)
+// A control code (a byte below 0x20 but whitespace, or 0x7f) is an error at
+// its line, so that a binary file fails at its first such byte; a quoted
+// token shows other bytes that are not UTF-8 as \xNN.
 ModelFile ParseCassandra(std::string_view text, const std::string& source,
                          double row_sum_tolerance = 1e-9);
 ModelFile ReadCassandra(const std::string& path,

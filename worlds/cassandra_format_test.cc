@@ -263,7 +263,8 @@ TEST(CassandraFormatTest, LocatedErrors) {
             "t.mdp:1: T: before states: and actions:, which the preamble "
             "declares first");
   EXPECT_EQ(ErrorOf("states: 1st 2nd\n"),
-            "t.mdp:1: state name '1st' begins with a digit; names cannot, so "
+            "t.mdp:1: state name '1st' begins with a digit, a sign or a point; "
+            "names cannot, so "
             "that indices stay apart");
   EXPECT_EQ(ErrorOf("states: a a\n"), "t.mdp:1: state name 'a' given twice");
   EXPECT_EQ(ErrorOf(head + "T: go : a : a nan\n"),

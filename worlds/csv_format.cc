@@ -309,7 +309,7 @@ Mdp ParseMdpCsv(std::string_view text, const std::string& source,
 }
 
 Mdp ReadMdpCsv(const std::string& path, double row_sum_tolerance) {
-  return ParseMdpCsv(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+  return ParseMdpCsv(ReadTextFile(path, "MDP"), path, row_sum_tolerance);
 }
 
 std::string WriteMdpCsv(const Mdp& mdp, std::vector<std::string>* warnings) {

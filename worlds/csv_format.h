@@ -32,7 +32,7 @@ namespace bellman {
 //   mass is on the first state. rho must sum to 1 within the tolerance.
 // - States and actions are names or indices from 0, each kind one or the
 //   other throughout the file: a field that is a non-negative integer is an
-//   index, anything else a name. Names are numbered in the order they first
+//   index, another number ("-1", "1.5") an error, anything else a name. Names are numbered in the order they first
 //   appear (start rows first, then s and s' of each row in turn); with
 //   indices, S is one more than the largest state index and A one more than
 //   the largest action index, and every index below them must appear in a
@@ -42,7 +42,9 @@ namespace bellman {
 //   row-sum tolerance (MdpBuilder's check, naming state, action and sum).
 // - A field may be quoted, "a,b" (a quote inside doubled: ""), for names with
 //   commas; spaces around a field are dropped; blank lines and lines starting
-//   with # are skipped; \r\n ends a line like \n.
+//   with # are skipped; \r\n ends a line like \n. A control code (a byte
+//   below 0x20 but tab, or 0x7f) is an error at its line: names print as
+//   they are, and a binary file fails at once.
 // Every error throws InvalidInput "file:line: ..." quoting the field at
 // fault:
 //   walk.csv:4: expected a probability in [0, 1], got '1.5'

@@ -151,7 +151,8 @@ TEST(CsvFormatTest, RefusesNumbersThatAreNotIndices) {
 TEST(CsvFormatTest, RefusesControlBytesAtTheirLine) {
   EXPECT_EQ(ErrorOf(std::string("s,a,s',p,r\na,go,b,1,0\nb,go\x01,a,1,0\n")),
             "t.csv:3: byte 0x01 is a control code; a CSV file is text");
-  EXPECT_EQ(ErrorOf(std::string("s,a,s',p,r\n\x7f" "ELF,0,0,1,0\n")),
+  EXPECT_EQ(ErrorOf(std::string("s,a,s',p,r\n\x7f"
+                                "ELF,0,0,1,0\n")),
             "t.csv:2: byte 0x7f is a control code; a CSV file is text");
 }
 

@@ -157,7 +157,7 @@ LakeMap LakeMap::Parse(std::string_view text, const std::string& source) {
 }
 
 LakeMap LakeMap::FromFile(const std::string& path) {
-  return Parse(ReadWholeFile(path, "map"), path);
+  return Parse(ReadTextFile(path, "map"), path);
 }
 
 LakeMap LakeMap::FromRows(const std::vector<std::string>& rows) {

@@ -275,9 +275,9 @@ class Checker {
     for (size_t i = 0; i < names.size(); ++i) {
       const auto [first, added] = first_of.emplace(names[i], i);
       if (!added) {
-        Fail(internal::StrFormat(
-            "\"%s\": %s given twice (entries %zu and %zu)", key,
-            Quote((*it)[i]).c_str(), first->second, i));
+        Fail(internal::StrFormat("\"%s\": %s given twice (entries %zu and %zu)",
+                                 key, Quote((*it)[i]).c_str(), first->second,
+                                 i));
       }
     }
     return names;
@@ -326,6 +326,14 @@ constexpr const char* kKnownKeys[] = {"states",      "actions", "transitions",
                                       "action_names"};
 
 }  // namespace
+
+namespace internal {
+
+Json ParseJsonTree(std::string_view text, const std::string& source) {
+  return ParseTree(text, source, "");
+}
+
+}  // namespace internal
 
 Mdp ParseMdpJson(std::string_view text, const std::string& source,
                  double row_sum_tolerance) {
@@ -463,7 +471,7 @@ Mdp ParseMdpJson(std::string_view text, const std::string& source,
 }
 
 Mdp ReadMdpJson(const std::string& path, double row_sum_tolerance) {
-  return ParseMdpJson(ReadWholeFile(path, "MDP"), path, row_sum_tolerance);
+  return ParseMdpJson(ReadTextFile(path, "MDP"), path, row_sum_tolerance);
 }
 
 Mdp ParseGymJson(std::string_view text, const std::string& source,
@@ -620,8 +628,7 @@ Mdp ParseGymJson(std::string_view text, const std::string& source,
 }
 
 Mdp ReadGymJson(const std::string& path, double row_sum_tolerance) {
-  return ParseGymJson(ReadWholeFile(path, "Gymnasium"), path,
-                      row_sum_tolerance);
+  return ParseGymJson(ReadTextFile(path, "Gymnasium"), path, row_sum_tolerance);
 }
 
 std::string WriteMdpJson(const Mdp& mdp) {

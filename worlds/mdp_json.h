@@ -58,6 +58,10 @@ namespace bellman {
 //                   sum to 1 within the tolerance.
 //   "state_names"   optional, array of S strings (default "s0", "s1", ...).
 //   "action_names"  optional, array of A strings (default "a0", "a1", ...).
+//                   A name is what a policy file picks an action by: each is
+//                   given once, not empty, and without control codes (tab and
+//                   newline included), which would break the one-line
+//                   messages and tables that print it.
 // Any other top-level key is an error, so that a misspelt optional field
 // ("termnal") is not silently ignored. Duplicate keys in an object are errors
 // too.

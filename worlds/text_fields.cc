@@ -80,10 +80,6 @@ void AppendJson(const nlohmann::json& value, std::string& out) {
     const std::string& text = value.get_ref<const std::string&>();
     out += nlohmann::json(text.substr(0, kMaxQuoted + 1))
                .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  } else if (value.is_number_float()) {
-    // dump() would print a float as written back ("0.25"); FormatNumber
-    // matches the builder's messages.
-    out += FormatNumber(value.get<double>());
   } else {
     out += value.dump();
   }
@@ -133,6 +129,9 @@ std::string QuotedField(std::string_view text) {
 }
 
 std::string QuotedJson(const nlohmann::json& value) {
+  // dump() would print a float as written back ("0.25"); FormatNumber
+  // matches the builder's messages.
+  if (value.is_number_float()) return FormatNumber(value.get<double>());
   std::string text;
   AppendJson(value, text);
   return Shortened(std::move(text));

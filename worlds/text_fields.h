@@ -29,8 +29,13 @@ size_t FindControlByte(std::string_view text);
 // as text) are shown as \xNN; valid UTF-8 is shown as it is.
 std::string QuotedField(std::string_view text);
 
+// The JSON document `text` as the JSON readers build it (worlds/mdp_json.cc):
+// a syntax error is "source:line:column: not valid JSON: ...", and a key
+// given twice in one object is an error, not a silent choice of the last.
+nlohmann::json ParseJsonTree(std::string_view text, const std::string& source);
+
 // A JSON value as a message quotes it: compact JSON cut to 40 bytes and "..."
-// when longer, a float as FormatNumber writes it. Only the part shown is
+// when longer; a float alone as FormatNumber writes it. Only the part shown is
 // walked, so a value nested a million levels deep costs no deep recursion.
 std::string QuotedJson(const nlohmann::json& value);
 

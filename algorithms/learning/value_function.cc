@@ -118,7 +118,7 @@ FeatureMatrix RadialBasisFeatures(int k, double width, const GridLayout& grid) {
 // features, and get a row of zeros.
 FeatureMatrix FileFeatures(const std::string& path, const Mdp& mdp) {
   const int num_states = mdp.num_shown_states();
-  const std::string text = ReadWholeFile(path, "feature");
+  const std::string text = ReadTextFile(path, "feature");
   std::istringstream lines(text);
   std::string line;
   std::vector<double> phi_s_j;

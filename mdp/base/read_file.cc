@@ -1,18 +1,21 @@
 #include "bellman/mdp/base/read_file.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
-
-#include <sys/stat.h>
 
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 
 namespace bellman {
 
-std::string ReadWholeFile(const std::string& path, const char* kind) {
+namespace {
+
+std::string ReadFile(const std::string& path, const char* kind,
+                     bool text_only) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
       std::fopen(path.c_str(), "rb"), &std::fclose);
   if (file == nullptr) {
@@ -22,7 +25,7 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
   }
   // A pipe (`--mdp <(...)`) is read too, but a device such as /dev/zero has
   // no end: what does not come from a regular file is cut off at a size no
-  // text model reaches, before it takes the machine's memory.
+  // model read whole reaches, before it takes the machine's memory.
   struct stat info;
   const bool regular =
       fstat(fileno(file.get()), &info) == 0 && S_ISREG(info.st_mode);
@@ -31,13 +34,21 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
   char buffer[1 << 16];
   size_t read;
   while ((read = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
-    text.append(buffer, read);
-    if (!regular && text.size() > kMaxUnsizedRead) {
+    if (!regular && text_only) {
+      const void* nul = std::memchr(buffer, '\0', read);
+      if (nul != nullptr) {
+        throw InvalidInput(internal::StrFormat(
+            "%s: byte %zu is NUL: not a text %s file", path.c_str(),
+            text.size() + (static_cast<const char*>(nul) - buffer), kind));
+      }
+    }
+    if (!regular && text.size() + read > kMaxUnsizedRead) {
       throw InvalidInput(internal::StrFormat(
           "%s: not a regular file, and more than 1 GiB came from it; give "
           "the %s file itself",
           path.c_str(), kind));
     }
+    text.append(buffer, read);
   }
   // A directory opens fine on Linux and fails only here, with EISDIR.
   if (std::ferror(file.get())) {
@@ -46,6 +57,16 @@ std::string ReadWholeFile(const std::string& path, const char* kind) {
                                            std::strerror(errno)));
   }
   return text;
+}
+
+}  // namespace
+
+std::string ReadWholeFile(const std::string& path, const char* kind) {
+  return ReadFile(path, kind, false);
+}
+
+std::string ReadTextFile(const std::string& path, const char* kind) {
+  return ReadFile(path, kind, true);
 }
 
 std::string_view WithoutByteOrderMark(std::string_view text) {

@@ -13,6 +13,11 @@ namespace bellman {
 // a device) is read up to 1 GiB: more is refused.
 std::string ReadWholeFile(const std::string& path, const char* kind);
 
+// ReadWholeFile for the text formats. What is not a regular file is also
+// refused at its first NUL byte, which no text has: /dev/zero and
+// /dev/urandom end at once, not at 1 GiB.
+std::string ReadTextFile(const std::string& path, const char* kind);
+
 // `text` without the UTF-8 byte order mark that Windows editors put at the
 // start of a file, if it has one. The readers of text formats skip it before
 // anything else, so that it counts in no column number.

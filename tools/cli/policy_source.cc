@@ -65,14 +65,7 @@ class PolicyReader {
         num_actions_(static_cast<int>(action_names.size())) {}
 
   std::vector<Entry> FromJson(std::string_view text) const {
-    nlohmann::json json;
-    try {
-      json = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      // Not only parse_error: a number too large for a double (1e400) is an
-      // out_of_range.
-      throw InvalidInput(source_ + ": not valid JSON: " + e.what());
-    }
+    nlohmann::json json = internal::ParseJsonTree(text, source_);
     if (json.is_object()) {
       if (!json.contains("policy")) {
         throw InvalidInput(source_ +
@@ -101,18 +94,16 @@ class PolicyReader {
             throw InvalidInput(internal::StrFormat(
                 "%s: state %zu: entry %zu of its row (%s) is not a "
                 "probability",
-                source_.c_str(), k, a,
-                internal::QuotedJson(item[a]).c_str()));
+                source_.c_str(), k, a, internal::QuotedJson(item[a]).c_str()));
           }
           entry.row.push_back(item[a].get<double>());
         }
       } else if (FitsInt(item)) {
         entry.index = item.get<int>();
       } else {
-        throw InvalidInput(
-            internal::StrFormat("%s: entry %zu (%s) is not an action index",
-                                source_.c_str(), k,
-                                internal::QuotedJson(item).c_str()));
+        throw InvalidInput(internal::StrFormat(
+            "%s: entry %zu (%s) is not an action index", source_.c_str(), k,
+            internal::QuotedJson(item).c_str()));
       }
       entries.push_back(std::move(entry));
     }
@@ -326,7 +317,7 @@ std::vector<std::string> ActionNames(const Mdp& mdp) {
 
 ParsedPolicy ReadPolicyFile(const std::string& path, const Mdp& mdp) {
   ParsedPolicy shown =
-      ParsePolicyText(ReadWholeFile(path, "policy"), path,
+      ParsePolicyText(ReadTextFile(path, "policy"), path,
                       mdp.num_shown_states(), ActionNames(mdp));
   if (mdp.num_shown_states() == mdp.num_states()) return shown;
   // The model's own states are terminal: their action is never used.
