@@ -7,8 +7,11 @@
 #include <string>
 #include <string_view>
 
+#include "bellman/mdp/base/quoted_field.h"
+
 // What the text formats' readers (Cassandra, CSV) share: fields read as
-// numbers and indices, and fields quoted in messages.
+// numbers and indices, and fields quoted in messages (QuotedField, in
+// mdp/base/quoted_field.h, for every file reader).
 namespace bellman::internal {
 
 // A number as the text formats write one: digits with a point, an exponent
@@ -23,11 +26,6 @@ int64_t ParseIndex(std::string_view text);
 // whitespace (0x00-0x1f but tab, newline, CR, form feed, vertical tab; 0x7f),
 // or npos: no text format has one, and a binary file has one early.
 size_t FindControlByte(std::string_view text);
-
-// 'text' for a message, cut to 40 bytes and "..." when longer. Bytes that
-// would reach a terminal as control codes or broken UTF-8 (a binary file read
-// as text) are shown as \xNN; valid UTF-8 is shown as it is.
-std::string QuotedField(std::string_view text);
 
 // The JSON document `text` as the JSON readers build it (worlds/mdp_json.cc):
 // a syntax error is "source:line:column: not valid JSON: ...", and a key

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bellman/mdp/base/error.h"
+#include "bellman/mdp/base/quoted_field.h"
 #include "bellman/mdp/base/random.h"
 #include "bellman/mdp/base/read_file.h"
 #include "bellman/mdp/base/strings.h"
@@ -132,9 +133,9 @@ FeatureMatrix FileFeatures(const std::string& path, const Mdp& mdp) {
     while (words >> word) {
       double value = 0.0;
       if (!ParseDouble(word, &value)) {
-        throw InvalidInput(
-            internal::StrFormat("%s:%d: '%s' is not a finite number",
-                                path.c_str(), line_number, word.c_str()));
+        throw InvalidInput(internal::StrFormat(
+            "%s:%d: %s is not a finite number", path.c_str(), line_number,
+            internal::QuotedField(word).c_str()));
       }
       phi_s_j.push_back(value);
       ++count;
