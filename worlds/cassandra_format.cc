@@ -926,10 +926,10 @@ std::vector<std::string> WritableNames(int count,
     if (!WritableName(text) || !seen.insert(text).second) {
       if (warnings != nullptr) {
         warnings->push_back(StrFormat(
-            "the %s are written as indices: '%s' cannot be a name in the "
+            "the %s are written as indices: %s cannot be a name in the "
             "Cassandra format (one word, unique, not starting with a digit, "
             "a sign or a point)",
-            plural, text.c_str()));
+            plural, internal::QuotedField(text).c_str()));
       }
       return {};
     }

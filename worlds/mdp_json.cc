@@ -138,6 +138,11 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
   std::string PathOfInnermost() const {
     std::string path = root_name_;
     for (size_t i = 0; i + 1 < open_.size(); ++i) {
+      // A key repeated deep down keeps the message one short line.
+      if (path.size() > internal::kMaxQuoted) {
+        path += "...";
+        break;
+      }
       const std::string step = open_[i]->is_array()
                                    ? std::to_string(open_[i]->size() - 1)
                                    : keys_[i];

@@ -779,6 +779,15 @@ TEST(MdpJsonTest, DeeplyNestedValuesAreQuotedShort) {
       "{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"a\":{\"...");
 }
 
+TEST(MdpJsonTest, KeyGivenTwiceDeepDownIsNamedByAShortPath) {
+  const std::string deep = std::string(100000, '[') + R"({"a": 1, "a": 2})" +
+                           std::string(100000, ']');
+  std::string path;
+  for (int level = 0; level < 14; ++level) path += "[0]";
+  EXPECT_EQ(ErrorOf([&] { ParseMdpJson(deep, "d.json"); }),
+            "d.json: " + path + "...: duplicate key \"a\"");
+}
+
 TEST(MdpJsonTest, RefusesRepeatedAndUnprintableNames) {
   const std::string model =
       R"({"states": 2, "actions": 2, "transitions": [[0, 0, 1, 1, 1],
