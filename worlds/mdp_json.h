@@ -61,6 +61,10 @@ namespace bellman {
 //                   sum to 1 within the tolerance.
 //   "state_names"   optional, array of S strings (default "s0", "s1", ...).
 //   "action_names"  optional, array of A strings (default "a0", "a1", ...).
+//                   A name is what a policy file picks an action by: each is
+//                   given once, not empty, and without control codes (tab and
+//                   newline included), which would break the one-line
+//                   messages and tables that print it.
 //   "discount"      optional, a number in [0, 1]: the model's own gamma,
 //                   which the commands take as the default of --gamma (as a
 //                   Cassandra file's `discount:`); ParseMdpJsonFile returns
