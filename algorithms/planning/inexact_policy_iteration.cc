@@ -84,7 +84,10 @@ PlanningResult InexactPolicyIteration(const Mdp& mdp,
     const double target =
         std::max(kInexactForcing * residual, kInexactFinalFraction * threshold);
     krylov_iterations +=
-        solver.Solve(policy, target, kInexactMaxKrylovIterations, v).iterations;
+        solver
+            .Solve(policy, target, kInexactMaxKrylovIterations, v,
+                   internal::PollDuring(options.on_iteration, iteration + 1))
+            .iterations;
   }
   // Values that overflowed in the last evaluation: divergence, although the
   // iteration limit came first.

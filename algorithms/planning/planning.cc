@@ -39,11 +39,12 @@ constexpr int kLuStateLimit = 5000;
 EvaluationResult EvaluatePolicy(const Mdp& mdp,
                                 const DeterministicPolicy& policy, double gamma,
                                 const std::vector<double>& previous,
-                                int threads) {
+                                int threads,
+                                const std::function<void()>& poll) {
   if (mdp.num_states() <= kLuStateLimit) {
     return EvaluatePolicyExact(mdp, policy, gamma);
   }
-  return EvaluatePolicyKrylov(mdp, policy, gamma, previous, threads);
+  return EvaluatePolicyKrylov(mdp, policy, gamma, previous, threads, poll);
 }
 
 // Ends iteration `iteration`: its change in the summary and to the callback.
@@ -158,7 +159,8 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   const BackupRounding rounding(model);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     EvaluationResult evaluated =
-        EvaluatePolicy(mdp, policy, gamma, previous, options.threads);
+        EvaluatePolicy(mdp, policy, gamma, previous, options.threads,
+                       internal::PollDuring(options.on_iteration, iteration));
     if (!evaluated.summary.answered()) {
       summary.iterations = iteration;
       summary.termination = evaluated.summary.termination;
@@ -217,8 +219,9 @@ PlanningResult PolicyIteration(const Mdp& mdp, const PlanningOptions& options) {
   // On the iteration limit `policy` has been improved once more than `previous`
   // measures; evaluate it so values and policy belong together.
   if (summary.termination == Termination::kIterationLimit) {
-    EvaluationResult evaluated =
-        EvaluatePolicy(mdp, policy, gamma, previous, options.threads);
+    EvaluationResult evaluated = EvaluatePolicy(
+        mdp, policy, gamma, previous, options.threads,
+        internal::PollDuring(options.on_iteration, options.max_iterations));
     summary.termination = evaluated.summary.answered()
                               ? Termination::kIterationLimit
                               : evaluated.summary.termination;

@@ -106,7 +106,10 @@ struct PlanningOptions {
   // Called after every sweep or improvement step with its number and the
   // change it recorded (NaN for policy iteration's first step, which has
   // nothing to compare with), for a progress line: algorithms never print.
-  // Empty: not called.
+  // Also called within a step, with the step's number and change NaN, every
+  // kKrylovPollIterations iterations of a Krylov evaluation (policy and
+  // inexact policy iteration), so that a callback that throws (an interrupt)
+  // ends a run promptly. Empty: not called.
   std::function<void(int iteration, double change)> on_iteration;
 
   // Checks what can be checked without the model; Plan() also checks gamma = 1

@@ -705,9 +705,9 @@ std::vector<InvalidOptionsCase> InvalidOptionsCases() {
       {"NaNTolerance", [](PlanningOptions& o) { o.tolerance = kNaN; },
        "tolerance must be a positive number", true},
       {"GammaAboveOne", [](PlanningOptions& o) { o.gamma = 1.5; },
-       "gamma must be in [0, 1), got 1.5", true},
+       "gamma must be in [0, 1], got 1.5", true},
       {"NegativeGamma", [](PlanningOptions& o) { o.gamma = -0.5; },
-       "gamma must be in [0, 1), got -0.5", true},
+       "gamma must be in [0, 1], got -0.5", true},
       {"MaxIterationsZero", [](PlanningOptions& o) { o.max_iterations = 0; },
        "max iterations must be at least 1, got 0", true},
       {"EvaluationSweepsZero",
@@ -793,6 +793,40 @@ TEST(PlanningAlgorithmNamesTest, UnknownNameListsTheValidOnes) {
     for (const std::string& name : PlanningAlgorithmNames()) {
       EXPECT_THAT(e.what(), HasSubstr(name));
     }
+  }
+}
+
+// What a callback throws ends the run: how the Python module's Ctrl-C stops a
+// solve.
+struct Interrupted {};
+
+// The Krylov evaluations of policy iteration (past 5000 states) and inexact
+// policy iteration call on_iteration with change NaN every
+// kKrylovPollIterations of their BiCGSTAB iterations: an interrupt waits for
+// a few products by P_pi, not for an evaluation. The steps' own calls carry
+// their change (NaN only for policy iteration's first), so more than one NaN
+// call means polls, and a callback that throws at the first poll ends the
+// run.
+TEST(PlanningTest, KrylovEvaluationsPollTheCallback) {
+  const Mdp mdp = BuildFrozenLake(RandomLakeMap(72, 72, 0.1, 1));
+  ASSERT_GT(mdp.num_states(), 5000);
+  for (const PlanningAlgorithm algorithm :
+       {PlanningAlgorithm::kPolicyIteration,
+        PlanningAlgorithm::kInexactPolicyIteration}) {
+    SCOPED_TRACE(PlanningAlgorithmName(algorithm));
+    PlanningOptions options = Options(algorithm, 0.999, 1e-9);
+    int polls = 0;
+    options.on_iteration = [&](int, double change) {
+      if (std::isnan(change)) ++polls;
+    };
+    const PlanningResult result = Plan(mdp, options);
+    ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+    EXPECT_GT(polls, 1);
+
+    options.on_iteration = [](int, double change) {
+      if (std::isnan(change)) throw Interrupted{};
+    };
+    EXPECT_THROW(Plan(mdp, options), Interrupted);
   }
 }
 

@@ -149,7 +149,8 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
                                       const DeterministicPolicy& policy,
                                       double gamma,
                                       std::span<const double> initial_guess,
-                                      int threads) {
+                                      int threads,
+                                      const std::function<void()>& poll) {
   ValidatePolicy(mdp, policy);
   CheckDiscount(mdp, gamma);
   std::string error;
@@ -179,7 +180,7 @@ EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
   internal::PolicyKrylovSolver solver(mdp, gamma, threads);
   const internal::PolicyKrylovSolver::Outcome outcome =
       solver.Solve(policy, kKrylovRelativeTolerance * largest_reward,
-                   kKrylovMaxIterations, v);
+                   kKrylovMaxIterations, v, poll);
   if (outcome.reached) {
     return FinishMatrixFree(
         mdp, policy, std::move(v), gamma, "krylov-evaluation",
@@ -257,7 +258,7 @@ PolicyKrylovSolver::PolicyKrylovSolver(const Mdp& mdp, double gamma,
 
 PolicyKrylovSolver::Outcome PolicyKrylovSolver::Solve(
     const DeterministicPolicy& policy, double target, int max_iterations,
-    std::vector<double>& v) {
+    std::vector<double>& v, const std::function<void()>& poll) {
   const CsrView model(mdp_);
   const int S = model.num_states;
   const double gamma = gamma_;
@@ -342,6 +343,7 @@ PolicyKrylovSolver::Outcome PolicyKrylovSolver::Solve(
       restart = false;
     }
     ++outcome.iterations;
+    if (poll && outcome.iterations % kKrylovPollIterations == 0) poll();
     const double beta = (rho / rho_old) * (alpha / omega);
     ForEachBlock(S, threads_, partial_sums_, [&](int begin, int end, double*) {
       for (int i = begin; i < end; ++i)

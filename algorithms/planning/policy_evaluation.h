@@ -1,6 +1,8 @@
 #ifndef BELLMAN_ALGORITHMS_PLANNING_POLICY_EVALUATION_H_
 #define BELLMAN_ALGORITHMS_PLANNING_POLICY_EVALUATION_H_
 
+#include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -43,15 +45,35 @@ EvaluationResult EvaluatePolicyExact(const Mdp& mdp,
 // than LU, and policy iteration's successive values make good starting
 // points. Runs on ThreadCount(threads) threads; the values do not depend on
 // the thread count (every sum is taken in the same blocks in the same order).
+// `poll`, if set, is called every kKrylovPollIterations iterations; whatever
+// it throws ends the solve (an interrupt during a long evaluation).
 inline constexpr double kKrylovRelativeTolerance = 1e-14;
 inline constexpr int kKrylovMaxIterations = 10000;
 EvaluationResult EvaluatePolicyKrylov(const Mdp& mdp,
                                       const DeterministicPolicy& policy,
                                       double gamma,
                                       std::span<const double> initial_guess,
-                                      int threads = 0);
+                                      int threads = 0,
+                                      const std::function<void()>& poll = {});
+
+// Iterations between two calls of a Krylov solve's `poll`: one iteration is
+// two products by P_pi, so a poll costs nothing beside them.
+inline constexpr int kKrylovPollIterations = 8;
 
 namespace internal {
+
+// The poll of a long evaluation within step `iteration` of a planner:
+// on_iteration(iteration, NaN), no change yet, so that a callback that throws
+// (an interrupt) ends the run within a few Krylov iterations rather than a
+// whole evaluation. Empty when on_iteration is.
+inline std::function<void()> PollDuring(
+    const std::function<void(int iteration, double change)>& on_iteration,
+    int iteration) {
+  if (!on_iteration) return {};
+  return [&on_iteration, iteration] {
+    on_iteration(iteration, std::numeric_limits<double>::quiet_NaN());
+  };
+}
 
 // BiCGSTAB (van der Vorst) on (I - gamma P_pi) v = r_pi for a deterministic
 // pi, matrix-free: each product reads the rows (s, pi(s)) of the model. Its
@@ -75,9 +97,10 @@ class PolicyKrylovSolver {
   // Improves `v` (size S) in place until the residual is at most `target` or
   // `max_iterations` iterations have run. A breakdown (a zero denominator)
   // restarts from the current v. Values that stop being finite end it with
-  // reached = false and a NaN residual.
+  // reached = false and a NaN residual. `poll` as in EvaluatePolicyKrylov.
   Outcome Solve(const DeterministicPolicy& policy, double target,
-                int max_iterations, std::vector<double>& v);
+                int max_iterations, std::vector<double>& v,
+                const std::function<void()>& poll = {});
 
  private:
   const Mdp& mdp_;
