@@ -104,7 +104,7 @@ std::vector<uint8_t> ReachableFromStart(const Mdp& mdp) {
 
 void CheckDiscount(const Mdp& mdp, double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in [0, 1), got " +
+    throw InvalidInput("gamma must be in [0, 1], got " +
                        internal::FormatNumber(gamma));
   }
   CheckValueRange(mdp, gamma);

@@ -126,8 +126,11 @@ void MdpBuilder::SetActionNames(std::vector<std::string> names) {
 void MdpBuilder::SetGrid(GridLayout grid) { grid_ = std::move(grid); }
 
 void MdpBuilder::SetRowSumTolerance(double tolerance) {
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
-    Fail("row-sum tolerance must be a finite number >= 0, got " +
+  // Rows within the tolerance are rescaled to sum to 1: a looser one would
+  // silently rewrite models that are plainly wrong.
+  constexpr double kLargestTolerance = 1e-3;
+  if (!(tolerance >= 0.0 && tolerance <= kLargestTolerance)) {
+    Fail("row-sum tolerance must be in [0, 0.001], got " +
          internal::FormatNumber(tolerance));
   }
   row_sum_tolerance_ = tolerance;

@@ -59,7 +59,8 @@ class MdpBuilder {
 
   // Largest accepted |sum_s' P(s'|s,a) - 1|. Default 1e-9: tight enough to
   // catch a typo, loose enough for probabilities printed with 10 or more
-  // digits.
+  // digits. At most 1e-3 (Fail beyond): rows within it are rescaled to sum
+  // to 1.
   void SetRowSumTolerance(double tolerance);
   // Prefix of every error message, usually the file the model came from.
   void SetContext(std::string context);

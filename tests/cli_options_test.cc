@@ -226,6 +226,29 @@ TEST_F(OptionsTest, DefaultsOfInapplicableOptionsAreFine) {
   EXPECT_EQ(result.exit_code, 0) << result.err;
 }
 
+// The JSON's settings are those the run read: --epsilon replaces the
+// tolerance, policy iteration stops on no tolerance, and the LP reads neither
+// the tolerance nor the iteration limit; each such one is null.
+TEST_F(OptionsTest, SettingsTheRunDidNotReadAreNull) {
+  struct Case {
+    const char* options;
+    nlohmann::json tolerance;
+    nlohmann::json max_iterations;
+  };
+  for (const Case& c :
+       {Case{"", 1e-3, 1000}, Case{"--epsilon 1e-6", nullptr, 1000},
+        Case{"--algorithm policy-iteration", nullptr, 1000},
+        Case{"--algorithm lp", nullptr, nullptr}}) {
+    SCOPED_TRACE(c.options);
+    const CommandResult result = Run(
+        std::string("solve --world frozenlake4x4 --format json ") + c.options);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json json = nlohmann::json::parse(result.out);
+    EXPECT_EQ(json["tolerance"], c.tolerance);
+    EXPECT_EQ(json["max_iterations"], c.max_iterations);
+  }
+}
+
 // 1e6, 1e+06, 1000000.0 and 1000000 are the same integer: the run's JSON is
 // byte for byte the same, and says the integer.
 TEST_F(OptionsTest, IntegersAcceptTheFormsPeopleType) {
@@ -393,10 +416,17 @@ TEST_F(OptionsTest, RowSumMessageNamesItsOption) {
                 1,
                 "probabilities sum to 0.9, not 1 (tolerance 1e-09); "
                 "--row-sum-tolerance sets the tolerance\n");
+  // A tolerance up to 1e-3 passes a row that far from 1 (rescaled); beyond,
+  // the tolerance itself is refused.
+  const std::filesystem::path near =
+      Write("near.json",
+            R"({"states": 2, "actions": 1, "terminal": [1], "transitions": )"
+            R"([[0, 0, 1, 0.5, 0], [0, 0, 0, 0.4995, 0]]})");
   const CommandResult loose =
-      Run("solve --row-sum-tolerance 0.2 --mdp " +
-          (SourceDir() / "tests/data/errors/row_sum.json").string());
+      Run("solve --row-sum-tolerance 1e-3 --mdp " + near.string());
   EXPECT_EQ(loose.exit_code, 0) << loose.err;
+  ExpectFailure("solve --row-sum-tolerance 0.2 --mdp " + near.string(), 1,
+                "row-sum tolerance must be in [0, 0.001], got 0.2\n");
 }
 
 }  // namespace

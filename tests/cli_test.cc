@@ -315,7 +315,7 @@ TEST_F(CliTest, HelpListsDefaultsAndChoices) {
 }
 
 TEST_F(CliTest, BadCommandLines) {
-  ExpectFailure("solve --gamma 1.5", 1, "gamma must be in [0, 1), got 1.5");
+  ExpectFailure("solve --gamma 1.5", 1, "gamma must be in [0, 1], got 1.5");
   ExpectFailure("solve --gamma 1", 1,
                 "gamma = 1 needs every policy to reach a terminal");
   ExpectFailure("solve --tolerance -1", 1,

@@ -218,7 +218,13 @@ LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
   map.rows = rows;
   map.cols = cols;
   map.cells.resize(static_cast<size_t>(rows) * cols);
-  for (int attempt = 0; attempt < max_attempts; ++attempt) {
+  // Past the percolation threshold a large lake almost never joins S to G:
+  // the draws stop at kDrawnCells cells in all, about a second of work.
+  constexpr int64_t kDrawnCells = 100'000'000;
+  const int draws = static_cast<int>(std::max<int64_t>(
+      1, std::min<int64_t>(max_attempts, kDrawnCells / static_cast<int64_t>(
+                                                           map.cells.size()))));
+  for (int attempt = 0; attempt < draws; ++attempt) {
     for (char& c : map.cells)
       c = UniformDouble(rng) < hole_probability ? 'H' : 'F';
     map.cells.front() = 'S';
@@ -228,8 +234,7 @@ LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
   throw InvalidInput(internal::StrFormat(
       "no %dx%d lake with hole probability %s joined S to G "
       "in %d draws; lower the hole probability",
-      rows, cols, internal::FormatNumber(hole_probability).c_str(),
-      max_attempts));
+      rows, cols, internal::FormatNumber(hole_probability).c_str(), draws));
 }
 
 bool FrozenLakeDynamics::IsValid(std::string* error) const {

@@ -50,8 +50,9 @@ LakeMap FrozenLake4x4Map();
 // every other cell a hole with probability `hole_probability`, drawn again
 // (from the same seeded stream) until a path of non-hole cells joins S to G, as
 // Gymnasium's generate_random_map does. Throws InvalidInput when the arguments
-// are out of range or no solvable map turned up in `max_attempts` draws (p too
-// high for the size).
+// are out of range or no solvable map turned up in `max_attempts` draws, or in
+// as many as make 10^8 cells (at least one) when that is fewer (p too high for
+// the size).
 LakeMap RandomLakeMap(int rows, int cols, double hole_probability,
                       uint64_t seed, int max_attempts = 10000);
 

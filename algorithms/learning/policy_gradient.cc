@@ -7,6 +7,7 @@
 #include "bellman/algorithms/learning/td.h"
 #include "bellman/algorithms/learning/value_function.h"
 #include "bellman/algorithms/planning/backup.h"
+#include "bellman/algorithms/planning/finite_horizon.h"
 #include "bellman/mdp/analysis.h"
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/name_table.h"
@@ -128,6 +129,7 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
                                                const StochasticPolicy& policy,
                                                int horizon, double gamma) {
   CheckHorizonAndDiscount(horizon, gamma);
+  CheckStageValueCount(horizon, mdp.num_states());
   CheckPolicyFits(mdp, policy);
   CheckValueRange(mdp, gamma, horizon);
   const internal::CsrView model(mdp);
@@ -181,6 +183,7 @@ ExactPolicyGradient ComputeExactPolicyGradient(const Mdp& mdp,
 FiniteHorizonOptimum ComputeFiniteHorizonOptimum(const Mdp& mdp, int horizon,
                                                  double gamma) {
   CheckHorizonAndDiscount(horizon, gamma);
+  CheckStageValueCount(horizon, mdp.num_states());
   CheckValueRange(mdp, gamma, horizon);
   const internal::CsrView model(mdp);
   const int S = model.num_states;
@@ -494,6 +497,8 @@ PolicyGradientResult TrainPolicyGradient(
   if (!options.IsValid(&error)) throw InvalidInput(error);
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
+  // The exact references and the episodes' steps grow with H x S.
+  CheckStageValueCount(options.horizon, S);
   if (options.baseline == BaselineSource::kStateValues) {
     Baseline::StateValues(options.state_baseline).Check(S, options.horizon);
   }

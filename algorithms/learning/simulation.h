@@ -31,6 +31,12 @@ namespace bellman {
 //  - exact_success_probability, the probability of success as defined above,
 //    by the same recursion with success states absorbing the mass that
 //    reaches them.
+// Both recursions stop early once what the steps left can add is below
+// 2^-60 of the value's scale (and of the probability): a limit of 2^31 steps
+// costs what the episodes' own length costs. An episode in a state from which
+// pi can neither end nor succeed stops once its discount leaves less than
+// that to add to its return, and counts as run to the limit (truncated,
+// max_steps steps).
 // The interval of the mean return is the normal one, mean +- z s / sqrt(n)
 // (s the sample standard deviation, z the normal quantile of the
 // confidence): asymptotic, so its coverage is the confidence level up to the

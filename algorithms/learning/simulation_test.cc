@@ -55,6 +55,51 @@ TEST(SimulationTest, ExactReferencesMatchTheClosedForm) {
             result.truncation_bound + 1e-15);
 }
 
+// A limit of 2^31 - 1 steps ends as soon as the mass still running is
+// negligible (episodes here last 1 / (1 - q) ~ 2.2 steps), with the closed
+// forms at H = infinity: E[G] = r / (1 - gamma q) and P(goal) = 1. Also at
+// gamma = 1, where E[G] = r / (1 - q).
+TEST(SimulationTest, AHugeStepLimitStopsOnceTheTailIsNegligible) {
+  const Mdp mdp = TwoStates();
+  const StochasticPolicy uniform(2, 2);
+  for (const double gamma : {kGamma, 1.0}) {
+    SCOPED_TRACE(gamma);
+    SimulationOptions options;
+    options.gamma = gamma;
+    options.max_steps = 2147483647;
+    options.episodes = 100;
+    const SimulationResult result =
+        SimulatePolicy(mdp, uniform, kGoal, options);
+    const double gq = gamma * kStay;
+    EXPECT_NEAR(result.exact_truncated_value, kStepReward / (1.0 - gq), 1e-14);
+    EXPECT_NEAR(result.exact_success_probability, 1.0, 1e-15);
+    EXPECT_EQ(result.truncated, 0);
+  }
+}
+
+// A state pi never leaves, paying 1 a step, and a terminal goal it never
+// reaches: every episode runs to the limit, and its return is
+// (1 - gamma^H) / (1 - gamma), 10 to a double's precision at H = 2^31 - 1,
+// though the walk stops after some 400 steps.
+TEST(SimulationTest, AnEpisodeThatCannotEndStopsOnceItsDiscountIsNegligible) {
+  MdpBuilder builder(2, 1);
+  builder.AddTransition(0, 0, 0, 1.0, 1.0);
+  builder.SetTerminal(1);
+  builder.SetStartState(0);
+  const Mdp mdp = std::move(builder).Build();
+  SimulationOptions options;
+  options.max_steps = 2147483647;
+  options.episodes = 3;
+  const SimulationResult result =
+      SimulatePolicy(mdp, StochasticPolicy(2, 1), kGoal, options);
+  EXPECT_NEAR(result.exact_truncated_value, 10.0, 1e-13);
+  EXPECT_NEAR(result.mean_return.value, 10.0, 1e-13);
+  EXPECT_EQ(result.exact_success_probability, 0.0);
+  EXPECT_EQ(result.truncated, 3);
+  EXPECT_EQ(result.successes, 0);
+  EXPECT_EQ(result.mean_steps, 2147483647.0);
+}
+
 // The law behind the intervals: over independent seeds, a 95% interval holds
 // the expectation it estimates in about 95% of runs. 400 seeds of 200
 // episodes: the count of covering runs is Binomial(400, c) with c the true

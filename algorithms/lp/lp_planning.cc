@@ -19,7 +19,7 @@ namespace bellman {
 LpProblem BuildOptimalValueLp(const Mdp& mdp, double gamma,
                               LpValueBound bound) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in [0, 1), got " +
+    throw InvalidInput("gamma must be in [0, 1], got " +
                        internal::FormatNumber(gamma));
   }
   const internal::CsrView model(mdp);

@@ -176,24 +176,31 @@ void CheckWeaklyCommunicating(const Mdp& mdp) {
       }
     }
   }
+  // Where every end component is a terminal state every policy terminates,
+  // and the gain is 0 everywhere: one answer, however many such states.
   int first = -1;
+  int other = -1;
+  bool only_terminal = true;
   for (int s = 0; s < S; ++s) {
     if (!alive[s]) continue;
+    only_terminal = only_terminal && mdp.is_terminal(s);
     if (first == -1) {
       first = s;
-    } else if (component[s] != component[first]) {
-      auto described = [&](int state) {
-        return mdp.state_name(state) +
-               (mdp.is_terminal(state) ? " (terminal, gain 0)" : "");
-      };
-      throw InvalidInput(
-          "the average-reward criterion needs a weakly communicating model, "
-          "and this one is not: a policy can stay forever among states "
-          "that include " +
-          described(first) + ", and another among states that include " +
-          described(s) + ", with gains of their own");
+    } else if (other == -1 && component[s] != component[first]) {
+      other = s;
     }
   }
+  if (other == -1 || only_terminal) return;
+  auto described = [&](int state) {
+    return mdp.state_name(state) +
+           (mdp.is_terminal(state) ? " (terminal, gain 0)" : "");
+  };
+  throw InvalidInput(
+      "the average-reward criterion needs a weakly communicating model, "
+      "and this one is not: a policy can stay forever among states "
+      "that include " +
+      described(first) + ", and another among states that include " +
+      described(other) + ", and their gains need not be equal");
 }
 
 bool AverageRewardOptions::IsValid(std::string* error) const {

@@ -78,9 +78,9 @@ AverageRewardResult SolveAverageReward(const Mdp& mdp,
 // (a greatest set of states, with actions at each, that such actions never
 // leave and that they connect): that is being weakly communicating. The
 // message names a state in each of two components, which a policy can keep
-// apart forever with gains of their own. A terminal state is a component by
-// itself, so a model with one is accepted only when every policy ends there
-// (gain 0 everywhere). O(rounds x entries): each round splits the strongly
+// apart forever, their gains possibly unequal. A terminal state is a
+// component by itself; a model with several components is accepted when all
+// are terminal states (every policy terminates, gain 0 everywhere). O(rounds x entries): each round splits the strongly
 // connected components of the actions left and removes at once everything
 // that leads out of them, so rounds are few (at most S).
 void CheckWeaklyCommunicating(const Mdp& mdp);

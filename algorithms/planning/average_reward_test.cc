@@ -254,8 +254,52 @@ TEST(AverageRewardTest, RefusesAModelThatIsNotWeaklyCommunicating) {
               "the average-reward criterion needs a weakly communicating "
               "model, and this one is not: a policy can stay forever among "
               "states that include s1, and another among states that include "
-              "s2, with gains of their own");
+              "s2, and their gains need not be equal");
   }
+}
+
+// Solves `mdp`, on which every policy terminates, to `tolerance`, and checks
+// the law for such a model: the gain is 0 in every state, so the interval
+// holds 0 and its middle is 0 within the tolerance.
+AverageRewardResult SolvedWithGainZero(const Mdp& mdp, double tolerance) {
+  AverageRewardOptions options;
+  options.tolerance = tolerance;
+  const AverageRewardResult result = SolveAverageReward(mdp, options);
+  EXPECT_TRUE(result.summary.converged()) << result.summary.message;
+  EXPECT_LE(result.gain_lower, 0.0);
+  EXPECT_GE(result.gain_upper, 0.0);
+  EXPECT_NEAR(result.average_reward, 0.0, tolerance);
+  return result;
+}
+
+// Every policy ends in one of two terminal states: the gain is 0 everywhere,
+// and the bias solves h(s) = r + P h with h(s1) = h(s2) (both are held at the
+// same shifted value), so h(s0) - h(s1) = 0.5 * 1 + 0.5 * 3 = 2.
+TEST(AverageRewardTest, AcceptsSeveralTerminalStatesWithGainZero) {
+  MdpBuilder builder(3, 1);
+  builder.AddTransition(0, 0, 1, 0.5, 1.0);
+  builder.AddTransition(0, 0, 2, 0.5, 3.0);
+  builder.SetTerminal(1);
+  builder.SetTerminal(2);
+  builder.SetStartState(0);
+  const AverageRewardResult result =
+      SolvedWithGainZero(std::move(builder).Build(), 1e-12);
+  ASSERT_EQ(result.bias.size(), 3u);
+  EXPECT_NEAR(result.bias[0] - result.bias[1], 2.0, 1e-9);
+  EXPECT_NEAR(result.bias[1], result.bias[2], 1e-12);
+}
+
+// A model of terminal states only: nothing to choose, gain 0.
+TEST(AverageRewardTest, AcceptsAModelOfTerminalStatesOnly) {
+  MdpBuilder builder(2, 1);
+  builder.SetTerminal(0);
+  builder.SetTerminal(1);
+  builder.SetStartState(0);
+  const Mdp mdp = std::move(builder).Build();
+  const AverageRewardResult result = SolveAverageReward(mdp, {});
+  ASSERT_TRUE(result.summary.converged()) << result.summary.message;
+  EXPECT_EQ(result.gain_lower, 0.0);
+  EXPECT_EQ(result.gain_upper, 0.0);
 }
 
 // On the course lake the goal is absorbing with gain 0, yet a policy can
@@ -273,14 +317,7 @@ TEST(AverageRewardTest, RefusesTheLakeWhoseGoalCanBeAvoided) {
 // Where every policy ends in the one terminal state the gain is 0 in every
 // state, and the model is accepted.
 TEST(AverageRewardTest, AModelWhereEveryPolicyTerminatesHasGainZero) {
-  const Mdp mdp = testing::Corridor(6);
-  AverageRewardOptions options;
-  options.tolerance = 1e-9;
-  const AverageRewardResult result = SolveAverageReward(mdp, options);
-  ASSERT_TRUE(result.summary.converged()) << result.summary.message;
-  EXPECT_LE(result.gain_lower, 0.0);
-  EXPECT_GE(result.gain_upper, 0.0);
-  EXPECT_NEAR(result.average_reward, 0.0, 1e-9);
+  SolvedWithGainZero(testing::Corridor(6), 1e-9);
 }
 
 TEST(AverageRewardTest, RefusesInvalidOptions) {

@@ -55,6 +55,17 @@ bool FiniteHorizonOptions::IsValid(std::string* error) const {
   return true;
 }
 
+void CheckStageValueCount(int horizon, int num_states) {
+  const int64_t values = (static_cast<int64_t>(horizon) + 1) * num_states;
+  if (values > kMaxFiniteHorizonStageValues) {
+    throw InvalidInput(internal::StrFormat(
+        "a horizon of %d on %d states makes %lld stage values, more than the "
+        "%lld allowed: lower the horizon",
+        horizon, num_states, static_cast<long long>(values),
+        static_cast<long long>(kMaxFiniteHorizonStageValues)));
+  }
+}
+
 FiniteHorizonResult SolveFiniteHorizon(const Mdp& mdp,
                                        const FiniteHorizonOptions& options) {
   std::string error;
@@ -62,13 +73,7 @@ FiniteHorizonResult SolveFiniteHorizon(const Mdp& mdp,
   CheckTerminalValues(mdp, options.terminal_values);
   const int S = mdp.num_states();
   const int H = options.horizon;
-  if ((static_cast<int64_t>(H) + 1) * S > kMaxFiniteHorizonStageValues) {
-    throw InvalidInput(internal::StrFormat(
-        "a horizon of %d on %d states keeps %lld stage values, more than the "
-        "%lld allowed: lower the horizon",
-        H, S, static_cast<long long>((static_cast<int64_t>(H) + 1) * S),
-        static_cast<long long>(kMaxFiniteHorizonStageValues)));
-  }
+  CheckStageValueCount(H, S);
   // With the terminal values at most kLargestValue / 2, no stage can
   // overflow: nothing is checked inside the loop.
   CheckValueRange(mdp, options.gamma, H);

@@ -38,6 +38,11 @@ struct FiniteHorizonOptions {
 // many values (800 MB) a run is refused before it allocates.
 inline constexpr int64_t kMaxFiniteHorizonStageValues = 100'000'000;
 
+// Throws InvalidInput when (H + 1) x S passes kMaxFiniteHorizonStageValues:
+// every solver over H stages (backward induction, the policy gradient's
+// exact references) keeps or computes that many values.
+void CheckStageValueCount(int horizon, int num_states);
+
 struct FiniteHorizonResult {
   // stage_values[t] = V_t for t = 0 .. H: V_0 has H steps to go, V_H = h.
   std::vector<std::vector<double>> stage_values;

@@ -9,7 +9,7 @@ namespace bellman {
 bool IterationSettingsAreValid(double gamma, double tolerance,
                                int max_iterations, std::string* error) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    *error = "gamma must be in [0, 1), got " + internal::FormatNumber(gamma);
+    *error = "gamma must be in [0, 1], got " + internal::FormatNumber(gamma);
     return false;
   }
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {

@@ -447,11 +447,11 @@ std::vector<InvalidEvaluationCase> InvalidEvaluationCases() {
        [](const Mdp& mdp) {
          EvaluatePolicyExact(mdp, DeterministicPolicy(16, 0), 2);
        },
-       "gamma must be in [0, 1), got 2"},
+       "gamma must be in [0, 1], got 2"},
       {"IterativeZeroTolerance", iterative([](auto& o) { o.tolerance = 0.0; }),
        "tolerance must be a positive number"},
       {"IterativeGammaAboveOne", iterative([](auto& o) { o.gamma = 1.5; }),
-       "gamma must be in [0, 1), got 1.5"},
+       "gamma must be in [0, 1], got 1.5"},
       {"IterativeMaxIterationsZero",
        iterative([](auto& o) { o.max_iterations = 0; }),
        "max iterations must be at least 1, got 0"},

@@ -490,10 +490,19 @@ int RunEvaluate(const std::vector<std::string>& args) {
   scopes.Check(variables);
   fitted.gamma = lstd.gamma = online.gamma;
   fitted.seed = online.seed;
-  std::string error;
-  if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
-      !lstd.IsValid(&error)) {
-    throw InvalidInput(error);
+  // Exact evaluation reads none of the learners' options, and takes gamma = 1
+  // where every policy terminates (its own check says so).
+  if (settings.method->uses_features) {
+    if (!(online.gamma >= 0.0 && online.gamma < 1.0)) {
+      throw InvalidInput("gamma must be in [0, 1) for --method " +
+                         settings.method_name + ", got " +
+                         internal::FormatNumber(online.gamma));
+    }
+    std::string error;
+    if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
+        !lstd.IsValid(&error)) {
+      throw InvalidInput(error);
+    }
   }
   // Bad specs fail before any work (sampling 10^6 transitions included).
   if (!ParseFeatureSpec(settings.features).linear() &&

@@ -37,8 +37,15 @@ nlohmann::json SolveJsonHeader(const LoadedModel& model, const Planner& planner,
   json.update({
       {"gamma", options.gamma},
       {"algorithm", summary.algorithm},
-      {"tolerance", options.tolerance},
-      {"max_iterations", options.max_iterations},
+      // null where the run did not read the setting: --epsilon replaces the
+      // tolerance, and the LP has its own limit.
+      {"tolerance",
+       planner.tolerance_meaning != nullptr && options.epsilon == 0.0
+           ? nlohmann::json(options.tolerance)
+           : nlohmann::json()},
+      {"max_iterations", planner.uses_max_iterations
+                             ? nlohmann::json(options.max_iterations)
+                             : nlohmann::json()},
       {"iterations", summary.iterations},
       {"converged", summary.converged()},
       {"termination", TerminationName(summary.termination)},
