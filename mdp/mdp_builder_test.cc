@@ -461,6 +461,9 @@ std::vector<BuildErrorCase> BuildErrorCases() {
       {"NegativeTolerance",
        [] { MdpBuilder(5, 2).SetRowSumTolerance(-1e-9); },
        {"row-sum tolerance"}},
+      {"ToleranceThatWouldRescaleRowsFarFromOne",
+       [] { MdpBuilder(5, 2).SetRowSumTolerance(2e-3); },
+       {"row-sum tolerance must be in [0, 0.001], got 0.002"}},
       {"ContextPrefixesTheMessage",
        [] {
          MdpBuilder b(5, 2);
