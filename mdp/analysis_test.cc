@@ -195,7 +195,7 @@ TEST(CheckDiscountTest, RejectsGammaOutsideTheUnitInterval) {
       CheckDiscount(mdp, gamma);
       ADD_FAILURE() << "gamma " << gamma << " accepted";
     } catch (const InvalidInput& e) {
-      EXPECT_THAT(e.what(), HasSubstr("gamma must be in [0, 1)"));
+      EXPECT_THAT(e.what(), HasSubstr("gamma must be in [0, 1]"));
       EXPECT_THAT(e.what(), HasSubstr(internal::FormatNumber(gamma)));
     }
   }
