@@ -321,7 +321,7 @@ namespace {
 
 void CheckDiscountRange(double gamma) {
   if (!(gamma >= 0.0 && gamma <= 1.0)) {
-    throw InvalidInput("gamma must be in [0, 1), got " +
+    throw InvalidInput("gamma must be in [0, 1], got " +
                        internal::FormatNumber(gamma));
   }
 }
