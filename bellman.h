@@ -9,6 +9,7 @@
 // Installed but left out here, being helpers of the library's own code rather
 // than its interface: bellman/mdp/base/strings.h and
 // bellman/mdp/base/read_file.h (message formatting, reading files),
+// bellman/mdp/base/quoted_field.h (quoting file contents in messages),
 // bellman/mdp/base/name_table.h (the names of enum values),
 // bellman/mdp/huge_pages.h (transparent huge pages for big arrays),
 // bellman/worlds/text_fields.h (the text formats' numbers and quotes),

@@ -53,6 +53,7 @@ struct Planner {
   const char* tolerance_meaning = nullptr;
   bool uses_max_iterations = false;
   bool uses_evaluation_sweeps = false;  // PlanningOptions::evaluation_sweeps
+  bool uses_initial_policy = false;     // PlanningOptions::initial_policy
   // PlanningOptions::threads: its sweeps are the threaded kernels.
   bool uses_threads = false;
   bool needs_lp_solver = false;  // PlannerLp::solver must be set

@@ -622,8 +622,7 @@ void WriteBinaryMdp(const Mdp& mdp, std::optional<double> discount,
     const EntryRewards rewards = mdp.rewards();
     std::array<double, 4096> piece;
     for (int64_t k = 0; k < rewards.size(); k += piece.size()) {
-      const int64_t count =
-          std::min<int64_t>(piece.size(), rewards.size() - k);
+      const int64_t count = std::min<int64_t>(piece.size(), rewards.size() - k);
       for (int64_t i = 0; i < count; ++i) piece[i] = rewards[k + i];
       out.PutArray(std::span<const double>(piece.data(), count));
     }

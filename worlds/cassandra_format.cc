@@ -809,7 +809,9 @@ class Parser {
             FormatNumber(sum).c_str(), FormatNumber(tolerance_).c_str()));
       }
     }
-    return costs_ ? -reward : reward;
+    // 0 - cost, not -cost: a cost of 0 is a reward of +0, which every writer
+    // leaves out or writes as 0, so that round trips keep the same bits.
+    return costs_ ? 0.0 - reward : reward;
   }
 
   static std::string Name(const Axis& axis, int k) {

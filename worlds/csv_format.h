@@ -32,11 +32,12 @@ namespace bellman {
 //   mass is on the first state. rho must sum to 1 within the tolerance.
 // - States and actions are names or indices from 0, each kind one or the
 //   other throughout the file: a field that is a non-negative integer is an
-//   index, another number ("-1", "1.5") an error, anything else a name. Names are numbered in the order they first
-//   appear (start rows first, then s and s' of each row in turn); with
-//   indices, S is one more than the largest state index and A one more than
-//   the largest action index, and every index below them must appear in a
-//   row (a start row will do), so that a typo cannot ask for 10^9 states.
+//   index, another number ("-1", "1.5") an error, anything else a name. Names
+//   are numbered in the order they first appear (start rows first, then s and
+//   s' of each row in turn); with indices, S is one more than the largest state
+//   index and A one more than the largest action index, and every index below
+//   them must appear in a row (a start row will do), so that a typo cannot ask
+//   for 10^9 states.
 // - A state with no transition rows is terminal (absorbing, value 0). Every
 //   other state has rows for every action, each summing to 1 within the
 //   row-sum tolerance (MdpBuilder's check, naming state, action and sum).

@@ -327,8 +327,8 @@ MdpBuilder NewBuilder(int num_states, int num_actions,
 }
 
 constexpr const char* kKnownKeys[] = {
-    "states",       "actions",           "transitions", "terminal", "start",
-    "state_names",  "action_names",      "available_actions", "discount"};
+    "states",      "actions",      "transitions",       "terminal", "start",
+    "state_names", "action_names", "available_actions", "discount"};
 
 // "available_actions": per state, its actions in increasing order, each given
 // by index or by a name of "action_names", none twice; empty when the key is

@@ -469,7 +469,7 @@ TEST(MdpJsonTest, AvailableActionsByNameOrIndexAndWrittenBack) {
   Json every_action = Json::parse(written);
   every_action.erase("available_actions");
   EXPECT_THAT(ErrorOf([&] { ParseMdpJson(every_action.dump(), "x"); }),
-              HasSubstr("state 1, action 1: no outcomes"));
+              HasSubstr("state near, action rest: no outcomes"));
 }
 
 // What tools without a terminal flag write: the absorbing self-loop, paying 0,

@@ -4,8 +4,6 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "bellman/mdp/base/strings.h"
-
 #include "bellman/mdp/base/error.h"
 #include "bellman/mdp/base/strings.h"
 

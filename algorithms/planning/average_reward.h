@@ -80,9 +80,10 @@ AverageRewardResult SolveAverageReward(const Mdp& mdp,
 // message names a state in each of two components, which a policy can keep
 // apart forever, their gains possibly unequal. A terminal state is a
 // component by itself; a model with several components is accepted when all
-// are terminal states (every policy terminates, gain 0 everywhere). O(rounds x entries): each round splits the strongly
-// connected components of the actions left and removes at once everything
-// that leads out of them, so rounds are few (at most S).
+// are terminal states (every policy terminates, gain 0 everywhere). O(rounds x
+// entries): each round splits the strongly connected components of the actions
+// left and removes at once everything that leads out of them, so rounds are few
+// (at most S).
 void CheckWeaklyCommunicating(const Mdp& mdp);
 
 // The registry's relative-value-iteration planner (algorithms/planners.h):

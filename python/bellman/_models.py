@@ -272,6 +272,11 @@ def from_gym(environment_or_table, *, row_sum_tolerance=1e-9):
                         next_state, (numbers.Integral, np.integer)):
                     raise ValueError(f"{place}: next state must be an "
                                      f"integer, got {next_state!r}")
+                # As the JSON reader: 2 or "no" taken as true would be a
+                # different model, silently.
+                if not isinstance(terminated, (bool, np.bool_)):
+                    raise ValueError(f"{place}: terminated must be True or "
+                                     f"False, got {terminated!r}")
                 plain_outcomes.append([
                     _plain_number(p, place, "probability"),
                     int(next_state),

@@ -3,6 +3,7 @@
 // the command line (worlds, lake maps, random lakes, files).
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -238,7 +239,16 @@ the model's own memory (no copy), valid as long as the model is.
       .def_property_readonly("row_offsets", ModelView<&Mdp::row_offsets>)
       .def_property_readonly("next_states", ModelView<&Mdp::next_states>)
       .def_property_readonly("probabilities", ModelView<&Mdp::probabilities>)
-      .def_property_readonly("rewards", ModelView<&Mdp::rewards>)
+      .def_property_readonly(
+          "rewards",
+          [](const Mdp& mdp) {
+            const EntryRewards rewards = mdp.rewards();
+            py::array_t<double> entries(rewards.size());
+            std::copy(rewards.begin(), rewards.end(), entries.mutable_data());
+            return entries;
+          },
+          "r(s,a,s') by entry, beside next_states: a new array, as a model "
+          "whose rewards depend on s' alone keeps one per state.")
       .def_property_readonly("expected_rewards",
                              ModelView<&Mdp::expected_rewards>,
                              "r(s,a) by row a*S + s.")

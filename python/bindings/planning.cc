@@ -132,6 +132,10 @@ std::shared_ptr<Solution> Solve(
   if (tie_tolerance) options.tie_tolerance = *tie_tolerance;
   if (epsilon) {
     RefuseUnused(planner, "epsilon", IsDiscounted(planner), IsDiscounted);
+    if (tolerance) {
+      throw InvalidInput(
+          "tolerance does not apply with epsilon, which replaces it");
+    }
     options.epsilon = *epsilon;
   }
   if (threads) {
@@ -139,7 +143,11 @@ std::shared_ptr<Solution> Solve(
                  [](const Planner& p) { return p.uses_threads; });
     options.threads = *threads;
   }
-  if (initial) options.initial_policy = std::move(*initial);
+  if (initial) {
+    RefuseUnused(planner, "initial_policy", planner.uses_initial_policy,
+                 [](const Planner& p) { return p.uses_initial_policy; });
+    options.initial_policy = std::move(*initial);
+  }
   options.on_iteration = CheckSignals;
 
   auto solution = std::make_shared<Solution>();

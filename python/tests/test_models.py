@@ -342,6 +342,15 @@ class TestHostileInput:
          r"P\[0\]\[0\] must be a list of outcomes"),
         (lambda P, R: bellman.from_gym({1: {0: [(1.0, 1, 0.0, False)]}}),
          r"state key \"1\" out of range"),
+        (lambda P, R: bellman.from_gym({0: {0: [(1.0, 0, 0.0, 2)]}}),
+         r"P\[0\]\[0\]\[0\]: terminated must be True or False, got 2"),
+        (lambda P, R: bellman.solve(bellman.load(), epsilon=1e-6,
+                                    tolerance=1e-3),
+         r"tolerance does not apply with epsilon"),
+        (lambda P, R: bellman.solve(bellman.load(), "value-iteration",
+                                    initial_policy=[0] * 64),
+         r"initial_policy does not apply to algorithm 'value-iteration'; it "
+         r"applies to policy-iteration or inexact-policy-iteration"),
         (lambda P, R: bellman.solve(np.zeros(3)), r"expected a model"),
         (lambda P, R: bellman.solve(bellman.load(), gamma="x"),
          r"gamma takes a real number, got 'x'"),
@@ -390,9 +399,13 @@ class TestZeroCopy:
         self.check_view(q.q, bellman.QValues)
         self.check_view(q.action_gaps, bellman.QValues)
         for name in ("row_offsets", "next_states", "probabilities",
-                     "rewards", "expected_rewards", "terminal_flags",
-                     "start"):
+                     "expected_rewards", "terminal_flags", "start"):
             self.check_view(getattr(lake, name), bellman.Mdp)
+        # A lake keeps one reward per next state: its per-entry rewards are
+        # made on request, the value of each entry's next state.
+        cells = "SFFF" "FHFH" "FFFH" "HFFG"
+        np.testing.assert_array_equal(lake.rewards, [
+            {"H": -1.0, "G": 1.0}.get(cells[s], 0.0) for s in lake.next_states])
         pg = bellman.pg(lake, horizon=5, iterations=3, episodes=2)
         for name in ("theta", "policy", "learning_curve"):
             self.check_view(getattr(pg, name), bellman.PolicyGradientResult)

@@ -114,7 +114,7 @@ def test_returned_arrays_are_views_that_keep_the_solution():
     ({"algorithm": "value-iteration", "max_iterations": 2.0},
      r"max_iterations takes an integer"),
     ({"algorithm": 7}, r"algorithm takes a name"),
-    ({"gamma": 1.5}, r"gamma must be in \[0, 1\), got 1\.5"),
+    ({"gamma": 1.5}, r"gamma must be in \[0, 1\], got 1\.5"),
     ({"algorithm": "finite-horizon"}, r"needs a horizon"),
     ({"algorithm": "value-iteration", "horizon": 3},
      r"horizon does not apply to algorithm 'value-iteration'"),

@@ -492,7 +492,10 @@ int RunEvaluate(const std::vector<std::string>& args) {
   fitted.seed = online.seed;
   // Exact evaluation reads none of the learners' options, and takes gamma = 1
   // where every policy terminates (its own check says so).
-  if (settings.method->uses_features) {
+  // The learned methods' settings, before any work and again once the
+  // model's file has given its discount.
+  const auto check_learned_settings = [&] {
+    if (!settings.method->uses_features) return;
     if (!(online.gamma >= 0.0 && online.gamma < 1.0)) {
       throw InvalidInput("gamma must be in [0, 1) for --method " +
                          settings.method_name + ", got " +
@@ -503,7 +506,8 @@ int RunEvaluate(const std::vector<std::string>& args) {
         !lstd.IsValid(&error)) {
       throw InvalidInput(error);
     }
-  }
+  };
+  check_learned_settings();
   // Bad specs fail before any work (sampling 10^6 transitions included).
   if (!ParseFeatureSpec(settings.features).linear() &&
       settings.method->linear_features) {
@@ -522,10 +526,7 @@ int RunEvaluate(const std::vector<std::string>& args) {
   const LoadedModel model = LoadModel(source);
   fitted.gamma = lstd.gamma = online.gamma =
       DiscountFor(variables, model, online.gamma);
-  if (!online.IsValid(&error) || !fitted.IsValid(&error) ||
-      !lstd.IsValid(&error)) {
-    throw InvalidInput(error);
-  }
+  check_learned_settings();
   CheckGridPlot(plot, model);
   const Evaluation evaluation =
       Evaluate(model.mdp, settings, online, fitted, lstd, progress);

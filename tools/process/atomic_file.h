@@ -83,8 +83,8 @@ class OutputFiles {
   // The same for bytes too large to hold in memory beside what they come
   // from: Write() calls `write` once for each output, and `write` hands the
   // bytes to the sink it is given in pieces, in order.
-  using Writer = std::function<void(const std::function<void(
-      std::string_view)>& sink)>;
+  using Writer =
+      std::function<void(const std::function<void(std::string_view)>& sink)>;
   void SetWriter(const std::string& option, Writer write);
   // Writes every output, each of which must have been Set().
   void Write();
