@@ -116,7 +116,8 @@ class SidecarReader {
       Fail(std::string("not valid JSON: ") + error.what());
     }
     if (!document.is_object()) Fail("the sidecar must be a JSON object");
-    for (const auto& [key, value] : document.items()) {
+    for (const auto& item : document.items()) {
+      const std::string& key = item.key();
       static const char* const kKeys[] = {
           "format",   "version",     "states",      "actions",
           "matrix",   "rewards",     "terminal",    "start",
