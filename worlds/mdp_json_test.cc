@@ -834,12 +834,13 @@ TEST(MdpJsonTest, DiscountRoundTripsAndIsChecked) {
   const std::string base =
       R"({"states": 2, "actions": 1, "transitions": [[0, 0, 1, 1.0, 1.0]],
           "terminal": [1], "discount": )";
-  for (const auto& [value, shown] :
+  for (const auto& [given, shown] :
        std::vector<std::pair<std::string, std::string>>{{"1.5", "1.5"},
                                                         {"-0.1", "-0.1"},
                                                         {"\"0.9\"", "\"0.9\""},
                                                         {"true", "true"},
                                                         {"null", "null"}}) {
+    const std::string value = given;
     EXPECT_EQ(ErrorOf([&] { ParseMdpJsonFile(base + value + "}", "d.json"); }),
               "d.json: \"discount\" must be a number in [0, 1], got " + shown)
         << value;
