@@ -70,6 +70,7 @@ ByteSource::ByteSource(ByteSource&& other) noexcept
 }
 
 void ByteSource::Read(uint64_t offset, void* destination, size_t count) const {
+  if (count == 0) return;  // an empty range's destination may be null
   if (fd_ < 0) {
     std::memcpy(destination, bytes_.data() + offset, count);
     return;
